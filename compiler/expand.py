@@ -1,0 +1,531 @@
+"""Expansion: a validated spec becomes a neuron graph and its parameter table.
+
+Rules are expanded over every muscle and side (SCONE's ReflexRule semantics: a rule is applied
+with each muscle as the agonist; ``antagonist`` means each muscle it lists), then the spec's
+overlay patches are applied in order, then neurons left without connections are dropped.
+
+Graph conventions (``networkx.MultiDiGraph``):
+
+- nodes ``<muscle><suffix>.<population>`` (``gastroc_r.SN_Ia``), pattern neurons
+  ``<pattern><suffix>.<population>`` (``P0_r.PF``), rhythm generators ``cpg<suffix>.RG`` and
+  balance controllers ``balance<suffix>.PD``; attributes ``kind``, ``population``, ``muscle``,
+  ``side``, ``activation``, ``receptor``, ``tau``, ``delay``, ``layer`` ...
+- edges with ``rule``, ``action`` (excite, inhibit, pattern, balance, phase, coupling), ``sign``
+  (+1, -1, or 0 when the parameter carries the sign), ``parameter`` (its name, or several joined
+  by commas for the balance PD), ``parameters`` (a tuple), ``gain`` (a fixed multiplier set by
+  patches, 1 by default) and ``states`` (gait states that gate it; empty: always on).
+"""
+
+from __future__ import annotations
+
+import fnmatch
+from collections import Counter
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import networkx as nx
+
+from netspec.checks import inhibit_default, sign_problem
+from netspec.errors import Diagnostic, Location, SpecError, allowed_list
+from netspec.loader import LoadedSpec, load_spec
+from netspec.models import AddPatch, EdgeSpec, Muscle, NetworkSpec, RemovePatch, Rule, ScalePatch, SetPatch
+from netspec.priors import Prior
+from netspec.registry import RECEPTORS, state_mask
+
+from compiler.params import Parameter, ParameterTable
+
+SIGN = {"excite": 1, "inhibit": -1}
+LAYER = {"rhythm": 0, "pattern": 1, "sensory": 2, "inter": 3, "motor": 4, "balance": 1}
+_REMOVABLE_KINDS = {"weight", "offset", "pattern_weight", "balance_gain"}
+
+
+@dataclass(frozen=True)
+class Circuit:
+    """An expanded network: the graph, the parameter table, and what made them."""
+
+    name: str
+    graph: nx.MultiDiGraph
+    parameters: ParameterTable
+    spec: NetworkSpec
+    files: tuple[str, ...] = ()
+    warnings: tuple[Diagnostic, ...] = field(default=())
+
+    def edge_name(self, u: str, v: str) -> str:
+        return f"{u}->{v}"
+
+    def summary(self) -> dict[str, Any]:
+        """Counts of parameters, neurons and edges (the ``netspec compile --json`` payload)."""
+        g = self.graph
+        by_action = Counter(d["action"] for _, _, d in g.edges(data=True))
+        by_rule = Counter(d["rule"] for _, _, d in g.edges(data=True))
+        neurons_by_kind = Counter(d["kind"] for _, d in g.nodes(data=True))
+        neurons_by_pop = Counter(d["population"] for _, d in g.nodes(data=True))
+        gated = sum(1 for _, _, d in g.edges(data=True) if d["states"])
+        scaled = sum(1 for _, _, d in g.edges(data=True) if d["gain"] != 1.0)
+        return {
+            "name": self.name,
+            "files": list(self.files),
+            "parameters": {
+                **self.parameters.counts(),
+                "by_kind": dict(sorted(self.parameters.counts_by_kind().items())),
+                "fixed": sum(p.fixed for p in self.parameters),
+            },
+            "neurons": {
+                "total": g.number_of_nodes(),
+                "by_kind": dict(sorted(neurons_by_kind.items())),
+                "by_population": dict(sorted(neurons_by_pop.items())),
+            },
+            "edges": {
+                "total": g.number_of_edges(),
+                "by_action": dict(sorted(by_action.items())),
+                "by_rule": dict(sorted(by_rule.items())),
+                "gated": gated,
+                "scaled": scaled,
+            },
+            "muscles": list(self.spec.muscles),
+            "sides": list(self.spec.sides.names),
+            "warnings": [w.format() for w in self.warnings],
+        }
+
+
+class _Builder:
+    """Mutable state of one expansion; :func:`expand` returns its frozen result."""
+
+    def __init__(self, loaded: LoadedSpec) -> None:
+        self.loaded = loaded
+        self.spec = loaded.spec
+        self.where = loaded.where
+        self.g = nx.MultiDiGraph(name=self.spec.name)
+        self.params: dict[str, Parameter] = {}
+        self.param_owner: dict[str, tuple] = {}
+        self.diags: list[Diagnostic] = []
+        self.rules: dict[str, Rule] = dict(self.spec.rules)
+        self.rule_loc: dict[str, tuple] = {n: ("rules", n) for n in self.spec.rules}
+        self.removed_rules: set[str] = set()
+        self.shared = self.spec.sides.share_parameters
+        self.inhibit = inhibit_default(self.spec)
+
+    # -- helpers ---------------------------------------------------------------------
+    def error(self, code: str, msg: str, loc: Location | None, allowed: str | None = None) -> None:
+        self.diags.append(Diagnostic(code, msg, loc, allowed))
+
+    def muscle_id(self, muscle: str, side: str) -> str:
+        return muscle + self.spec.sides.names[side].suffix
+
+    def pname_muscle(self, muscle: str, side: str) -> str:
+        """A muscle as it appears in parameter names (with suffix when sides do not share)."""
+        return muscle if self.shared else self.muscle_id(muscle, side)
+
+    def segment(self, muscle: str) -> str:
+        return self.spec.muscles[muscle].segment or self.spec.defaults.segment
+
+    def add_param(self, name: str, owner: tuple, loc_path: tuple, side: str, **kw: Any) -> str:
+        """Create a parameter (or register one more side on a shared one)."""
+        if name in self.params:
+            if self.param_owner[name] != owner:
+                self.error(
+                    "duplicate-parameter",
+                    f"parameter name '{name}' is produced by {owner[0]} and by {self.param_owner[name][0]}"
+                    " for different connections",
+                    self.where(*loc_path),
+                    "distinct names (check the naming templates or the rule's parameter:)",
+                )
+                return name
+            p = self.params[name]
+            if side and side not in p.sides:
+                self.params[name] = replace(p, sides=(*p.sides, side))
+            return name
+        prior: Prior = kw.pop("prior")
+        self.params[name] = Parameter(
+            name=name,
+            prior=prior,
+            value=prior.mean,
+            fixed=prior.is_constant,
+            sides=(side,) if side else tuple(self.spec.sides.names),
+            location=self.where(*loc_path),
+            **kw,
+        )
+        self.param_owner[name] = owner
+        return name
+
+    def neuron(self, muscle: str, side: str, pop: str) -> str:
+        """The node of ``pop`` for ``muscle`` on ``side``, created on first use."""
+        mid = self.muscle_id(muscle, side)
+        node = f"{mid}.{pop}"
+        if node in self.g:
+            return node
+        p = self.spec.populations[pop]
+        m: Muscle = self.spec.muscles[muscle]
+        attrs: dict[str, Any] = {
+            "kind": p.kind,
+            "population": pop,
+            "muscle": muscle,
+            "muscle_id": mid,
+            "side": side,
+            "segment": self.segment(muscle),
+            "activation": p.activation,
+            "tau": p.tau or self.spec.defaults.tau,
+            "receptor": p.receptor or "",
+            "signal": RECEPTORS[p.receptor].signal if p.receptor else "",
+            "delay": m.delay if p.kind == "sensory" else 0.0,
+            "offset_parameter": "",
+            "label": p.label or pop,
+            "muscle_label": m.label or muscle,
+            "layer": LAYER[p.kind],
+        }
+        if p.offset is not None:
+            name = self.spec.naming.offset.format(
+                muscle=self.pname_muscle(muscle, side),
+                segment=self.segment(muscle),
+                pop=pop,
+                offset=p.offset.name,
+                side=side,
+            )
+            attrs["offset_parameter"] = self.add_param(
+                name, ("population " + pop, muscle, pop), ("populations", pop, "offset"), side,
+                prior=p.offset.prior, group="reflex", kind="offset", origin=f"populations.{pop}.offset",
+            )
+        self.g.add_node(node, **attrs)
+        return node
+
+    def add_edge(self, u: str, v: str, **attrs: Any) -> None:
+        attrs.setdefault("gain", 1.0)
+        attrs.setdefault("states", ())
+        attrs.setdefault("parameters", (attrs["parameter"],) if attrs.get("parameter") else ())
+        attrs.setdefault("parameter", ",".join(attrs["parameters"]))
+        self.g.add_edge(u, v, key=f"{u}->{v}#{attrs['rule']}", **attrs)
+
+    # -- rules -----------------------------------------------------------------------
+    def resolve(self, role: str, muscle: str) -> list[str]:
+        m = self.spec.muscles[muscle]
+        if role == "agonist":
+            return [muscle]
+        if role == "antagonist":
+            return list(m.antagonists)
+        if role == "synergist":
+            return list(m.synergists)
+        if role == "extensor":
+            return [muscle] if m.role in ("extensor", "both") else []
+        if role == "flexor":
+            return [muscle] if m.role in ("flexor", "both") else []
+        raise AssertionError(role)
+
+    def applies(self, rule: Rule, muscle: str) -> bool:
+        w = rule.when
+        if w is None:
+            return True
+        m = self.spec.muscles[muscle]
+        if w.muscles and not any(fnmatch.fnmatchcase(muscle, g) for g in w.muscles):
+            return False
+        if w.tags and not set(w.tags) <= set(m.tags):
+            return False
+        if w.roles:
+            mine = {"extensor", "flexor"} if m.role == "both" else {m.role}
+            if not mine & set(w.roles):
+                return False
+        return True
+
+    def expand_rules(self, rules: dict[str, Rule]) -> None:
+        """Expand rules muscle by muscle (SCONE's parameter order), warn on rules without edges."""
+        counts = dict.fromkeys(rules, 0)
+        for muscle in self.spec.muscles:
+            for name, rule in rules.items():
+                if self.applies(rule, muscle):
+                    counts[name] += self.expand_rule_for(name, rule, muscle)
+        for name, n in counts.items():
+            if n == 0:
+                self.warn_no_edge(name)
+
+    def expand_rule_for(self, name: str, rule: Rule, muscle: str) -> int:
+        loc_path = self.rule_loc[name]
+        prior = rule.prior or (self.spec.defaults.excite if rule.action == "excite" else self.inhibit)
+        template = rule.parameter or self.spec.naming.weight
+        states = tuple(rule.when.states) if rule.when and rule.when.states else ()
+        gate = state_mask(states) if states else ""
+        count = 0
+        for src in self.resolve(rule.source.role, muscle):
+            for dst in self.resolve(rule.target.role, muscle):
+                for side in self.spec.sides.names:
+                    pname = template.format(
+                        src=self.pname_muscle(src, side),
+                        dst=self.pname_muscle(dst, side),
+                        src_segment=self.segment(src),
+                        dst_segment=self.segment(dst),
+                        src_pop=rule.source.population,
+                        dst_pop=rule.target.population,
+                        rule=name,
+                        side=side,
+                    )
+                    if gate and rule.parameter is None:
+                        pname = f"{gate}.{pname}"  # SCONE prefixes state-gated parameters
+                    u = self.neuron(src, side, rule.source.population)
+                    v = self.neuron(dst, side, rule.target.population)
+                    owner = (f"rule {name}", src, dst, rule.source.population, rule.target.population)
+                    self.add_param(pname, owner, loc_path, side, prior=prior, group="reflex", kind="weight", origin=name)
+                    self.add_edge(u, v, rule=name, action=rule.action, sign=SIGN[rule.action], parameter=pname, states=states)
+                    count += 1
+        return count
+
+    # -- CPG and balance -------------------------------------------------------------
+    def expand_cpg(self) -> None:
+        cpg = self.spec.cpg
+        if cpg is None:
+            return
+        omega = self.add_param(
+            self.spec.naming.omega.format(side=""), ("cpg",), ("cpg", "omega"), "",
+            prior=cpg.omega, group="cpg", kind="omega", origin="cpg.omega",
+        )
+        rgs = []
+        for side, s in self.spec.sides.names.items():
+            node = f"cpg{s.suffix}.RG"
+            off = self.add_param(
+                self.spec.naming.phase_offset.format(side=side), ("cpg phase", side), ("cpg", "phase_offset"), side,
+                prior=cpg.phase_offset, group="cpg", kind="phase_offset", origin="cpg.phase_offset",
+            )
+            self.g.add_node(
+                node, kind="rhythm", population="RG", muscle="", muscle_id="", side=side, oscillator=cpg.oscillator,
+                omega_parameter=omega, phase_offset_parameter=off, coupling=cpg.coupling, reset=cpg.reset or "",
+                initial_phase=cpg.initial_phase.get(side, 0.0), label="RG", muscle_label="CPG", layer=LAYER["rhythm"],
+                activation="", tau=0.0, receptor="", signal="", delay=0.0, segment="", offset_parameter="",
+            )
+            rgs.append(node)
+        for a in rgs:
+            for b in rgs:
+                if a != b:
+                    self.add_edge(a, b, rule="cpg", action="coupling", sign=0, parameter="")
+
+    def expand_patterns(self) -> None:
+        cpg = self.spec.cpg
+        if cpg is None:
+            return
+        targets = [m for m in self.spec.muscles if any(fnmatch.fnmatchcase(m, g) for g in cpg.weights.muscles)]
+        for pname, pat in cpg.patterns.items():
+            for side, s in self.spec.sides.names.items():
+                pnode = f"{pname}{s.suffix}.{cpg.population}"
+                if pnode not in self.g:
+                    self.g.add_node(
+                        pnode, kind="pattern", population=cpg.population, muscle="", muscle_id="", side=side,
+                        pattern=pname, shape=pat.shape, mean=pat.mean, half_width=pat.half_width,
+                        activation=self.spec.populations[cpg.population].activation, label=pname,
+                        muscle_label="CPG", layer=LAYER["pattern"], tau=0.0, receptor="", signal="", delay=0.0,
+                        segment="", offset_parameter="",
+                    )
+                    self.add_edge(f"cpg{s.suffix}.RG", pnode, rule="cpg", action="phase", sign=0, parameter="")
+                for muscle in targets:
+                    name = self.spec.naming.pattern_weight.format(
+                        pattern=pname, muscle=self.pname_muscle(muscle, side), segment=self.segment(muscle),
+                        src_pop=cpg.population, pop=cpg.weights.population, side=side,
+                    )
+                    self.add_param(
+                        name, ("cpg weights", pname, muscle), ("cpg", "weights"), side,
+                        prior=cpg.weights.prior, group="cpg", kind="pattern_weight", origin="cpg.weights",
+                    )
+                    v = self.neuron(muscle, side, cpg.weights.population)
+                    self.add_edge(pnode, v, rule="cpg", action="pattern", sign=0, parameter=name)
+
+    def expand_balance(self) -> None:
+        bal = self.spec.balance
+        if bal is None:
+            return
+        gate = state_mask(bal.gate)
+        for side, s in self.spec.sides.names.items():
+            node = f"balance{s.suffix}.PD"
+            self.g.add_node(
+                node, kind="balance", population="PD", muscle="", muscle_id="", side=side, signal=bal.signal,
+                delay=bal.delay, gate=",".join(bal.gate), label="PD", muscle_label="balance", layer=LAYER["balance"],
+                activation="", tau=0.0, receptor="", segment="", offset_parameter="",
+            )
+            for muscle, gains in bal.muscles.items():
+                names = []
+                for gain in ("P0", "KP", "KV"):
+                    name = self.spec.naming.balance.format(
+                        gate=gate, muscle=self.pname_muscle(muscle, side), segment=self.segment(muscle),
+                        signal=bal.signal, gain=gain, side=side,
+                    )
+                    names.append(self.add_param(
+                        name, ("balance", muscle, gain), ("balance", "muscles", muscle, gain), side,
+                        prior=getattr(gains, gain), group="balance", kind="balance_gain", origin=f"balance.{gain}",
+                    ))
+                v = self.neuron(muscle, side, bal.population)
+                self.add_edge(node, v, rule="balance", action="balance", sign=1, parameters=tuple(names), states=tuple(bal.gate))
+
+    # -- patches ---------------------------------------------------------------------
+    def select(self, i: int, kind: str, globs: list[str], universe: list[str]) -> set[str]:
+        chosen: set[str] = set()
+        for j, g in enumerate(globs):
+            hit = fnmatch.filter(universe, g)
+            if not hit:
+                sample = allowed_list(universe, limit=8) if universe else "(nothing left to select)"
+                self.error("patch-selects-nothing", f"patches[{i}]: {kind} '{g}' selects nothing", self.where("patches", i, kind, j), sample)
+            chosen.update(hit)
+        return chosen
+
+    def edges(self) -> list[tuple[str, str, str, dict[str, Any]]]:
+        return list(self.g.edges(keys=True, data=True))
+
+    def apply_patch(self, i: int, patch: Any) -> None:
+        if isinstance(patch, AddPatch):
+            for name in patch.rules or {}:
+                self.rule_loc[name] = ("patches", i, "rules", name)
+            self.rules.update(patch.rules or {})
+            self.expand_rules(dict(patch.rules or {}))
+            for j, e in enumerate(patch.edges or []):
+                self.add_explicit_edge(i, j, e)
+            return
+        kind, globs = patch.selector()
+        if kind == "rules":
+            chosen = self.select(i, kind, globs, [r for r in self.rules if r not in self.removed_rules])
+            targets = [(u, v, k, d) for u, v, k, d in self.edges() if d["rule"] in chosen]
+        elif kind == "edges":
+            names = sorted({f"{u}->{v}" for u, v in self.g.edges()})
+            chosen = self.select(i, kind, globs, names)
+            targets = [(u, v, k, d) for u, v, k, d in self.edges() if f"{u}->{v}" in chosen]
+        elif kind == "parameters":
+            chosen = self.select(i, kind, globs, list(self.params))
+            targets = [(u, v, k, d) for u, v, k, d in self.edges() if chosen & set(d["parameters"])]
+        else:
+            chosen = self.select(i, kind, globs, list(self.spec.populations))
+            targets = []
+        if not chosen:
+            return
+        if isinstance(patch, RemovePatch):
+            if kind == "rules":
+                self.removed_rules |= chosen
+            if kind == "parameters":
+                bad = sorted(n for n in chosen if self.params[n].kind not in _REMOVABLE_KINDS)
+                if bad:
+                    self.error("bad-value", f"patches[{i}]: cannot remove {', '.join(bad)}", self.where("patches", i, kind),
+                               "weights, offsets, pattern weights and balance gains (remove cpg: or balance: to drop a block)")
+                for _, d in self.g.nodes(data=True):
+                    if d.get("offset_parameter") in chosen:
+                        d["offset_parameter"] = ""
+                for n in chosen - set(bad):
+                    self.params.pop(n, None)
+            if kind == "populations":
+                self.g.remove_nodes_from([n for n, d in self.g.nodes(data=True) if d["population"] in chosen])
+            self.g.remove_edges_from([(u, v, k) for u, v, k, _ in targets])
+            return
+        if isinstance(patch, ScalePatch):
+            for _, _, _, d in targets:
+                d["gain"] *= patch.factor
+            return
+        assert isinstance(patch, SetPatch)
+        if patch.gain is not None:
+            for _, _, _, d in targets:
+                d["gain"] = patch.gain
+        names = chosen if kind == "parameters" else {p for *_, d in targets for p in d["parameters"]}
+        for n in sorted(names):
+            p = self.params[n]
+            if patch.prior is not None:
+                sign = self.param_sign(n)
+                problem = sign_problem(patch.prior, sign) if sign else None
+                if problem:
+                    self.error("sign-conflict", f"patches[{i}]: parameter {n}: {problem}", self.where("patches", i, "prior"))
+                p = replace(p, prior=patch.prior, value=patch.prior.mean, fixed=patch.prior.is_constant)
+            if patch.value is not None:
+                if not p.prior.lower <= patch.value <= p.prior.upper:
+                    self.error("bad-value", f"patches[{i}]: value {patch.value:g} of {n} is outside its bounds",
+                               self.where("patches", i, "value"), f"[{p.prior.lower:g}, {p.prior.upper:g}]")
+                p = replace(p, value=patch.value)
+            if patch.fixed is not None:
+                p = replace(p, fixed=patch.fixed)
+            self.params[n] = p
+
+    def param_sign(self, name: str) -> str | None:
+        for *_, d in self.g.edges(data=True):
+            if name in d["parameters"] and d["action"] in SIGN:
+                return d["action"]
+        return None
+
+    def add_explicit_edge(self, i: int, j: int, e: EdgeSpec) -> None:
+        path = ("patches", i, "edges", j)
+        nodes = [n for n, d in self.g.nodes(data=True) if d.get("muscle")]
+        ends = []
+        for end in ("source", "target"):
+            node = getattr(e, end)
+            if node not in self.g:
+                try:
+                    node = self.node_from_name(node)
+                except KeyError:
+                    self.error("unknown-node", f"patches[{i}].edges[{j}].{end} '{getattr(e, end)}': no such neuron",
+                               self.where(*path, end), allowed_list(nodes, limit=12) + " (or <muscle><suffix>.<population>)")
+                    return
+            ends.append(node)
+        u, v = ends
+        if self.g.nodes[v]["kind"] == "sensory":
+            self.error("sensory-target", f"patches[{i}].edges[{j}] targets sensory neuron {v}", self.where(*path, "target"))
+            return
+        du, dv = self.g.nodes[u], self.g.nodes[v]
+        side = du["side"]
+        name = e.parameter or self.spec.naming.weight.format(
+            src=self.pname_muscle(du["muscle"], side) if du["muscle"] else u.split(".")[0],
+            dst=self.pname_muscle(dv["muscle"], dv["side"]) if dv["muscle"] else v.split(".")[0],
+            src_segment=du["segment"], dst_segment=dv["segment"], src_pop=du["population"], dst_pop=dv["population"],
+            rule=f"patches[{i}]", side=side,
+        )
+        prior = e.prior or (self.spec.defaults.excite if e.action == "excite" else self.inhibit)
+        states = tuple(e.states or ())
+        self.add_param(name, (f"patches[{i}].edges", u, v), path, side, prior=prior, group="reflex", kind="weight", origin=f"patches[{i}]")
+        self.add_edge(u, v, rule=f"patches[{i}]", action=e.action, sign=SIGN[e.action], parameter=name, states=states)
+
+    def node_from_name(self, node: str) -> str:
+        """Create ``<muscle><suffix>.<population>`` if the muscle, side and population exist."""
+        mid, _, pop = node.partition(".")
+        for side, s in self.spec.sides.names.items():
+            if s.suffix and mid.endswith(s.suffix):
+                muscle = mid[: -len(s.suffix)]
+                if muscle in self.spec.muscles and pop in self.spec.populations:
+                    return self.neuron(muscle, side, pop)
+        raise KeyError(node)
+
+    def warn_no_edge(self, name: str) -> None:
+        self.diags.append(Diagnostic(
+            "rule-no-edge", f"rule {name} produces no connection (no muscle has the roles it needs)",
+            self.where(*self.rule_loc[name], key=True), severity="warning",
+        ))
+
+    # -- driver ----------------------------------------------------------------------
+    def run(self) -> Circuit:
+        self.expand_cpg()
+        self.expand_balance()
+        self.expand_rules(self.rules)
+        self.expand_patterns()
+        for i, patch in enumerate(self.spec.patches):
+            self.apply_patch(i, patch)
+        # neurons left without connections go; motoneurons stay (they drive the muscles)
+        self.g.remove_nodes_from([n for n, d in self.g.nodes(data=True) if self.g.degree(n) == 0 and d["kind"] != "motor"])
+        for muscle in self.spec.muscles:
+            for side in self.spec.sides.names:
+                motor = next(p for p, d in self.spec.populations.items() if d.kind == "motor")
+                self.neuron(muscle, side, motor)
+        used = {p for *_, d in self.g.edges(data=True) for p in d["parameters"]}
+        used |= {d.get(k) for _, d in self.g.nodes(data=True) for k in ("offset_parameter", "omega_parameter", "phase_offset_parameter")}
+        params = [p for n, p in self.params.items() if n in used]
+        if any(d.severity == "error" for d in self.diags):
+            raise SpecError(sorted(self.diags, key=lambda d: (d.location or Location(""), d.code)))
+        return Circuit(
+            name=self.spec.name,
+            graph=self.g,
+            parameters=ParameterTable(params),
+            spec=self.spec,
+            files=self.loaded.files,
+            warnings=tuple(self.loaded.warnings) + tuple(self.diags),
+        )
+
+
+def expand(loaded: LoadedSpec) -> Circuit:
+    """Expand a loaded spec into a :class:`Circuit`.
+
+    Raises
+    ------
+    SpecError
+        For patch selectors that match nothing, clashing parameter names, and patch values
+        that contradict a connection's sign or bounds.
+    """
+    return _Builder(loaded).run()
+
+
+def compile_spec(path: str | Path) -> Circuit:
+    """Load and expand a spec file in one call."""
+    return expand(load_spec(path))

@@ -1,0 +1,212 @@
+"""Second pass: names that must refer to something, and values that must agree.
+
+Runs on a structurally valid spec and returns every finding at once.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+import string
+from collections.abc import Iterable
+
+from netspec.errors import Diagnostic, Location, allowed_list
+from netspec.models import NetworkSpec, Rule
+from netspec.priors import Prior
+from netspec.registry import (
+    ACTIVATIONS,
+    BALANCE_SIGNALS,
+    EVENTS,
+    GAIT_STATES,
+    OSCILLATORS,
+    PATTERN_SHAPES,
+    RECEPTORS,
+)
+
+#: The fields each parameter-name template may use.
+TEMPLATE_FIELDS: dict[str, set[str]] = {
+    "weight": {"src", "dst", "src_segment", "dst_segment", "src_pop", "dst_pop", "rule", "side"},
+    "offset": {"muscle", "segment", "pop", "offset", "side"},
+    "pattern_weight": {"pattern", "muscle", "segment", "src_pop", "pop", "side"},
+    "omega": {"side"},
+    "phase_offset": {"side"},
+    "balance": {"gate", "muscle", "segment", "signal", "gain", "side"},
+}
+
+
+def template_fields(template: str) -> set[str]:
+    """The ``{field}`` names used in a format template (raises ValueError if malformed)."""
+    return {f for _, f, _, _ in string.Formatter().parse(template) if f is not None}
+
+
+def sign_problem(prior: Prior, action: str) -> str | None:
+    """Why a weight prior contradicts its action's sign, or None."""
+    if action == "excite" and prior.lower < 0:
+        return f"an excitatory weight must be >= 0, but the prior allows down to {prior.lower:g}"
+    if action == "inhibit" and prior.upper > 0:
+        return f"an inhibitory weight must be <= 0, but the prior allows up to {prior.upper:g}"
+    return None
+
+
+def check_references(loaded: object) -> list[Diagnostic]:
+    """Every reference and consistency error (and warning) of a loaded spec."""
+    spec: NetworkSpec = loaded.spec  # type: ignore[attr-defined]
+    where = loaded.where  # type: ignore[attr-defined]
+    out: list[Diagnostic] = []
+
+    def err(code: str, msg: str, loc: Location | None, allowed: str | None = None) -> None:
+        out.append(Diagnostic(code, msg, loc, allowed))
+
+    muscles = list(spec.muscles)
+    pops = spec.populations
+
+    def muscle_globs(globs: Iterable[str], path: tuple) -> None:
+        for i, g in enumerate(globs):
+            if not fnmatch.filter(muscles, g):
+                err("unknown-muscle", f"'{g}' matches no muscle", where(*path, i), allowed_list(muscles))
+
+    def states(names: Iterable[str], path: tuple) -> None:
+        for i, s in enumerate(names):
+            if s not in GAIT_STATES:
+                err("unknown-state", f"gait state '{s}' is not registered", where(*path, i), ", ".join(GAIT_STATES))
+
+    def template(text: str, kind: str, path: tuple) -> None:
+        try:
+            used = template_fields(text)
+        except ValueError as exc:
+            err("bad-template", f"malformed template '{text}': {exc}", where(*path))
+            return
+        bad = used - TEMPLATE_FIELDS[kind]
+        if bad:
+            err(
+                "bad-template",
+                f"template '{text}' uses unknown field(s) {', '.join(sorted(bad))}",
+                where(*path),
+                ", ".join(sorted(TEMPLATE_FIELDS[kind])),
+            )
+
+    # populations
+    motors = [n for n, p in pops.items() if p.kind == "motor"]
+    if len(motors) != 1:
+        err(
+            "bad-value",
+            f"exactly one population must be of kind motor; found {len(motors)}"
+            + (f" ({', '.join(motors)})" if motors else ""),
+            where("populations"),
+        )
+    for name, p in pops.items():
+        if p.activation not in ACTIVATIONS:
+            err(
+                "unknown-activation",
+                f"populations.{name}.activation '{p.activation}' is not registered",
+                where("populations", name, "activation"),
+                allowed_list(ACTIVATIONS),
+            )
+        if p.kind == "sensory" and p.receptor is None:
+            err("receptor-mismatch", f"sensory population {name} has no receptor", where("populations", name, key=True), allowed_list(RECEPTORS))
+        elif p.kind != "sensory" and p.receptor is not None:
+            err("receptor-mismatch", f"{p.kind} population {name} cannot have a receptor", where("populations", name, "receptor"), "receptors on sensory populations only")
+        elif p.receptor is not None and p.receptor not in RECEPTORS:
+            err("unknown-receptor", f"populations.{name}.receptor '{p.receptor}' is not registered", where("populations", name, "receptor"), allowed_list(RECEPTORS))
+        if p.offset is not None and p.kind != "sensory":
+            err("receptor-mismatch", f"{p.kind} population {name} cannot have a receptor offset", where("populations", name, "offset"), "offsets on sensory populations only")
+
+    # muscles
+    for name, m in spec.muscles.items():
+        for field in ("antagonists", "synergists"):
+            for i, other in enumerate(getattr(m, field)):
+                loc = where("muscles", name, field, i)
+                if other == name:
+                    err("self-antagonist", f"muscles.{name}.{field}[{i}] is the muscle itself", loc, "other muscles")
+                elif other not in spec.muscles:
+                    err("unknown-muscle", f"muscles.{name}.{field}[{i}] '{other}': no such muscle", loc, allowed_list(muscles))
+
+    # rules (the spec's and those added by patches)
+    def rule(name: str, r: Rule, path: tuple) -> None:
+        for end in ("source", "target"):
+            pop = getattr(r, end).population
+            if pop not in pops:
+                err("unknown-population", f"rule {name}: {end} population '{pop}': no such population", where(*path, end, "population"), allowed_list(pops))
+            elif end == "target" and pops[pop].kind == "sensory":
+                err("sensory-target", f"rule {name} targets sensory population {pop}", where(*path, end, "population"), "inter, motor or pattern populations")
+        prior = r.prior or (spec.defaults.excite if r.action == "excite" else inhibit_default(spec))
+        problem = sign_problem(prior, r.action)
+        if problem:
+            err("sign-conflict", f"rule {name} ({r.action}): {problem}", where(*path, "prior") if r.prior else where(*path, "action"))
+        if r.when is not None:
+            if r.when.muscles:
+                muscle_globs(r.when.muscles, (*path, "when", "muscles"))
+            if r.when.states:
+                states(r.when.states, (*path, "when", "states"))
+        if r.parameter is not None:
+            template(r.parameter, "weight", (*path, "parameter"))
+
+    for name, r in spec.rules.items():
+        rule(name, r, ("rules", name))
+    for i, patch in enumerate(spec.patches):
+        if patch.op == "add":
+            for name, r in (patch.rules or {}).items():
+                if name in spec.rules:
+                    err("duplicate-name", f"patch adds rule {name}, which exists already", where("patches", i, "rules", name, key=True), "a new rule name")
+                rule(name, r, ("patches", i, "rules", name))
+            for j, e in enumerate(patch.edges or []):
+                prior = e.prior or (spec.defaults.excite if e.action == "excite" else inhibit_default(spec))
+                problem = sign_problem(prior, e.action)
+                if problem:
+                    err("sign-conflict", f"added edge {e.source}->{e.target}: {problem}", where("patches", i, "edges", j))
+                if e.states:
+                    states(e.states, ("patches", i, "edges", j, "states"))
+
+    # defaults
+    problem = sign_problem(spec.defaults.excite, "excite")
+    if problem:
+        err("sign-conflict", f"defaults.excite: {problem}", where("defaults", "excite"))
+    if spec.defaults.inhibit is not None:
+        problem = sign_problem(spec.defaults.inhibit, "inhibit")
+        if problem:
+            err("sign-conflict", f"defaults.inhibit: {problem}", where("defaults", "inhibit"))
+
+    # CPG
+    cpg = spec.cpg
+    if cpg is not None:
+        if cpg.oscillator not in OSCILLATORS:
+            err("bad-value", f"cpg.oscillator '{cpg.oscillator}' is not registered", where("cpg", "oscillator"), allowed_list(OSCILLATORS))
+        if cpg.reset is not None and cpg.reset not in EVENTS:
+            err("bad-value", f"cpg.reset '{cpg.reset}' is not a registered event", where("cpg", "reset"), allowed_list(EVENTS))
+        if cpg.population not in pops:
+            err("unknown-population", f"cpg.population '{cpg.population}': no such population", where("cpg", "population"), allowed_list(pops))
+        elif pops[cpg.population].kind != "pattern":
+            err("bad-value", f"cpg.population {cpg.population} is of kind {pops[cpg.population].kind}", where("cpg", "population"), "a population of kind pattern")
+        for side in cpg.initial_phase:
+            if side not in spec.sides.names:
+                err("unknown-side", f"cpg.initial_phase: '{side}' is not a side", where("cpg", "initial_phase", side, key=True), allowed_list(spec.sides.names))
+        for side in spec.sides.names:
+            if side not in cpg.initial_phase:
+                err("missing-key", f"cpg.initial_phase: no phase for side {side}", where("cpg", "initial_phase"))
+        for pname, pat in cpg.patterns.items():
+            if pat.shape not in PATTERN_SHAPES:
+                err("bad-value", f"cpg.patterns.{pname}.shape '{pat.shape}' is not registered", where("cpg", "patterns", pname, "shape"), allowed_list(PATTERN_SHAPES))
+        if cpg.weights.population not in pops:
+            err("unknown-population", f"cpg.weights.population '{cpg.weights.population}': no such population", where("cpg", "weights", "population"), allowed_list(pops))
+        muscle_globs(cpg.weights.muscles, ("cpg", "weights", "muscles"))
+
+    # balance
+    bal = spec.balance
+    if bal is not None:
+        if bal.signal not in BALANCE_SIGNALS:
+            err("bad-value", f"balance.signal '{bal.signal}' is not registered", where("balance", "signal"), allowed_list(BALANCE_SIGNALS))
+        states(bal.gate, ("balance", "gate"))
+        if bal.population not in pops:
+            err("unknown-population", f"balance.population '{bal.population}': no such population", where("balance", "population"), allowed_list(pops))
+        for m in bal.muscles:
+            if m not in spec.muscles:
+                err("unknown-muscle", f"balance.muscles: '{m}': no such muscle", where("balance", "muscles", m, key=True), allowed_list(muscles))
+
+    # naming
+    for kind in TEMPLATE_FIELDS:
+        template(getattr(spec.naming, kind), kind, ("naming", kind))
+    return out
+
+
+def inhibit_default(spec: NetworkSpec) -> Prior:
+    """The inhibitory prior: as given, or the mirror image of the excitatory one."""
+    return spec.defaults.inhibit or spec.defaults.excite.scaled(-1.0)

@@ -1,0 +1,336 @@
+"""Load a spec: YAML, ``extends:`` chains, validation, reference checks.
+
+``load_spec(path)`` is the language's one entry function. It returns a :class:`LoadedSpec`
+(the validated model, where each of its values was written, and the warnings), or raises
+:class:`~netspec.errors.SpecError` with every error it found.
+
+Overlays: a spec with ``extends: base.yaml`` starts from the base and changes it. Mappings merge
+key by key (so a rule, muscle or population is added or replaced by name), a ``null`` value
+deletes the key, lists replace, and ``patches`` accumulate (the base's first).
+"""
+
+from __future__ import annotations
+
+import copy
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import pydantic
+from pydantic import BaseModel
+
+from netspec.errors import Diagnostic, Location, SpecError, allowed_list
+from netspec.models import NetworkSpec
+from netspec.yamlpos import PathT, Positions, load_yaml
+
+
+@dataclass(frozen=True)
+class LoadedSpec:
+    """A validated spec and where each of its parts was written."""
+
+    spec: NetworkSpec
+    positions: Positions
+    files: tuple[str, ...]
+    warnings: tuple[Diagnostic, ...] = field(default=())
+
+    @property
+    def file(self) -> str:
+        return self.files[0]
+
+    def where(self, *path: str | int, key: bool = False) -> Location | None:
+        """Where the value at ``path`` (a tuple of keys and indices) was written."""
+        return self.positions.lookup(tuple(path), prefer_key=key)
+
+
+# ---------------------------------------------------------------- extends
+
+
+def _display(path: Path) -> str:
+    try:
+        return str(path.resolve().relative_to(Path.cwd()))
+    except ValueError:
+        return str(path)
+
+
+def _merge(
+    base: dict[str, Any], bpos: Positions, child: dict[str, Any], cpos: Positions, path: PathT = ()
+) -> None:
+    """Merge ``child`` into ``base`` in place (positions too)."""
+    for key, value in child.items():
+        here = (*path, key)
+        if path == () and key == "extends":
+            continue
+        if path == () and key == "patches" and isinstance(value, list):
+            old = base.get("patches")
+            offset = len(old) if isinstance(old, list) else 0
+            base["patches"] = (old if isinstance(old, list) else []) + copy.deepcopy(value)
+            sub = cpos.rebased(here)
+            for p, loc in sub.values.items():
+                if p:
+                    bpos.values[(*here, p[0] + offset, *p[1:])] = loc
+            for p, loc in sub.keys.items():
+                if p:
+                    bpos.keys[(*here, p[0] + offset, *p[1:])] = loc
+            bpos.keys.setdefault(here, cpos.keys.get(here) or Location(""))
+            continue
+        if value is None:
+            base.pop(key, None)
+            bpos.update_under(here, Positions())
+            bpos.values.pop(here, None)
+            bpos.keys.pop(here, None)
+            continue
+        if isinstance(value, dict) and isinstance(base.get(key), dict):
+            _merge(base[key], bpos, value, cpos, here)
+            continue
+        base[key] = copy.deepcopy(value)
+        bpos.update_under(here, cpos.rebased(here))
+        if here in cpos.keys:
+            bpos.keys[here] = cpos.keys[here]
+
+
+def _load_chain(
+    path: Path, stack: tuple[Path, ...], diags: list[Diagnostic], via: Location | None
+) -> tuple[dict[str, Any] | None, Positions, tuple[str, ...]]:
+    display = _display(path)
+    resolved = path.resolve()
+    if not path.is_file():
+        if via is None:
+            diags.append(Diagnostic("io-error", "no such file", Location(display)))
+        else:
+            diags.append(
+                Diagnostic("extends-missing", f"extends: '{display}' does not exist", via, "an existing spec file")
+            )
+        return None, Positions(), ()
+    if resolved in stack:
+        cycle = " -> ".join(_display(p) for p in (*stack, resolved))
+        diags.append(Diagnostic("extends-cycle", f"extends cycle: {cycle}", via, "a chain without repeats"))
+        return None, Positions(), ()
+    data, pos, errs = load_yaml(path, display)
+    diags.extend(errs)
+    if data is None or errs:
+        return None, pos, (display,)
+    if not isinstance(data, dict):
+        diags.append(Diagnostic("not-a-mapping", "a spec must be a YAML mapping", pos.lookup(()), "key: value pairs"))
+        return None, pos, (display,)
+    base_ref = data.get("extends")
+    if base_ref is None:
+        return data, pos, (display,)
+    if not isinstance(base_ref, str):
+        diags.append(Diagnostic("wrong-type", "extends must be a file path", pos.lookup(("extends",)), "a string"))
+        return None, pos, (display,)
+    base, bpos, bfiles = _load_chain(
+        path.parent / base_ref, (*stack, resolved), diags, pos.lookup(("extends",))
+    )
+    if base is None:
+        return None, pos, (display, *bfiles)
+    _merge(base, bpos, data, pos)
+    base.pop("extends", None)
+    bpos.values[()] = pos.values.get((), Location(display, 1, 1))
+    return base, bpos, (display, *bfiles)
+
+
+# ---------------------------------------------------------------- pydantic errors
+
+_WRONG_TYPE = {
+    "float_parsing", "float_type", "int_parsing", "int_type", "int_from_float", "bool_parsing",
+    "bool_type", "string_type", "dict_type", "list_type", "model_type", "model_attributes_type",
+    "mapping_type", "is_instance_of", "none_required", "tuple_type",
+}
+_BAD_VALUE = {
+    "literal_error", "greater_than", "greater_than_equal", "less_than", "less_than_equal",
+    "string_pattern_mismatch", "value_error", "enum", "union_tag_invalid", "too_short", "too_long",
+    "finite_number", "assertion_error",
+}
+_CUSTOM = {"bad-prior", "inverted-bounds", "mean-out-of-bounds"}
+
+
+def _unwrap(tp: Any) -> list[Any]:
+    """The concrete types a (possibly Optional/Annotated/Union) annotation can hold."""
+    origin = typing.get_origin(tp)
+    if origin is typing.Annotated:
+        return _unwrap(typing.get_args(tp)[0])
+    if origin in (typing.Union, getattr(__import__("types"), "UnionType", None)):
+        out: list[Any] = []
+        for a in typing.get_args(tp):
+            if a is not type(None):
+                out.extend(_unwrap(a))
+        return out
+    return [tp]
+
+
+def _model_at(root: type[BaseModel], loc: tuple[Any, ...]) -> type[BaseModel] | None:
+    """The model class that owns the key at ``loc`` (for listing the allowed keys)."""
+    current: list[Any] = [root]
+    for part in loc[:-1]:
+        nxt: list[Any] = []
+        for tp in current:
+            if isinstance(tp, type) and issubclass(tp, BaseModel):
+                if isinstance(part, str) and part in tp.model_fields:
+                    nxt.extend(_unwrap(tp.model_fields[part].annotation))
+                elif "op" in tp.model_fields and part == _literal(tp, "op"):
+                    nxt.append(tp)  # pydantic puts the discriminator's tag in the loc
+                continue
+            origin, args = typing.get_origin(tp), typing.get_args(tp)
+            if origin is dict and isinstance(part, str):
+                nxt.extend(_unwrap(args[1]))
+            elif origin is list and isinstance(part, int):
+                nxt.extend(_unwrap(args[0]))
+        current = nxt
+    for tp in current:
+        if isinstance(tp, type) and issubclass(tp, BaseModel):
+            return tp
+    return None
+
+
+def _literal(model: type[BaseModel], field_name: str) -> Any:
+    args = typing.get_args(model.model_fields[field_name].annotation)
+    return args[0] if args else None
+
+
+def _dotted(loc: tuple[Any, ...]) -> str:
+    out = ""
+    for p in loc:
+        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
+    return out
+
+
+def _doc_loc(loc: tuple[Any, ...], pos: Positions) -> tuple[Any, ...]:
+    """Drop pydantic's own loc parts (union tags, validator names) that are not in the data."""
+    clean: list[Any] = []
+    for p in loc:
+        trial = (*clean, p)
+        if trial in pos.values or trial in pos.keys:
+            clean.append(p)
+    return tuple(clean)
+
+
+def pydantic_diagnostics(
+    exc: pydantic.ValidationError, pos: Positions, root: type[BaseModel], file: str
+) -> list[Diagnostic]:
+    """Translate pydantic's errors into diagnostics with locations and allowed values."""
+    out: list[Diagnostic] = []
+    for err in exc.errors(include_url=False):
+        etype = err["type"]
+        loc = tuple(err["loc"])
+        where = _dotted(_doc_loc(loc, pos)) or "(top level)"
+        msg = err["msg"]
+        location = pos.lookup(loc) or Location(file)
+        if etype == "extra_forbidden":
+            model = _model_at(root, loc)
+            allowed = allowed_list(model.model_fields) if model else None
+            out.append(
+                Diagnostic(
+                    "unknown-key", f"{where}: unknown key '{loc[-1]}'", pos.lookup(loc, prefer_key=True) or location, allowed
+                )
+            )
+        elif etype in ("missing", "union_tag_not_found"):
+            name = loc[-1] if etype == "missing" else err.get("ctx", {}).get("discriminator", "op")
+            parent = _dotted(_doc_loc(loc[:-1], pos)) or "(top level)"
+            out.append(
+                Diagnostic("missing-key", f"{parent}: required key {name} is missing", pos.lookup(loc[:-1]) or location)
+            )
+        elif etype in _CUSTOM:
+            text, _, allowed = msg.partition("; allowed: ")
+            out.append(Diagnostic(etype, f"{where}: {text}", location, allowed or None))
+        elif etype in _WRONG_TYPE:
+            got = type(err.get("input")).__name__
+            out.append(Diagnostic("wrong-type", f"{where}: {msg} (got {got} {err.get('input')!r})", location))
+        else:
+            code = "bad-value" if etype in _BAD_VALUE or etype not in _WRONG_TYPE else "wrong-type"
+            text = msg.removeprefix("Value error, ")
+            allowed = None
+            if etype == "literal_error":
+                allowed = err.get("ctx", {}).get("expected")
+            out.append(Diagnostic(code, f"{where}: {text} (got {err.get('input')!r})", location, allowed))
+    return out
+
+
+# ---------------------------------------------------------------- entry point
+
+
+def load_spec(path: str | Path) -> LoadedSpec:
+    """Load, merge, validate and check a network spec.
+
+    Parameters
+    ----------
+    path
+        A network spec, possibly an overlay (``extends:``) of another.
+
+    Returns
+    -------
+    LoadedSpec
+        The validated model with positions and warnings.
+
+    Raises
+    ------
+    SpecError
+        With every error found (syntax, schema, references), each with its location.
+    """
+    from netspec.checks import check_references  # second pass
+
+    diags: list[Diagnostic] = []
+    data, pos, files = _load_chain(Path(path), (), diags, None)
+    if data is None:
+        raise SpecError(diags or [Diagnostic("io-error", "cannot load", Location(str(path)))])
+    display = files[0]
+    try:
+        spec = NetworkSpec.model_validate(data)
+    except pydantic.ValidationError as exc:
+        diags.extend(pydantic_diagnostics(exc, pos, NetworkSpec, display))
+        diags.extend(_partial_reference_checks(data, pos, files))
+        raise SpecError(_sorted(diags)) from None
+    loaded = LoadedSpec(spec, pos, files)
+    found = check_references(loaded)
+    diags.extend(found)
+    if any(d.severity == "error" for d in diags):
+        raise SpecError(_sorted(diags))
+    return LoadedSpec(spec, pos, files, tuple(_sorted(diags)))
+
+
+def _partial_reference_checks(data: dict[str, Any], pos: Positions, files: tuple[str, ...]) -> list[Diagnostic]:
+    """Reference checks over the parts of an invalid spec that are valid on their own.
+
+    So that one run reports a typo in a key and a misspelt muscle name together.
+    """
+    from netspec.checks import check_references
+
+    if not isinstance(data, dict):
+        return []
+    salvaged = dict(data)
+    for section in ("muscles", "populations", "rules"):
+        entries = data.get(section)
+        if not isinstance(entries, dict):
+            continue
+        model = typing.get_args(NetworkSpec.model_fields[section].annotation)[1]
+        good = {}
+        for name, value in entries.items():
+            try:
+                pydantic.TypeAdapter(model).validate_python(value)
+                good[name] = value
+            except pydantic.ValidationError:
+                continue
+        salvaged[section] = good
+    for section in ("cpg", "balance", "defaults", "naming", "sides", "patches"):
+        if section in salvaged:
+            try:
+                NetworkSpec.model_fields[section]
+                pydantic.TypeAdapter(NetworkSpec.model_fields[section].annotation).validate_python(salvaged[section])
+            except pydantic.ValidationError:
+                salvaged.pop(section)
+    try:
+        spec = NetworkSpec.model_validate(salvaged)
+    except pydantic.ValidationError:
+        return []
+    return [d for d in check_references(LoadedSpec(spec, pos, files)) if d.severity == "error"]
+
+
+def _sorted(diags: list[Diagnostic]) -> list[Diagnostic]:
+    seen: set[str] = set()
+    unique = []
+    for d in diags:
+        key = d.format()
+        if key not in seen:
+            seen.add(key)
+            unique.append(d)
+    return sorted(unique, key=lambda d: (d.location or Location(""), d.code))

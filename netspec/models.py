@@ -1,0 +1,305 @@
+"""The network language: pydantic models of a network spec.
+
+Every model forbids unknown keys. Names are checked against each other in a second pass
+(:mod:`netspec.checks`); this module only says what each value may look like. The spec
+reference in ``docs/spec-reference.md`` and the JSON Schema are generated from these classes,
+so the field descriptions here are the documentation.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, StringConstraints, model_validator
+
+from netspec.priors import PriorField
+
+Name = Annotated[str, StringConstraints(pattern=r"^[A-Za-z][A-Za-z0-9_]*$")]
+PopulationName = Annotated[str, StringConstraints(pattern=r"^[A-Za-z][A-Za-z0-9_+]*$")]
+Globs = Annotated[
+    list[str],
+    Field(min_length=1, description="names or glob patterns (fnmatch: *, ?, [abc])"),
+]
+
+
+class Strict(BaseModel):
+    """Base of every spec model: unknown keys are errors, instances are immutable."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Offset(Strict):
+    """A free offset added to a sensory neuron's receptor signal (the paper's II offset w0)."""
+
+    name: Name = Field("w0", description="parameter suffix, as in SCONE's `<muscle>.L5.SN_II.w0`")
+    prior: PriorField = Field(description="prior of the offset")
+
+
+class Population(Strict):
+    """A neuron type. Each muscle (and side) gets one neuron of each population it uses."""
+
+    kind: Literal["sensory", "inter", "motor", "pattern"] = Field(
+        description="sensory: driven by a receptor; inter/motor: driven by weighted inputs; "
+        "pattern: a CPG pattern-formation neuron"
+    )
+    activation: str = Field("clip01", description="registered activation function f(y)")
+    receptor: str | None = Field(None, description="registered receptor (sensory only)")
+    tau: float | None = Field(None, gt=0, description="time constant in s (default: defaults.tau)")
+    offset: Offset | None = Field(None, description="free offset added to the receptor signal")
+    label: str | None = Field(None, description="short label for drawings")
+    description: str | None = None
+
+
+class Muscle(Strict):
+    """One muscle of a leg: its roles in Table 1 of the paper and its neural delay."""
+
+    label: str | None = Field(None, description="short name used in drawings, e.g. GAS")
+    role: Literal["extensor", "flexor", "both"] = Field(
+        description="extensor, flexor, or both (bi-articular muscles that are both, Table 1)"
+    )
+    antagonists: list[Name] = Field(default_factory=list, description="muscles it inhibits")
+    synergists: list[Name] = Field(default_factory=list, description="muscles sharing its action")
+    delay: float = Field(ge=0, description="one-way neural delay of its afferents in s")
+    segment: str | None = Field(None, description="spinal segment (default: defaults.segment)")
+    tags: list[str] = Field(default_factory=list, description="free-form tags for rule conditions")
+    description: str | None = None
+
+
+class Endpoint(Strict):
+    """One end of a rule: which muscle(s) relative to the rule's agonist, and which population."""
+
+    role: Literal["agonist", "antagonist", "synergist", "extensor", "flexor"] = Field(
+        description="agonist: the muscle itself; antagonist/synergist: each one it lists; "
+        "extensor/flexor: the muscle itself if it has that role"
+    )
+    population: PopulationName
+
+
+class Condition(Strict):
+    """When a rule applies: to which agonist muscles, and in which gait states it conducts."""
+
+    muscles: Globs | None = Field(None, description="agonist muscle names or globs")
+    tags: list[str] | None = Field(None, description="the agonist must carry all these tags")
+    roles: list[Literal["extensor", "flexor"]] | None = Field(
+        None, description="the agonist must have one of these roles"
+    )
+    states: list[str] | None = Field(
+        None, min_length=1, description="gait states in which the connection conducts (gated)"
+    )
+
+
+class Rule(Strict):
+    """A pathway rule, expanded over every muscle that satisfies it (SCONE's ReflexRule)."""
+
+    source: Endpoint
+    action: Literal["excite", "inhibit"] = Field(description="the sign of the connection")
+    target: Endpoint
+    prior: PriorField | None = Field(None, description="weight prior (default: by action)")
+    when: Condition | None = None
+    parameter: str | None = Field(
+        None, description="parameter-name template for this rule (default: naming.weight)"
+    )
+    description: str | None = None
+
+
+class Side(Strict):
+    """One side of the body."""
+
+    suffix: str = Field(description="appended to muscle names on this side, e.g. _r")
+
+
+class Sides(Strict):
+    """The body's sides and whether they share parameters."""
+
+    names: dict[Name, Side] = Field(min_length=1, description="side name -> side")
+    share_parameters: bool = Field(True, description="one parameter serves both sides")
+
+
+class Pattern(Strict):
+    """One pattern-formation primitive of the normalized phase (eq. 8)."""
+
+    shape: str = Field("raised_cosine", description="registered pattern shape")
+    mean: float = Field(ge=0, le=1, description="phase of the peak, in [0, 1]")
+    half_width: float = Field(gt=0, le=1, description="half width, in units of the cycle")
+
+
+class PatternWeights(Strict):
+    """Weights from every pattern into a population of the selected muscles (eq. 9)."""
+
+    population: PopulationName = Field("MN", description="target population")
+    muscles: Globs = Field(["*"], description="target muscles")
+    prior: PriorField = Field(description="prior of each weight")
+
+
+class CPG(Strict):
+    """Two coupled phase oscillators with pattern formation (Di Russo 2023 section 2.2.2)."""
+
+    oscillator: str = Field("phase", description="registered oscillator model")
+    population: PopulationName = Field("PF", description="population of the pattern neurons")
+    omega: PriorField = Field(description="angular frequency (rad/s) prior")
+    coupling: float = Field(ge=0, description="coupling constant gamma (rad/s)")
+    reset: str | None = Field("heel_strike", description="event that resets a leg's phase to 0")
+    initial_phase: dict[Name, float] = Field(description="side name -> initial phase in rad")
+    phase_offset: PriorField = Field(description="prior of the free offset on each initial phase")
+    patterns: dict[Name, Pattern] = Field(min_length=1)
+    weights: PatternWeights
+
+
+class Gains(Strict):
+    """PD gains of one balance target: u = KP (theta - P0) + KV dtheta (eq. 5)."""
+
+    P0: PriorField = Field(description="target angle (rad)")
+    KP: PriorField = Field(description="proportional gain")
+    KV: PriorField = Field(description="derivative gain")
+
+
+class Balance(Strict):
+    """The stance-gated trunk balance PD, added after the MN nonlinearity (eq. 4, 5)."""
+
+    signal: str = Field("pelvis_tilt", description="registered balance signal")
+    delay: float = Field(ge=0, description="feedback delay in s")
+    gate: list[str] = Field(min_length=1, description="gait states in which it acts")
+    population: PopulationName = Field("MN", description="whose output it is added to")
+    muscles: dict[Name, Gains] = Field(min_length=1)
+
+
+class Naming(Strict):
+    """Parameter-name templates. The defaults are SCONE's, so names match its .par files.
+
+    Fields: ``{src} {dst} {muscle}`` (muscle names, with the side suffix when sides do not share
+    parameters), ``{src_segment} {dst_segment} {segment}``, ``{src_pop} {dst_pop} {pop}``,
+    ``{offset}``, ``{pattern}``, ``{side}``, ``{gate}`` (SCONE state mask, e.g. S00011),
+    ``{signal}``, ``{gain}`` (P0, KP, KV).
+    """
+
+    weight: str = "{src}.{src_segment}.{src_pop}->{dst}.{dst_segment}.{dst_pop}.w"
+    offset: str = "{muscle}.{segment}.{pop}.{offset}"
+    pattern_weight: str = "{pattern}.ALL.{src_pop}->{muscle}.ALL.{pop}.w"
+    omega: str = "phase_oscillator.omega"
+    phase_offset: str = "phase_{side}.offset"
+    balance: str = "{gate}.{muscle}-{signal}.{gain}"
+
+
+class Defaults(Strict):
+    """Values used where a population, muscle or rule does not give its own."""
+
+    tau: float = Field(0.01, gt=0, description="neuron time constant in s")
+    segment: str = Field("L5", description="spinal segment of every muscle")
+    excite: PriorField = Field("0.5~0.1<0,2>", description="prior of excitatory weights")
+    inhibit: PriorField | None = Field(
+        None, description="prior of inhibitory weights (default: the mirror of excite)"
+    )
+
+
+class EdgeSpec(Strict):
+    """One explicit connection between two neurons, by node name (``<muscle><suffix>.<pop>``)."""
+
+    source: str = Field(description="source node, e.g. gastroc_r.SN_Ia")
+    target: str = Field(description="target node, e.g. soleus_r.MN")
+    action: Literal["excite", "inhibit"]
+    prior: PriorField | None = None
+    parameter: str | None = Field(None, description="parameter name (default: naming.weight)")
+    states: list[str] | None = Field(None, min_length=1, description="gating gait states")
+
+
+class _Selecting(Strict):
+    rules: Globs | None = Field(None, description="rule names or globs")
+    edges: Globs | None = Field(None, description="edge names `<node>-><node>` or globs")
+    parameters: Globs | None = Field(None, description="parameter names or globs")
+    note: str | None = None
+
+    def selector(self) -> tuple[str, list[str]]:
+        for kind in ("rules", "edges", "parameters", "populations"):
+            value = getattr(self, kind, None)
+            if value is not None:
+                return kind, value
+        raise AssertionError("validated patch without selector")
+
+    @model_validator(mode="after")
+    def _one_selector(self) -> _Selecting:
+        given = [k for k in ("rules", "edges", "parameters", "populations") if getattr(self, k, None)]
+        if len(given) != 1:
+            raise ValueError(
+                f"a patch selects with exactly one of rules, edges, parameters"
+                f"{', populations' if 'populations' in type(self).model_fields else ''}; "
+                f"got {', '.join(given) or 'none'}"
+            )
+        return self
+
+
+class SetPatch(_Selecting):
+    """Set the prior, initial value or frozen flag of parameters, or the gain of connections."""
+
+    op: Literal["set"]
+    prior: PriorField | None = Field(None, description="new prior (rules, parameters)")
+    value: float | None = Field(None, description="initial value (parameters)")
+    fixed: bool | None = Field(None, description="freeze at the value (parameters)")
+    gain: float | None = Field(None, description="fixed multiplier of the weight (rules, edges)")
+
+    @model_validator(mode="after")
+    def _what(self) -> SetPatch:
+        kind, _ = self.selector()
+        allowed = {"rules": {"prior", "gain"}, "edges": {"gain"}, "parameters": {"prior", "value", "fixed"}}
+        given = {k for k in ("prior", "value", "fixed", "gain") if getattr(self, k) is not None}
+        if not given:
+            raise ValueError(f"set on {kind} needs one of {', '.join(sorted(allowed[kind]))}")
+        if given - allowed[kind]:
+            raise ValueError(
+                f"set on {kind} cannot change {', '.join(sorted(given - allowed[kind]))}; "
+                f"it can change {', '.join(sorted(allowed[kind]))}"
+            )
+        return self
+
+
+class ScalePatch(_Selecting):
+    """Multiply the strength of the selected connections by a fixed factor (a pathology knob)."""
+
+    op: Literal["scale"]
+    factor: float = Field(description="multiplier applied on top of the parameter")
+
+
+class RemovePatch(_Selecting):
+    """Remove rules, connections, parameters (with their connections) or whole populations."""
+
+    op: Literal["remove"]
+    populations: Globs | None = Field(None, description="population names or globs")
+
+
+class AddPatch(Strict):
+    """Add rules (expanded like the spec's own) or explicit connections."""
+
+    op: Literal["add"]
+    rules: dict[Name, Rule] | None = None
+    edges: list[EdgeSpec] | None = None
+    note: str | None = None
+
+    @model_validator(mode="after")
+    def _something(self) -> AddPatch:
+        if not self.rules and not self.edges:
+            raise ValueError("add needs rules or edges")
+        return self
+
+
+Patch = Annotated[SetPatch | ScalePatch | RemovePatch | AddPatch, Field(discriminator="op")]
+
+
+class NetworkSpec(Strict):
+    """A spinal network: populations, muscles, rules, CPG and balance, and overlay patches."""
+
+    netspec: Literal[1] = Field(1, description="language version")
+    kind: Literal["network"] = "network"
+    name: Name
+    description: str | None = None
+    references: list[str] = Field(default_factory=list)
+    extends: str | None = Field(
+        None, description="base spec this one overlays (path relative to this file)"
+    )
+    defaults: Defaults = Field(default_factory=Defaults)
+    sides: Sides
+    populations: dict[PopulationName, Population] = Field(min_length=1)
+    muscles: dict[Name, Muscle] = Field(min_length=1)
+    rules: dict[Name, Rule] = Field(default_factory=dict)
+    cpg: CPG | None = None
+    balance: Balance | None = None
+    naming: Naming = Field(default_factory=Naming)
+    patches: list[Patch] = Field(default_factory=list, description="applied in order, base first")

@@ -1,0 +1,192 @@
+"""YAML loading that keeps the file, line and column of every node.
+
+Only this module touches YAML. It returns plain Python data (dicts, lists, scalars) and a
+:class:`Positions` map from a path inside that data (a tuple of keys and indices) to where the
+value, and the key that names it, were written. Duplicate mapping keys, which PyYAML accepts
+silently, are reported as ``duplicate-name``.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from netspec.errors import Diagnostic, Location
+
+PathT = tuple[str | int, ...]
+
+
+@dataclass
+class Positions:
+    """Where each value (and each mapping key) of a loaded document was written."""
+
+    values: dict[PathT, Location] = field(default_factory=dict)
+    keys: dict[PathT, Location] = field(default_factory=dict)
+
+    def lookup(self, path: PathT, prefer_key: bool = False) -> Location | None:
+        """The location of ``path``, or of its nearest ancestor that has one.
+
+        Parts of ``path`` that are not in the document (pydantic adds union tags such as
+        ``'str'`` or ``'function-after[...]'``) are skipped.
+        """
+        parts = list(path)
+        # drop loc elements that do not exist, keeping those that do
+        clean: list[str | int] = []
+        for p in parts:
+            trial = (*clean, p)
+            if trial in self.values or trial in self.keys:
+                clean.append(p)
+        while True:
+            t = tuple(clean)
+            if prefer_key and t in self.keys:
+                return self.keys[t]
+            if t in self.values:
+                return self.values[t]
+            if t in self.keys:
+                return self.keys[t]
+            if not clean:
+                return None
+            clean.pop()
+
+    def rebased(self, prefix: PathT) -> Positions:
+        """Positions of the sub-document at ``prefix``, with paths relative to it."""
+        n = len(prefix)
+        out = Positions()
+        for src, dst in ((self.values, out.values), (self.keys, out.keys)):
+            for p, loc in src.items():
+                if p[:n] == prefix:
+                    dst[p[n:]] = loc
+        return out
+
+    def update_under(self, prefix: PathT, other: Positions) -> None:
+        """Replace everything at and below ``prefix`` by ``other`` (paths relative to prefix)."""
+        n = len(prefix)
+        for table in (self.values, self.keys):
+            for p in [p for p in table if p[:n] == prefix and (len(p) > n or table is self.values)]:
+                del table[p]
+        for p, loc in other.values.items():
+            self.values[prefix + p] = loc
+        for p, loc in other.keys.items():
+            if p:
+                self.keys[prefix + p] = loc
+
+
+class _Loader(yaml.SafeLoader):
+    """SafeLoader that also reads ``1e-3`` as a float (YAML 1.2 does; PyYAML's 1.1 does not)."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+        |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+        |[-+]?\.(?:inf|Inf|INF)
+        |\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
+    list("-+0123456789."),
+)
+
+
+def _loc(file: str, mark: yaml.Mark | None) -> Location:
+    if mark is None:
+        return Location(file)
+    return Location(file, mark.line + 1, mark.column + 1)
+
+
+class _Builder:
+    """Turns a PyYAML node tree into plain data while recording positions."""
+
+    def __init__(self, file: str) -> None:
+        self.file = file
+        self.positions = Positions()
+        self.diagnostics: list[Diagnostic] = []
+        self._constructor = _Loader("")  # used only to resolve scalar values
+
+    def build(self, node: yaml.Node, path: PathT) -> Any:
+        self.positions.values[path] = _loc(self.file, node.start_mark)
+        if isinstance(node, yaml.MappingNode):
+            self._constructor.flatten_mapping(node)  # resolve YAML merge keys (<<)
+            out: dict[str, Any] = {}
+            for knode, vnode in node.value:
+                if not isinstance(knode, yaml.ScalarNode):
+                    self.diagnostics.append(
+                        Diagnostic(
+                            "yaml-key",
+                            "a mapping key must be a plain string",
+                            _loc(self.file, knode.start_mark),
+                        )
+                    )
+                    continue
+                key = str(knode.value)
+                if key in out:
+                    first = self.positions.keys.get((*path, key))
+                    self.diagnostics.append(
+                        Diagnostic(
+                            "duplicate-name",
+                            f"'{key}' is defined twice in this mapping"
+                            + (f" (first at {first})" if first else ""),
+                            _loc(self.file, knode.start_mark),
+                            "each name once",
+                        )
+                    )
+                    continue
+                self.positions.keys[(*path, key)] = _loc(self.file, knode.start_mark)
+                out[key] = self.build(vnode, (*path, key))
+            return out
+        if isinstance(node, yaml.SequenceNode):
+            return [self.build(v, (*path, i)) for i, v in enumerate(node.value)]
+        assert isinstance(node, yaml.ScalarNode)
+        return self._constructor.construct_object(node, deep=True)
+
+
+def load_yaml(path: str | Path, display: str | None = None) -> tuple[Any, Positions, list[Diagnostic]]:
+    """Load one YAML file.
+
+    Parameters
+    ----------
+    path
+        The file to read.
+    display
+        How to name the file in diagnostics (defaults to ``path`` as given).
+
+    Returns
+    -------
+    data, positions, diagnostics
+        ``data`` is None when the file cannot be parsed; ``diagnostics`` then says why.
+    """
+    file = display or str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except OSError as exc:
+        return None, Positions(), [Diagnostic("io-error", f"cannot read: {exc.strerror}", Location(file))]
+    except UnicodeDecodeError as exc:
+        return None, Positions(), [Diagnostic("io-error", f"not UTF-8 text: {exc.reason}", Location(file))]
+    return loads_yaml(text, file)
+
+
+def loads_yaml(text: str, file: str = "<string>") -> tuple[Any, Positions, list[Diagnostic]]:
+    """Like :func:`load_yaml`, from a string."""
+    try:
+        node = yaml.compose(text, Loader=_Loader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        what = exc.problem or exc.context or "invalid YAML"
+        if exc.context and exc.problem:
+            what = f"{exc.problem} ({exc.context})"
+        return None, Positions(), [Diagnostic("yaml-syntax", what, _loc(file, mark), "YAML 1.1 block or flow syntax")]
+    except yaml.YAMLError as exc:  # pragma: no cover - PyYAML raises Marked errors for text input
+        return None, Positions(), [Diagnostic("yaml-syntax", str(exc), Location(file))]
+    if node is None:
+        return {}, Positions(values={(): Location(file, 1, 1)}), []
+    builder = _Builder(file)
+    try:
+        data = builder.build(node, ())
+    except yaml.constructor.ConstructorError as exc:
+        return None, Positions(), [Diagnostic("yaml-syntax", str(exc.problem), _loc(file, exc.problem_mark))]
+    return data, builder.positions, builder.diagnostics
