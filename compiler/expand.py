@@ -26,14 +26,22 @@ from typing import Any
 
 import networkx as nx
 
+from compiler.params import Parameter, ParameterTable
 from netspec.checks import inhibit_default, sign_problem
 from netspec.errors import Diagnostic, Location, SpecError, allowed_list
 from netspec.loader import LoadedSpec, load_spec
-from netspec.models import AddPatch, EdgeSpec, Muscle, NetworkSpec, RemovePatch, Rule, ScalePatch, SetPatch
+from netspec.models import (
+    AddPatch,
+    EdgeSpec,
+    Muscle,
+    NetworkSpec,
+    RemovePatch,
+    Rule,
+    ScalePatch,
+    SetPatch,
+)
 from netspec.priors import Prior
 from netspec.registry import RECEPTORS, state_mask
-
-from compiler.params import Parameter, ParameterTable
 
 SIGN = {"excite": 1, "inhibit": -1}
 LAYER = {"rhythm": 0, "pattern": 1, "sensory": 2, "inter": 3, "motor": 4, "balance": 1}
@@ -50,6 +58,9 @@ class Circuit:
     spec: NetworkSpec
     files: tuple[str, ...] = ()
     warnings: tuple[Diagnostic, ...] = field(default=())
+    #: Parameters the spec's rules made but its patches removed (with the neurons they left
+    #: without effect). A parameter file of the base spec may name them: they are not errors.
+    removed: tuple[str, ...] = ()
 
     def edge_name(self, u: str, v: str) -> str:
         return f"{u}->{v}"
@@ -485,16 +496,33 @@ class _Builder:
             self.where(*self.rule_loc[name], key=True), severity="warning",
         ))
 
+    def prune(self) -> None:
+        """Drop neurons that patches left without effect, until none is left.
+
+        A neuron whose output reaches nothing, or an interneuron that no longer receives any
+        input (its output stays 0), cannot change the motor output. Motoneurons and rhythm
+        generators always stay.
+        """
+        while True:
+            dead = [
+                n for n, d in self.g.nodes(data=True)
+                if d["kind"] not in ("motor", "rhythm")
+                and (self.g.out_degree(n) == 0 or (d["kind"] == "inter" and self.g.in_degree(n) == 0))
+            ]
+            if not dead:
+                return
+            self.g.remove_nodes_from(dead)
+
     # -- driver ----------------------------------------------------------------------
     def run(self) -> Circuit:
         self.expand_cpg()
         self.expand_balance()
         self.expand_rules(self.rules)
         self.expand_patterns()
+        before = list(self.params)
         for i, patch in enumerate(self.spec.patches):
             self.apply_patch(i, patch)
-        # neurons left without connections go; motoneurons stay (they drive the muscles)
-        self.g.remove_nodes_from([n for n, d in self.g.nodes(data=True) if self.g.degree(n) == 0 and d["kind"] != "motor"])
+        self.prune()
         for muscle in self.spec.muscles:
             for side in self.spec.sides.names:
                 motor = next(p for p, d in self.spec.populations.items() if d.kind == "motor")
@@ -511,6 +539,7 @@ class _Builder:
             spec=self.spec,
             files=self.loaded.files,
             warnings=tuple(self.loaded.warnings) + tuple(self.diags),
+            removed=tuple(n for n in before if n not in used),
         )
 
 

@@ -17,7 +17,7 @@ __all__ = [
     "parse_prior",
 ]
 
-from netspec.loader import LoadedSpec, load_spec  # noqa: E402
-from netspec.priors import Prior, parse_prior  # noqa: E402
+from netspec.loader import LoadedSpec, load_spec
+from netspec.priors import Prior, parse_prior
 
 __version__ = "0.1.0"

@@ -1,0 +1,332 @@
+"""Drawings of a circuit: SVG/PNG (matplotlib), DOT, GraphML and JSON.
+
+The picture follows the paper's figures 4 and 5: one column per muscle with its sensory
+neurons on top, interneurons below them and the motoneuron at the bottom; agonist and
+antagonists side by side; the CPG's pattern neurons and the balance PD under the motoneurons.
+Excitatory connections end in an arrow, inhibitory ones in a bar, and are coloured apart;
+pattern weights (signed by their parameter) are dotted.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+import networkx as nx
+
+from compiler.expand import Circuit
+from netspec.errors import Diagnostic, Location, SpecError, allowed_list
+from netspec.fileio import atomic_write_bytes, atomic_write_text
+
+FORMATS = (".svg", ".png", ".pdf", ".dot", ".graphml", ".json")
+
+NODE_COLOURS = {
+    "sensory": "#4C9BE8",
+    "inter": "#F2A541",
+    "motor": "#B23A48",
+    "pattern": "#5DAE6B",
+    "rhythm": "#2E6B3A",
+    "balance": "#7D6BA8",
+}
+EDGE_STYLE: dict[str, dict[str, Any]] = {
+    "excite": {"color": "#1B7F3B", "arrowstyle": "-|>", "linestyle": "-", "label": "excitatory"},
+    "inhibit": {"color": "#C0392B", "arrowstyle": "-[", "linestyle": "-", "label": "inhibitory"},
+    "pattern": {"color": "#5DAE6B", "arrowstyle": "-|>", "linestyle": ":", "label": "CPG pattern weight (signed)"},
+    "balance": {"color": "#7D6BA8", "arrowstyle": "-|>", "linestyle": "-.", "label": "balance PD (after MN nonlinearity)"},
+    "phase": {"color": "#2E6B3A", "arrowstyle": "-|>", "linestyle": "-", "label": "phase"},
+    "coupling": {"color": "#2E6B3A", "arrowstyle": "<|-|>", "linestyle": "--", "label": "oscillator coupling"},
+}
+
+
+def select(
+    circuit: Circuit,
+    muscles: Iterable[str] | None = None,
+    pair: str | None = None,
+    side: str | None = "first",
+    cpg: bool = True,
+    balance: bool = True,
+) -> nx.MultiDiGraph:
+    """The sub-graph to draw.
+
+    Parameters
+    ----------
+    muscles
+        Muscles to keep (all when None).
+    pair
+        Keep this muscle and its antagonists (the paper's figure 4 view).
+    side
+        A side name, ``"all"``, or ``"first"`` (the first side: both sides are mirror images).
+    cpg, balance
+        Keep the pattern neurons / balance controller and their connections.
+
+    Raises
+    ------
+    SpecError
+        ``unknown-muscle`` or ``unknown-side`` for names the circuit does not have.
+    """
+    spec = circuit.spec
+    known = list(spec.muscles)
+    chosen: list[str] = list(muscles) if muscles else []
+    if pair:
+        if pair not in spec.muscles:
+            raise SpecError([Diagnostic("unknown-muscle", f"--pair '{pair}': no such muscle", Location("<command line>"), allowed_list(known))])
+        chosen = [pair, *[a for a in spec.muscles[pair].antagonists if a not in chosen and a != pair], *chosen]
+    bad = [m for m in chosen if m not in spec.muscles]
+    if bad:
+        raise SpecError([Diagnostic("unknown-muscle", f"--muscles '{m}': no such muscle", Location("<command line>"), allowed_list(known)) for m in bad])
+    keep_muscles = set(chosen or known)
+    sides = list(spec.sides.names)
+    if side == "first":
+        keep_sides = {sides[0]}
+    elif side in (None, "all"):
+        keep_sides = set(sides)
+    elif side in spec.sides.names:
+        keep_sides = {side}
+    else:
+        raise SpecError([Diagnostic("unknown-side", f"--side '{side}': no such side", Location("<command line>"), allowed_list([*sides, "all"]))])
+    g = circuit.graph
+
+    def keep(n: str, d: dict[str, Any]) -> bool:
+        if d["side"] not in keep_sides:
+            return False
+        if d["kind"] in ("pattern", "rhythm"):
+            return cpg
+        if d["kind"] == "balance":
+            return balance
+        return d["muscle"] in keep_muscles
+
+    nodes = [n for n, d in g.nodes(data=True) if keep(n, d)]
+    sub = g.subgraph(nodes).copy()
+    # drop CPG/balance nodes left without targets in the selection
+    sub.remove_nodes_from([n for n, d in sub.nodes(data=True) if d["kind"] in ("balance",) and sub.out_degree(n) == 0])
+    return sub
+
+
+# ---------------------------------------------------------------- layout
+
+
+def layout(circuit: Circuit, g: nx.MultiDiGraph) -> dict[str, tuple[float, float]]:
+    """Positions: a column per muscle (and side), rows by layer, CPG and balance underneath."""
+    spec = circuit.spec
+    pops = list(spec.populations)
+    layers = {"sensory": 0.0, "inter": -1.3, "motor": -2.8}
+    per_layer: dict[str, list[str]] = {k: [p for p in pops if spec.populations[p].kind == k] for k in layers}
+    present = {d["population"] for _, d in g.nodes(data=True)}
+    per_layer = {k: [p for p in v if p in present] for k, v in per_layer.items()}
+    width = max(1, *(len(v) for v in per_layer.values()))
+    dx, gap = 0.9, 1.2
+    col_w = width * dx + gap
+    columns: list[tuple[str, str]] = []
+    for side in spec.sides.names:
+        for muscle in spec.muscles:
+            if any(d["muscle"] == muscle and d["side"] == side for _, d in g.nodes(data=True)):
+                columns.append((muscle, side))
+    pos: dict[str, tuple[float, float]] = {}
+    for ci, (muscle, side) in enumerate(columns):
+        x0 = ci * col_w
+        for kind, names in per_layer.items():
+            here = [p for p in names if f"{muscle}{spec.sides.names[side].suffix}.{p}" in g]
+            n = len(here)
+            for k, p in enumerate(here):
+                x = x0 + (k - (n - 1) / 2) * dx
+                stagger = 0.25 * (k % 2) if kind == "inter" else 0.0
+                pos[f"{muscle}{spec.sides.names[side].suffix}.{p}"] = (x, layers[kind] - stagger)
+    total = max(1, len(columns)) * col_w - gap
+    left = -(width - 1) / 2 * dx
+    order = list(spec.cpg.patterns) if spec.cpg else []
+    pattern_nodes = sorted(
+        (n for n, d in g.nodes(data=True) if d["kind"] == "pattern"),
+        key=lambda n: order.index(g.nodes[n]["pattern"]) if g.nodes[n]["pattern"] in order else len(order),
+    )
+    for side_i, side in enumerate(spec.sides.names):
+        mine = [n for n in pattern_nodes if g.nodes[n]["side"] == side]
+        span = total / max(1, len(spec.sides.names))
+        start = left + side_i * span
+        for k, n in enumerate(mine):
+            pos[n] = (start + (k + 1) * span / (len(mine) + 1), -4.4)
+        rg = f"cpg{spec.sides.names[side].suffix}.RG"
+        if rg in g:
+            pos[rg] = (start + span / 2, -5.4)
+        pd = f"balance{spec.sides.names[side].suffix}.PD"
+        if pd in g:
+            pos[pd] = (start + span - 0.3, -5.4)
+    return pos
+
+
+def _columns(circuit: Circuit, g: nx.MultiDiGraph, pos: dict[str, tuple[float, float]]) -> list[tuple[str, float]]:
+    out = []
+    seen = set()
+    for n, d in g.nodes(data=True):
+        if d["kind"] == "motor" and d["muscle_id"] not in seen:
+            seen.add(d["muscle_id"])
+            out.append((f"{d['muscle_label']}{'' if len(circuit.spec.sides.names) == 1 else ' (' + d['side'] + ')'}", pos[n][0]))
+    return out
+
+
+def render(circuit: Circuit, g: nx.MultiDiGraph, fmt: str, title: str | None = None) -> bytes:
+    """Draw ``g`` (a selection of ``circuit``) with matplotlib; returns the file's bytes."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import FancyArrowPatch
+
+    pos = layout(circuit, g)
+    xs = [p[0] for p in pos.values()] or [0.0]
+    ys = [p[1] for p in pos.values()] or [0.0]
+    wide = max(xs) - min(xs) + 3
+    fig_w = min(60.0, max(8.0, wide * 0.75))
+    fig, ax = plt.subplots(figsize=(fig_w, 8.5))
+    radius = 0.26
+    dense = g.number_of_edges() > 150
+    for u, v, d in g.edges(data=True):
+        if u not in pos or v not in pos:
+            continue
+        st = EDGE_STYLE[d["action"]]
+        (x1, y1), (x2, y2) = pos[u], pos[v]
+        same_col = abs(x1 - x2) < 3.0 and g.nodes[u].get("muscle_id") == g.nodes[v].get("muscle_id")
+        if d["action"] in ("pattern", "phase", "balance"):
+            rad = 0.0
+        elif u == v:
+            rad = 0.0
+        elif same_col:
+            rad = 0.35 if (y1 > y2) else -0.35
+        else:
+            rad = 0.18 if x1 < x2 else -0.18
+        alpha = 0.25 if d["action"] == "pattern" else (0.55 if dense else 0.85)
+        lw = (0.6 if dense else 1.1) * max(0.3, min(4.0, abs(d["gain"])))
+        if d["gain"] != 1.0:
+            alpha = 0.95
+        arrow = FancyArrowPatch(
+            (x1, y1), (x2, y2), arrowstyle=st["arrowstyle"] + (",widthB=0.9,lengthB=0" if st["arrowstyle"] == "-[" else ",head_length=5,head_width=3"),
+            connectionstyle=f"arc3,rad={rad}", color=st["color"], linestyle=st["linestyle"],
+            linewidth=lw, alpha=alpha, shrinkA=10, shrinkB=10, mutation_scale=1.0 if st["arrowstyle"] != "-[" else 12,
+            zorder=1,
+        )
+        ax.add_patch(arrow)
+    for n, d in g.nodes(data=True):
+        if n not in pos:
+            continue
+        x, y = pos[n]
+        ax.add_patch(plt.Circle((x, y), radius, facecolor=NODE_COLOURS[d["kind"]], edgecolor="#222222", linewidth=0.8, zorder=3))
+        ax.text(x, y, d["label"], ha="center", va="center", fontsize=6.5 if len(d["label"]) > 4 else 7.5, color="white", fontweight="bold", zorder=4)
+    for label, x in _columns(circuit, g, pos):
+        ax.text(x, 0.75, label, ha="center", va="bottom", fontsize=11, fontweight="bold", color="#222222")
+    # layer labels
+    x_left = min(xs) - 1.6
+    for text, y in (("sensory", 0.0), ("inter", -1.4), ("motor", -2.8)):
+        ax.text(x_left, y, text, ha="right", va="center", fontsize=9, color="#555555", style="italic")
+    if any(d["kind"] == "pattern" for _, d in g.nodes(data=True)):
+        ax.text(x_left, -4.4, "CPG patterns", ha="right", va="center", fontsize=9, color="#555555", style="italic")
+    actions = {d["action"] for _, _, d in g.edges(data=True)}
+    kinds = {d["kind"] for _, d in g.nodes(data=True)}
+    handles = [
+        Line2D([], [], marker="o", linestyle="", markersize=9, markerfacecolor=NODE_COLOURS[k], markeredgecolor="#222222", label=f"{k} neuron" if k in ("sensory", "inter", "motor", "pattern") else {"rhythm": "rhythm generator", "balance": "balance PD"}[k])
+        for k in NODE_COLOURS if k in kinds
+    ]
+    handles += [
+        Line2D([], [], color=EDGE_STYLE[a]["color"], linestyle=EDGE_STYLE[a]["linestyle"], linewidth=1.6, marker={"excite": ">", "inhibit": "|"}.get(a, ""), markevery=[1], label=EDGE_STYLE[a]["label"])
+        for a in EDGE_STYLE if a in actions
+    ]
+    if any(d["gain"] != 1.0 for _, _, d in g.edges(data=True)):
+        handles.append(Line2D([], [], color="#444444", linewidth=3.2, label="line width: gain set by a patch"))
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=9, frameon=False)
+    counts = circuit.parameters.counts()
+    ax.set_title(
+        title or f"{circuit.name}: {g.number_of_nodes()} neurons, {g.number_of_edges()} connections shown "
+        f"(circuit: {counts['total']} parameters = {counts['reflex']} reflex + {counts['cpg']} CPG + {counts['balance']} balance)",
+        fontsize=12, loc="left",
+    )
+    ax.set_xlim(min(xs) - 2.2, max(xs) + 1.0)
+    ax.set_ylim(min(ys) - 0.8, 1.4)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    buf = io.BytesIO()
+    fig.savefig(buf, format=fmt.lstrip("."), bbox_inches="tight", dpi=110, metadata={"Date": None} if fmt == ".svg" else None)
+    plt.close(fig)
+    return buf.getvalue()
+
+
+# ---------------------------------------------------------------- text formats
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, tuple | list):
+        return ",".join(map(str, value))
+    if value is None:
+        return ""
+    return value
+
+
+def to_graphml(g: nx.MultiDiGraph) -> bytes:
+    h = nx.MultiDiGraph()
+    h.graph.update({k: _plain(v) for k, v in g.graph.items()})
+    for n, d in g.nodes(data=True):
+        h.add_node(n, **{k: _plain(v) for k, v in d.items()})
+    for u, v, k, d in g.edges(keys=True, data=True):
+        h.add_edge(u, v, key=k, **{a: _plain(b) for a, b in d.items()})
+    buf = io.BytesIO()
+    nx.write_graphml(h, buf)
+    return buf.getvalue()
+
+
+def to_json(g: nx.MultiDiGraph) -> str:
+    data = nx.node_link_data(g, edges="links")
+    return json.dumps(data, indent=1, default=list) + "\n"
+
+
+def to_dot(circuit: Circuit, g: nx.MultiDiGraph) -> str:
+    """Graphviz DOT: a cluster per muscle, ranks by layer, arrows for excitation, tees for inhibition."""
+    def q(s: str) -> str:
+        return '"' + s.replace('"', '\\"') + '"'
+
+    lines = [f"digraph {q(circuit.name)} {{", "  rankdir=TB; newrank=true; node [shape=circle, style=filled, fontname=Helvetica, fontsize=9];"]
+    by_col: dict[str, list[str]] = {}
+    for n, d in g.nodes(data=True):
+        by_col.setdefault(d["muscle_id"] or d["kind"], []).append(n)
+    for i, (col, nodes) in enumerate(by_col.items()):
+        lines.append(f"  subgraph cluster_{i} {{ label={q(g.nodes[nodes[0]]['muscle_label'] + (' ' + g.nodes[nodes[0]]['side'] if col else ''))};")
+        for n in nodes:
+            d = g.nodes[n]
+            lines.append(f"    {q(n)} [label={q(d['label'])}, fillcolor={q(NODE_COLOURS[d['kind']])}, fontcolor=white];")
+        lines.append("  }")
+    for kind in ("sensory", "inter", "motor", "pattern"):
+        same = [q(n) for n, d in g.nodes(data=True) if d["kind"] == kind]
+        if same:
+            lines.append(f"  {{ rank=same; {' '.join(same)} }}")
+    heads = {"excite": "normal", "inhibit": "tee", "pattern": "normal", "balance": "normal", "phase": "normal", "coupling": "normal"}
+    for u, v, d in g.edges(data=True):
+        st = EDGE_STYLE[d["action"]]
+        style = {"-": "solid", ":": "dotted", "-.": "dashed", "--": "dashed"}[st["linestyle"]]
+        label = f", label={q('x' + format(d['gain'], 'g'))}" if d["gain"] != 1.0 else ""
+        lines.append(f"  {q(u)} -> {q(v)} [color={q(st['color'])}, arrowhead={heads[d['action']]}, style={style}, tooltip={q(d['parameter'] or d['rule'])}{label}];")
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+def draw(circuit: Circuit, out: str | Path, **selection: Any) -> nx.MultiDiGraph:
+    """Write a drawing of ``circuit`` to ``out``; the format follows the extension.
+
+    Raises
+    ------
+    SpecError
+        For an unknown format or a selection that names things the circuit lacks.
+    """
+    out = Path(out)
+    fmt = out.suffix.lower()
+    if fmt not in FORMATS:
+        raise SpecError([Diagnostic("bad-value", f"cannot draw to '{out.name}': unknown format '{fmt or '(none)'}'", Location("<command line>"), ", ".join(FORMATS))])
+    g = select(circuit, **selection)
+    if fmt in (".svg", ".png", ".pdf"):
+        atomic_write_bytes(out, render(circuit, g, fmt))
+    elif fmt == ".dot":
+        atomic_write_text(out, to_dot(circuit, g))
+    elif fmt == ".graphml":
+        atomic_write_bytes(out, to_graphml(g))
+    else:
+        atomic_write_text(out, to_json(g))
+    return g

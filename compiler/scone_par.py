@@ -1,0 +1,291 @@
+"""SCONE parameter files (``.par``) and netspec's YAML parameter files.
+
+A ``.par`` file has one parameter a line: the name padded to the longest name, then the best
+value, the mean and the standard deviation of the last CMA-ES generation, each followed by a
+tab. Numbers are written as the shortest text that reads back exactly, which is what SCONE's
+files contain, so importing and exporting a SCONE file gives back the same bytes.
+
+The YAML form keeps the same three numbers per parameter, in the file's order, with the group
+of each parameter (``reflex``, ``cpg``, ``balance``, or ``scenario`` for the initial-state
+offsets that belong to a scenario rather than to the network).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Literal
+
+import pydantic
+from pydantic import BaseModel, ConfigDict, Field
+
+from compiler.params import ParameterTable
+from netspec.errors import Diagnostic, Location, SpecError
+from netspec.fileio import atomic_write_text
+from netspec.loader import pydantic_diagnostics
+from netspec.priors import fmt_number
+from netspec.yamlpos import load_yaml
+
+#: Initial-state offsets of a SCONE scenario (``<coordinate>.offset``, ``<coordinate>_u.offset``).
+STATE_OFFSET = re.compile(r"^[A-Za-z][A-Za-z0-9_]*\.offset$")
+
+
+@dataclass(frozen=True)
+class ParRow:
+    name: str
+    value: float
+    mean: float
+    std: float
+    group: str = ""
+    line: int = 0
+
+
+@dataclass(frozen=True)
+class ParFile:
+    """The rows of a parameter file, in order, and how the file was laid out."""
+
+    rows: tuple[ParRow, ...]
+    newline: str = "\n"
+    source: str = ""
+    spec: str | None = None
+
+    def names(self) -> list[str]:
+        return [r.name for r in self.rows]
+
+    def values(self) -> dict[str, float]:
+        return {r.name: r.value for r in self.rows}
+
+
+@dataclass(frozen=True)
+class Matching:
+    """How a parameter file's names meet a circuit's parameter table."""
+
+    matched: tuple[str, ...]
+    scenario: tuple[str, ...]
+    removed: tuple[str, ...]
+    unmatched: tuple[str, ...]
+    missing: tuple[str, ...]
+    diagnostics: tuple[Diagnostic, ...] = field(default=())
+
+    def summary(self) -> dict[str, int]:
+        return {
+            "matched": len(self.matched),
+            "scenario": len(self.scenario),
+            "removed": len(self.removed),
+            "unmatched": len(self.unmatched),
+            "missing": len(self.missing),
+        }
+
+
+def _bad(msg: str, file: str, line: int = 0, col: int = 0) -> SpecError:
+    return SpecError([Diagnostic("bad-parameter-file", msg, Location(file, line, col), "name value mean std per line")])
+
+
+def read_par(path: str | Path) -> ParFile:
+    """Read a SCONE ``.par`` file.
+
+    Raises
+    ------
+    SpecError
+        ``io-error`` or ``bad-parameter-file`` with the offending line.
+    """
+    file = str(path)
+    try:
+        raw = Path(path).read_bytes()
+    except OSError as exc:
+        raise SpecError([Diagnostic("io-error", f"cannot read: {exc.strerror}", Location(file))]) from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise _bad("not a text file", file) from None
+    newline = "\r\n" if "\r\n" in text else "\n"
+    rows: list[ParRow] = []
+    diags: list[Diagnostic] = []
+    seen: dict[str, int] = {}
+    for lineno, line in enumerate(text.splitlines(), start=1):
+        if not line.strip() or line.lstrip().startswith("#"):
+            continue
+        parts = line.split()
+        if len(parts) != 4:
+            diags.append(_bad(f"expected 4 columns (name best mean std), found {len(parts)}", file, lineno, 1).diagnostics[0])
+            continue
+        name, *nums = parts
+        try:
+            value, mean, std = (float(x) for x in nums)
+        except ValueError:
+            col = line.find(next(x for x in nums if not _is_float(x))) + 1
+            diags.append(_bad(f"{name}: not a number", file, lineno, col).diagnostics[0])
+            continue
+        if name in seen:
+            diags.append(Diagnostic("duplicate-name", f"parameter {name} is listed twice (first on line {seen[name]})", Location(file, lineno, 1), "each name once"))
+            continue
+        seen[name] = lineno
+        rows.append(ParRow(name, value, mean, std, line=lineno))
+    if diags:
+        raise SpecError(diags)
+    if not rows:
+        raise _bad("no parameters in file", file)
+    return ParFile(tuple(rows), newline=newline, source=file)
+
+
+def _is_float(x: str) -> bool:
+    try:
+        float(x)
+    except ValueError:
+        return False
+    return True
+
+
+def format_par(pf: ParFile) -> str:
+    """The text of a ``.par`` file, laid out as SCONE lays it out."""
+    width = max(len(r.name) for r in pf.rows)
+    lines = [
+        f"{r.name.ljust(width)}\t{fmt_number(r.value)}\t{fmt_number(r.mean)}\t{fmt_number(r.std)}\t"
+        for r in pf.rows
+    ]
+    return pf.newline.join(lines) + pf.newline
+
+
+def write_par(pf: ParFile, path: str | Path) -> None:
+    atomic_write_text(path, format_par(pf))
+
+
+# ---------------------------------------------------------------- YAML parameter files
+
+
+class _Entry(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    value: float
+    mean: float | None = None
+    std: float | None = Field(None, ge=0)
+    group: Literal["reflex", "cpg", "balance", "scenario", ""] = ""
+
+
+class ParameterFileModel(BaseModel):
+    """A netspec parameter file (YAML)."""
+
+    model_config = ConfigDict(extra="forbid")
+    netspec_parameters: Literal[1] = 1
+    spec: str | None = Field(None, description="the spec these parameters were matched against")
+    source: str | None = Field(None, description="where they came from (e.g. a SCONE .par file)")
+    newline: Literal["lf", "crlf"] = Field("lf", description="line ending when exported to .par")
+    parameters: dict[str, _Entry] = Field(min_length=1)
+
+
+def read_yaml_params(path: str | Path) -> ParFile:
+    """Read a YAML parameter file written by :func:`format_yaml_params` (or by hand)."""
+    data, pos, diags = load_yaml(path)
+    if diags:
+        raise SpecError(diags)
+    try:
+        model = ParameterFileModel.model_validate(data)
+    except pydantic.ValidationError as exc:
+        raise SpecError(pydantic_diagnostics(exc, pos, ParameterFileModel, str(path))) from None
+    rows = []
+    for name, e in model.parameters.items():
+        loc = pos.lookup(("parameters", name), prefer_key=True)
+        rows.append(ParRow(name, e.value, e.value if e.mean is None else e.mean, e.std or 0.0, e.group, loc.line if loc else 0))
+    return ParFile(tuple(rows), "\r\n" if model.newline == "crlf" else "\n", model.source or str(path), model.spec)
+
+
+def format_yaml_params(pf: ParFile) -> str:
+    head = ["netspec_parameters: 1"]
+    if pf.spec:
+        head.append(f"spec: {json.dumps(pf.spec)}")
+    if pf.source:
+        head.append(f"source: {json.dumps(pf.source)}")
+    head.append(f"newline: {'crlf' if pf.newline == chr(13) + chr(10) else 'lf'}")
+    head.append("parameters:")
+    for r in pf.rows:
+        group = f", group: {r.group}" if r.group else ""
+        head.append(
+            f"  {json.dumps(r.name)}: {{value: {_yaml_num(r.value)}, mean: {_yaml_num(r.mean)}, "
+            f"std: {_yaml_num(r.std)}{group}}}"
+        )
+    return "\n".join(head) + "\n"
+
+
+def _yaml_num(x: float) -> str:
+    if math.isinf(x):
+        return ".inf" if x > 0 else "-.inf"
+    return repr(float(x))
+
+
+def read_params(path: str | Path) -> ParFile:
+    """Read a ``.par`` or a YAML parameter file, by extension."""
+    if str(path).lower().endswith((".yaml", ".yml")):
+        return read_yaml_params(path)
+    return read_par(path)
+
+
+def write_params(pf: ParFile, path: str | Path) -> None:
+    """Write ``.par`` or YAML by extension, atomically."""
+    if str(path).lower().endswith((".yaml", ".yml")):
+        atomic_write_text(path, format_yaml_params(pf))
+    else:
+        write_par(pf, path)
+
+
+# ---------------------------------------------------------------- matching to a circuit
+
+
+def match(pf: ParFile, table: ParameterTable, removed: tuple[str, ...] = ()) -> Matching:
+    """Match a file's names to a parameter table.
+
+    Names the table lacks that look like SCONE initial-state offsets (``pelvis_tilt.offset``,
+    ``knee_angle_r_u.offset``) belong to a scenario, not to the network: they are reported as
+    ``scenario``, not as unmatched. Names in ``removed`` (parameters an overlay's patches took
+    out, see :attr:`compiler.expand.Circuit.removed`) are reported as ``removed``.
+    """
+    matched, scenario, gone, unmatched = [], [], [], []
+    diags: list[Diagnostic] = []
+    dropped = set(removed)
+    for r in pf.rows:
+        if r.name in table:
+            matched.append(r.name)
+        elif r.name in dropped:
+            gone.append(r.name)
+        elif STATE_OFFSET.match(r.name):
+            scenario.append(r.name)
+        else:
+            unmatched.append(r.name)
+            diags.append(Diagnostic("unmatched-parameter", f"{r.name}: the circuit has no such parameter", Location(pf.source, r.line, 1) if r.line else Location(pf.source), "names from `netspec compile --params`"))
+    names = {r.name for r in pf.rows}
+    missing = [n for n in table.names if n not in names]
+    for n in missing:
+        diags.append(Diagnostic("missing-parameter", f"{n} is not in {pf.source}; it keeps its prior mean", Location(pf.source), severity="warning"))
+    return Matching(tuple(matched), tuple(scenario), tuple(gone), tuple(unmatched), tuple(missing), tuple(diags))
+
+
+def grouped(pf: ParFile, table: ParameterTable) -> ParFile:
+    """The same rows, each tagged with its group from the table (``scenario`` for state offsets)."""
+    rows = []
+    for r in pf.rows:
+        group = table[r.name].group if r.name in table else ("scenario" if STATE_OFFSET.match(r.name) else "")
+        rows.append(replace(r, group=group))
+    return replace(pf, rows=tuple(rows))
+
+
+def from_table(table: ParameterTable, source: str = "", spec: str | None = None) -> ParFile:
+    """A parameter file holding a table's current values, prior means and stds."""
+    rows = tuple(ParRow(p.name, p.value, p.prior.mean, p.prior.std, p.group) for p in table)
+    return ParFile(rows, "\n", source, spec)
+
+
+def apply(table: ParameterTable, pf: ParFile, strict: bool = True, removed: tuple[str, ...] = ()) -> ParameterTable:
+    """The table with the file's values for every name it has.
+
+    Raises
+    ------
+    SpecError
+        With ``unmatched-parameter`` for names neither in the table nor scenario offsets
+        (when ``strict``).
+    """
+    m = match(pf, table, removed)
+    if strict and m.unmatched:
+        raise SpecError([d for d in m.diagnostics if d.severity == "error"])
+    values = pf.values()
+    return table.with_values({n: values[n] for n in m.matched})

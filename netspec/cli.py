@@ -1,0 +1,243 @@
+"""The ``netspec`` command line.
+
+Every user mistake (a bad spec, a bad parameter file, a bad option value) is printed as
+``FILE:LINE:COL: error[CODE]: what; allowed: ...`` on stderr and exits with code 2; no
+traceback, and no half-written output file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from netspec.errors import Diagnostic, Location, SpecError
+
+REPO = Path(__file__).resolve().parent.parent
+DEFAULT_SPEC = REPO / "specs" / "networks" / "dirusso2023.yaml"
+
+
+def _print_diags(diags: Sequence[Diagnostic], stream: object = None) -> None:
+    out = stream or sys.stderr
+    for d in diags:
+        print(d.format(), file=out)  # type: ignore[arg-type]
+
+
+def _spec_arg(p: argparse.ArgumentParser, many: bool = False) -> None:
+    if many:
+        p.add_argument("specs", nargs="+", metavar="SPEC", help="network spec files")
+    else:
+        p.add_argument("spec", nargs="?", default=str(DEFAULT_SPEC), metavar="SPEC",
+                       help="network spec (default: the bundled dirusso2023)")
+
+
+# ---------------------------------------------------------------- commands
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    from compiler.expand import expand
+    from netspec.loader import load_spec
+
+    failed = False
+    for path in args.specs:
+        try:
+            circuit = expand(load_spec(path))
+        except SpecError as exc:
+            _print_diags(exc.diagnostics)
+            failed = True
+            continue
+        _print_diags(circuit.warnings)
+        c = circuit.parameters.counts()
+        print(f"{path}: ok ({circuit.graph.number_of_nodes()} neurons, "
+              f"{circuit.graph.number_of_edges()} connections, {c['total']} parameters)")
+    return 2 if failed else 0
+
+
+def cmd_compile(args: argparse.Namespace) -> int:
+    from compiler.expand import compile_spec
+    from netspec.priors import fmt_number
+
+    circuit = compile_spec(args.spec)
+    _print_diags(circuit.warnings)
+    summary = circuit.summary()
+    if args.params:
+        summary["parameter_table"] = [
+            {"name": p.name, "group": p.group, "kind": p.kind, "prior": p.prior.to_scone(),
+             "value": p.value, "fixed": p.fixed, "sides": list(p.sides), "origin": p.origin}
+            for p in circuit.parameters
+        ]
+    if args.json:
+        print(json.dumps(summary, indent=2))
+        return 0
+    c = summary["parameters"]
+    print(f"{circuit.name}: {summary['neurons']['total']} neurons, {summary['edges']['total']} connections")
+    print(f"parameters: {c['total']} = {c['reflex']} reflex + {c['cpg']} CPG + {c['balance']} balance")
+    for action, n in summary["edges"]["by_action"].items():
+        print(f"  {action:9s} {n}")
+    if args.params:
+        for p in circuit.parameters:
+            print(f"  {p.name:45s} {p.group:8s} {p.prior.to_scone():20s} {fmt_number(p.value)}")
+    return 0
+
+
+def cmd_draw(args: argparse.Namespace) -> int:
+    from compiler.draw import draw
+    from compiler.expand import compile_spec
+
+    circuit = compile_spec(args.spec)
+    _print_diags(circuit.warnings)
+    muscles = [m for m in (args.muscles or "").split(",") if m]
+    g = draw(circuit, args.output, muscles=muscles or None, pair=args.pair, side=args.side,
+             cpg=not args.no_cpg, balance=not args.no_balance)
+    print(f"wrote {args.output} ({g.number_of_nodes()} neurons, {g.number_of_edges()} connections)")
+    return 0
+
+
+def cmd_params_import(args: argparse.Namespace) -> int:
+    from compiler.expand import compile_spec
+    from compiler.scone_par import grouped, match, read_params, write_params
+
+    circuit = compile_spec(args.spec)
+    pf = read_params(args.file)
+    m = match(pf, circuit.parameters, circuit.removed)
+    errors = [d for d in m.diagnostics if d.severity == "error"]
+    if errors and not args.allow_unmatched:
+        _print_diags(errors)
+        print(f"{len(m.unmatched)} unmatched parameter(s); use --allow-unmatched to keep them anyway",
+              file=sys.stderr)
+        return 2
+    _print_diags([d for d in m.diagnostics if d.severity == "warning"])
+    out = grouped(pf, circuit.parameters)
+    out = type(out)(out.rows, out.newline, str(args.file), str(args.spec))
+    write_params(out, args.output)
+    report = {"file": str(args.file), "spec": str(args.spec), "output": str(args.output), **m.summary(),
+              "circuit": circuit.parameters.counts(), "scenario_names": list(m.scenario)}
+    print(json.dumps(report, indent=2) if args.json else
+          f"wrote {args.output}: {len(m.matched)} matched, {len(m.scenario)} initial-state offsets (scenario), "
+          f"{len(m.removed)} removed by the spec's patches, "
+          f"{len(m.unmatched)} unmatched, {len(m.missing)} missing from the file")
+    return 0
+
+
+def cmd_params_export(args: argparse.Namespace) -> int:
+    from compiler.scone_par import apply, from_table, match, read_params, write_params
+
+    if args.file is None and args.spec is None:
+        raise SpecError([Diagnostic("missing-key", "give a parameter file to convert, or --spec to export its priors",
+                                    Location("<command line>"), "FILE.yaml|FILE.par and/or --spec SPEC")])
+    if args.spec is not None:
+        from compiler.expand import compile_spec
+
+        circuit = compile_spec(args.spec)
+        if args.file is None:
+            pf = from_table(circuit.parameters, source=str(args.spec), spec=str(args.spec))
+        else:
+            pf = read_params(args.file)
+            apply(circuit.parameters, pf, strict=True, removed=circuit.removed)  # every name must exist
+            _print_diags([d for d in match(pf, circuit.parameters, circuit.removed).diagnostics if d.severity == "warning"])
+    else:
+        pf = read_params(args.file)
+    write_params(pf, args.output)
+    print(f"wrote {args.output} ({len(pf.rows)} parameters)")
+    return 0
+
+
+def cmd_schema(args: argparse.Namespace) -> int:
+    from netspec.docgen import json_schema
+
+    text = json.dumps(json_schema(), indent=2) + "\n"
+    if args.output:
+        from netspec.fileio import atomic_write_text
+
+        atomic_write_text(args.output, text)
+        print(f"wrote {args.output}")
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+def cmd_reference(args: argparse.Namespace) -> int:
+    from netspec.docgen import spec_reference
+    from netspec.fileio import atomic_write_text
+
+    atomic_write_text(args.output, spec_reference())
+    print(f"wrote {args.output}")
+    return 0
+
+
+# ---------------------------------------------------------------- parser
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="netspec", description="Validate, compile and draw spinal-circuit specs.")
+    parser.add_argument("--version", action="version", version="netspec 0.1.0")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    p = sub.add_parser("check", help="validate specs; every error, one per line; exit 2 if any")
+    _spec_arg(p, many=True)
+    p.set_defaults(func=cmd_check)
+
+    p = sub.add_parser("compile", help="expand a spec and summarize the circuit")
+    _spec_arg(p)
+    p.add_argument("--json", action="store_true", help="JSON on stdout")
+    p.add_argument("--params", action="store_true", help="include the parameter table")
+    p.set_defaults(func=cmd_compile)
+
+    p = sub.add_parser("draw", help="draw the circuit (.svg .png .pdf .dot .graphml .json)")
+    _spec_arg(p)
+    p.add_argument("-o", "--output", required=True, help="output file; the format follows the extension")
+    p.add_argument("--muscles", help="comma-separated muscles to draw (default: all)")
+    p.add_argument("--pair", metavar="MUSCLE", help="draw this muscle and its antagonists (figure 4 view)")
+    p.add_argument("--side", default="first", help="side to draw, or 'all' (default: the first side)")
+    p.add_argument("--no-cpg", action="store_true", help="leave out the CPG")
+    p.add_argument("--no-balance", action="store_true", help="leave out the balance controller")
+    p.set_defaults(func=cmd_draw)
+
+    p = sub.add_parser("params", help="import and export parameter files (SCONE .par, YAML)")
+    psub = p.add_subparsers(dest="params_command", required=True, metavar="ACTION")
+    q = psub.add_parser("import", help="match a .par (or YAML) file to a spec and write YAML")
+    q.add_argument("file", help="SCONE .par or netspec YAML parameter file")
+    q.add_argument("--spec", default=str(DEFAULT_SPEC), help="network spec (default: dirusso2023)")
+    q.add_argument("-o", "--output", required=True, help="output .yaml (or .par)")
+    q.add_argument("--allow-unmatched", action="store_true", help="keep names the circuit lacks")
+    q.add_argument("--json", action="store_true", help="report as JSON")
+    q.set_defaults(func=cmd_params_import)
+    q = psub.add_parser("export", help="write a parameter file as SCONE .par (or YAML)")
+    q.add_argument("file", nargs="?", help="parameter file to convert (omit to export the spec's priors)")
+    q.add_argument("--spec", help="check names against this spec, or export its priors")
+    q.add_argument("-o", "--output", required=True, help="output .par (or .yaml)")
+    q.set_defaults(func=cmd_params_export)
+
+    p = sub.add_parser("schema", help="JSON Schema of the spec language (for editor completion)")
+    p.add_argument("-o", "--output", help="output file (default: stdout)")
+    p.set_defaults(func=cmd_schema)
+
+    p = sub.add_parser("reference", help="write the spec reference (Markdown) generated from the models")
+    p.add_argument("-o", "--output", required=True)
+    p.set_defaults(func=cmd_reference)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit code (2 for any user mistake)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    func: Callable[[argparse.Namespace], int] = args.func
+    try:
+        return func(args)
+    except SpecError as exc:
+        _print_diags(exc.diagnostics)
+        return 2
+    except OSError as exc:
+        where = getattr(exc, "filename", None) or "<command line>"
+        print(Diagnostic("io-error", exc.strerror or str(exc), Location(str(where))).format(), file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

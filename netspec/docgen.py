@@ -1,0 +1,144 @@
+"""Documentation generated from the models and registries (derive, do not restate).
+
+``docs/spec-reference.md`` and ``docs/netspec.schema.json`` are written by
+``netspec reference`` and ``netspec schema``; a test fails when either is out of date.
+"""
+
+from __future__ import annotations
+
+import typing
+from typing import Any
+
+from pydantic import BaseModel
+from pydantic_core import PydanticUndefined
+
+from netspec import models
+from netspec.errors import CODES
+from netspec.priors import Prior
+from netspec.registry import (
+    ACTIVATIONS,
+    BALANCE_SIGNALS,
+    EVENTS,
+    GAIT_STATES,
+    OSCILLATORS,
+    PATTERN_SHAPES,
+    RECEPTORS,
+)
+
+#: Models in the order the reference presents them.
+SECTIONS: list[type[BaseModel]] = [
+    models.NetworkSpec,
+    models.Defaults,
+    models.Sides,
+    models.Side,
+    models.Population,
+    models.Offset,
+    models.Muscle,
+    models.Rule,
+    models.Endpoint,
+    models.Condition,
+    models.CPG,
+    models.Pattern,
+    models.PatternWeights,
+    models.Balance,
+    models.Gains,
+    models.Naming,
+    models.SetPatch,
+    models.ScalePatch,
+    models.RemovePatch,
+    models.AddPatch,
+    models.EdgeSpec,
+]
+
+
+def json_schema() -> dict[str, Any]:
+    """JSON Schema of a network spec."""
+    schema = models.NetworkSpec.model_json_schema(mode="validation")
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "netspec network spec"
+    return schema
+
+
+def _type_name(tp: Any) -> str:
+    origin = typing.get_origin(tp)
+    args = typing.get_args(tp)
+    if origin is typing.Annotated:
+        base = args[0]
+        if base is Prior:
+            return "prior"
+        return _type_name(base)
+    if tp is Prior:
+        return "prior"
+    if origin is typing.Literal:
+        return " \\| ".join(f"`{a}`" for a in args)
+    if origin in (typing.Union, getattr(__import__("types"), "UnionType", None)):
+        parts = [_type_name(a) for a in args if a is not type(None)]
+        text = " \\| ".join(parts)
+        return text + (" or null" if type(None) in args else "")
+    if origin is list:
+        return f"list of {_type_name(args[0])}"
+    if origin is dict:
+        return f"mapping name → {_type_name(args[1])}"
+    if isinstance(tp, type) and issubclass(tp, BaseModel):
+        return f"[{tp.__name__}](#{tp.__name__.lower()})"
+    return getattr(tp, "__name__", str(tp))
+
+
+def _default(field: Any) -> str:
+    if field.is_required():
+        return "**required**"
+    if field.default_factory is not None:
+        value = field.default_factory()
+        if isinstance(value, BaseModel):
+            return "(defaults)"
+        return f"`{value!r}`" if value not in ([], {}) else "empty"
+    if field.default is PydanticUndefined or field.default is None:
+        return "—"
+    value = field.default
+    if isinstance(value, Prior):
+        return f"`{value.to_scone()}`"
+    return f"`{value}`"
+
+
+def _table(rows: list[tuple[str, ...]], head: tuple[str, ...]) -> list[str]:
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    out += ["| " + " | ".join(r) + " |" for r in rows]
+    return out
+
+
+def spec_reference() -> str:
+    """The Markdown spec reference."""
+    lines = [
+        "# Spec reference",
+        "",
+        "Generated from the pydantic models and registries by `netspec reference -o docs/spec-reference.md`;",
+        "do not edit by hand. Every mapping rejects keys it does not list here.",
+        "",
+        "A **prior** is written as SCONE writes it: `mean~std<lo,hi>` (`0.5~0.1<0,2>`), `~v` (mean v,",
+        "std max(0.1|v|, 0.01)), `<lo,hi>` (mean at the middle, std a quarter of the range), `m<lo,hi>`,",
+        "`m~s` (unbounded), a plain number (a constant), or a mapping `{mean, std, min, max}`.",
+        "Inside a `{...}` flow mapping, quote it: a comma ends a value there.",
+        "",
+    ]
+    for model in SECTIONS:
+        lines += [f"## {model.__name__}", "", (model.__doc__ or "").strip().split("\n\n")[0].replace("\n", " "), ""]
+        rows = []
+        for name, field in model.model_fields.items():
+            rows.append((f"`{name}`", _type_name(field.annotation), _default(field), (field.description or "").replace("|", "\\|")))
+        lines += _table(rows, ("key", "type", "default", "meaning"))
+        rest = (model.__doc__ or "").strip().split("\n\n")[1:]
+        if rest:
+            lines += [""] + [" ".join(r.split()) for r in rest]
+        lines.append("")
+    lines += ["## Registered names", "", "Adding one is one entry in `netspec/registry.py`.", ""]
+    lines += ["### Activation functions", ""]
+    lines += _table([(f"`{a.name}`", f"`{a.formula}`") for a in ACTIVATIONS.values()], ("name", "f(y)"))
+    lines += ["", "### Receptors", ""]
+    lines += _table([(f"`{r.name}`", f"`{r.signal}`", r.scope, f"`{r.formula}`") for r in RECEPTORS.values()], ("name", "plant signal", "scope", "r(t)"))
+    lines += ["", "### Gait states", "", "In SCONE's order (bit i of a state mask such as `S00011` is state i): "
+              + ", ".join(f"`{s}`" for s in GAIT_STATES) + ".", ""]
+    for title, table in (("Events", EVENTS), ("Balance signals", BALANCE_SIGNALS), ("Oscillators", OSCILLATORS), ("Pattern shapes", PATTERN_SHAPES)):
+        lines += [f"### {title}", ""] + _table([(f"`{k}`", v) for k, v in table.items()], ("name", "meaning")) + [""]
+    lines += ["## Diagnostic codes", "", "Printed as `FILE:LINE:COL: error[CODE]: what; allowed: ...`; any error exits with code 2.", ""]
+    lines += _table([(f"`{k}`", v) for k, v in CODES.items()], ("code", "meaning"))
+    return "\n".join(lines) + "\n"
