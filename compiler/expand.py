@@ -470,8 +470,9 @@ class _Builder:
         du, dv = self.g.nodes[u], self.g.nodes[v]
         side = du["side"]
         name = e.parameter or self.spec.naming.weight.format(
-            src=self.pname_muscle(du["muscle"], side) if du["muscle"] else u.split(".")[0],
-            dst=self.pname_muscle(dv["muscle"], dv["side"]) if dv["muscle"] else v.split(".")[0],
+            # one connection of one side: its name carries the side, shared or not
+            src=du["muscle_id"] or u.split(".")[0],
+            dst=dv["muscle_id"] or v.split(".")[0],
             src_segment=du["segment"], dst_segment=dv["segment"], src_pop=du["population"], dst_pop=dv["population"],
             rule=f"patches[{i}]", side=side,
         )
@@ -503,6 +504,7 @@ class _Builder:
         input (its output stays 0), cannot change the motor output. Motoneurons and rhythm
         generators always stay.
         """
+        pruned: Counter[str] = Counter()
         while True:
             dead = [
                 n for n, d in self.g.nodes(data=True)
@@ -510,8 +512,16 @@ class _Builder:
                 and (self.g.out_degree(n) == 0 or (d["kind"] == "inter" and self.g.in_degree(n) == 0))
             ]
             if not dead:
-                return
+                break
+            pruned.update(self.g.nodes[n]["population"] for n in dead)
             self.g.remove_nodes_from(dead)
+        for pop, n in pruned.items():
+            path = ("populations", pop) if pop in self.spec.populations else ("cpg",)
+            self.diags.append(Diagnostic(
+                "pruned-neuron",
+                f"{n} {pop} neuron(s) dropped: they receive no input or reach no other neuron",
+                self.where(*path, key=True), severity="warning",
+            ))
 
     # -- driver ----------------------------------------------------------------------
     def run(self) -> Circuit:

@@ -40,6 +40,10 @@ def template_fields(template: str) -> set[str]:
 
 def sign_problem(prior: Prior, action: str) -> str | None:
     """Why a weight prior contradicts its action's sign, or None."""
+    if prior.is_constant:
+        if (action == "excite" and prior.mean < 0) or (action == "inhibit" and prior.mean > 0):
+            return f"an {'excitatory' if action == 'excite' else 'inhibitory'} weight cannot be the constant {prior.mean:g}"
+        return None
     if action == "excite" and prior.lower < 0:
         return f"an excitatory weight must be >= 0, but the prior allows down to {prior.lower:g}"
     if action == "inhibit" and prior.upper > 0:

@@ -46,6 +46,7 @@ CODES: dict[str, str] = {
     "io-error": "a file cannot be read or written",
     "rule-no-edge": "warning: a rule produces no connection",
     "missing-parameter": "warning: the circuit has a parameter that the parameter file lacks",
+    "pruned-neuron": "warning: neurons that can never reach a motoneuron were dropped, with their connections",
 }
 
 

@@ -25,7 +25,8 @@ Globs = Annotated[
 class Strict(BaseModel):
     """Base of every spec model: unknown keys are errors, instances are immutable."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # validate_default: defaults written as SCONE text (priors) are parsed like user input
+    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
 
 
 class Offset(Strict):

@@ -52,8 +52,8 @@ class Prior(BaseModel):
 
     def scaled(self, factor: float) -> Prior:
         """The prior of ``factor * x`` (bounds swap when the factor is negative)."""
-        lo, hi = sorted((self.lower * factor, self.upper * factor))
-        return Prior(mean=self.mean * factor, std=abs(self.std * factor), lower=lo, upper=hi)
+        lo, hi = sorted((self.lower * factor + 0.0, self.upper * factor + 0.0))  # + 0.0: no -0
+        return Prior(mean=self.mean * factor + 0.0, std=abs(self.std * factor), lower=lo, upper=hi)
 
     def to_scone(self) -> str:
         """Back to SCONE syntax; ``parse_prior(p.to_scone()) == p``."""
@@ -72,6 +72,8 @@ def fmt_number(x: float) -> str:
     """Shortest text that reads back as the same float (``1`` rather than ``1.0``)."""
     if math.isinf(x):
         return "inf" if x > 0 else "-inf"
+    if x == 0:
+        return "0"  # also for -0.0
     text = repr(float(x))
     return text[:-2] if text.endswith(".0") else text
 

@@ -1,0 +1,40 @@
+from netspec.errors import Location
+from netspec.yamlpos import loads_yaml
+
+
+def test_positions_of_values_and_keys():
+    data, pos, diags = loads_yaml("a: 1\nb:\n  c: [10, 20]\n", "f.yaml")
+    assert not diags
+    assert data == {"a": 1, "b": {"c": [10, 20]}}
+    assert pos.values[("a",)] == Location("f.yaml", 1, 4)
+    assert pos.keys[("b", "c")] == Location("f.yaml", 3, 3)
+    assert pos.values[("b", "c", 1)] == Location("f.yaml", 3, 11)
+
+
+def test_lookup_falls_back_to_nearest_ancestor_and_skips_foreign_parts():
+    _, pos, _ = loads_yaml("m:\n  x: {d: 1}\n", "f.yaml")
+    assert pos.lookup(("m", "x", "missing")) == Location("f.yaml", 2, 6)
+    # pydantic inserts union tags into locs: they are skipped
+    assert pos.lookup(("m", "function-after[x]", "x", "d")) == Location("f.yaml", 2, 10)
+    assert pos.lookup(("m", "x"), prefer_key=True) == Location("f.yaml", 2, 3)
+
+
+def test_duplicate_keys_are_reported_not_overwritten():
+    data, _, diags = loads_yaml("m:\n  a: 1\n  a: 2\n", "f.yaml")
+    assert data == {"m": {"a": 1}}
+    assert [d.code for d in diags] == ["duplicate-name"]
+    assert diags[0].location == Location("f.yaml", 3, 3)
+    assert "first at f.yaml:2:3" in diags[0].message
+
+
+def test_syntax_error_location():
+    data, _, diags = loads_yaml("a: [1, 2\nb: 3\n", "f.yaml")
+    assert data is None
+    assert diags[0].code == "yaml-syntax"
+    assert diags[0].location.line == 2
+
+
+def test_exponent_floats_and_empty_document():
+    data, _, _ = loads_yaml("x: 1e-3\ny: -2E+2\nz: 0.5~0.1<0,2>\n")
+    assert data == {"x": 0.001, "y": -200.0, "z": "0.5~0.1<0,2>"}
+    assert loads_yaml("")[0] == {}
