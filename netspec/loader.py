@@ -288,41 +288,82 @@ def load_spec(path: str | Path) -> LoadedSpec:
     return LoadedSpec(spec, pos, files, tuple(_sorted(diags)))
 
 
+#: Codes the partial check may report: plain name references that a schema error elsewhere
+#: cannot have caused.
+_PARTIAL_CODES = {
+    "unknown-muscle", "unknown-population", "unknown-activation", "unknown-receptor",
+    "unknown-state", "unknown-side", "self-antagonist", "sign-conflict", "bad-template",
+}
+
+
+def _placeholder(section: str, value: Any) -> dict[str, Any]:
+    """A valid stand-in for an invalid muscle or population, so that its name still exists."""
+    if section == "muscles":
+        return {"role": "flexor", "delay": 0.0}
+    kind = value.get("kind") if isinstance(value, dict) else None
+    if kind not in ("sensory", "inter", "motor", "pattern"):
+        kind = "inter"
+    out: dict[str, Any] = {"kind": kind}
+    if kind == "sensory":
+        from netspec.registry import RECEPTORS
+
+        receptor = value.get("receptor") if isinstance(value, dict) else None
+        out["receptor"] = receptor if isinstance(receptor, str) else next(iter(RECEPTORS))
+    return out
+
+
 def _partial_reference_checks(data: dict[str, Any], pos: Positions, files: tuple[str, ...]) -> list[Diagnostic]:
     """Reference checks over the parts of an invalid spec that are valid on their own.
 
-    So that one run reports a typo in a key and a misspelt muscle name together.
+    So that one run reports a typo in a key and a misspelt muscle name together. An invalid
+    muscle or population is replaced by a stand-in (its name still exists; nothing about it is
+    checked); invalid rules and blocks are left out.
     """
     from netspec.checks import check_references
 
     if not isinstance(data, dict):
         return []
     salvaged = dict(data)
+    stand_ins: set[tuple[str, str]] = set()
     for section in ("muscles", "populations", "rules"):
         entries = data.get(section)
         if not isinstance(entries, dict):
+            salvaged.pop(section, None)
             continue
         model = typing.get_args(NetworkSpec.model_fields[section].annotation)[1]
+        adapter = pydantic.TypeAdapter(model)
         good = {}
         for name, value in entries.items():
             try:
-                pydantic.TypeAdapter(model).validate_python(value)
+                adapter.validate_python(value)
                 good[name] = value
-            except pydantic.ValidationError:
-                continue
+            except pydantic.ValidationError as exc:
+                # an entry whose only fault is unknown keys is checked without them
+                extra = {e["loc"][0] for e in exc.errors() if e["type"] == "extra_forbidden" and len(e["loc"]) == 1}
+                trimmed = {k: v for k, v in value.items() if k not in extra} if isinstance(value, dict) else value
+                try:
+                    adapter.validate_python(trimmed)
+                    good[name] = trimmed
+                except pydantic.ValidationError:
+                    if section != "rules":
+                        good[name] = _placeholder(section, value)
+                        stand_ins.add((section, name))
         salvaged[section] = good
-    for section in ("cpg", "balance", "defaults", "naming", "sides", "patches"):
+    for section in ("cpg", "balance", "defaults", "naming", "sides", "patches", "name", "netspec", "kind"):
         if section in salvaged:
             try:
-                NetworkSpec.model_fields[section]
                 pydantic.TypeAdapter(NetworkSpec.model_fields[section].annotation).validate_python(salvaged[section])
             except pydantic.ValidationError:
                 salvaged.pop(section)
+    salvaged.setdefault("name", "partial")
+    salvaged.setdefault("sides", {"names": {"only": {"suffix": ""}}})
     try:
         spec = NetworkSpec.model_validate(salvaged)
     except pydantic.ValidationError:
         return []
-    return [d for d in check_references(LoadedSpec(spec, pos, files)) if d.severity == "error"]
+    inside = {pos.lookup((sec, name)) for sec, name in stand_ins} | {pos.lookup((sec, name), prefer_key=True) for sec, name in stand_ins}
+    found = check_references(LoadedSpec(spec, pos, files))
+    return [d for d in found if d.code in _PARTIAL_CODES and d.severity == "error" and d.location not in inside]
 
 
 def _sorted(diags: list[Diagnostic]) -> list[Diagnostic]:

@@ -1,0 +1,5 @@
+# unknown-population: the CPG weights target a population that is not defined.
+extends: base/mini.yaml
+cpg:
+  weights:
+    population: MNX

@@ -1,0 +1,4 @@
+# unknown-state: a balance gate state that is not registered.
+extends: base/mini.yaml
+balance:
+  gate: [EarlyStance, MidStance]
