@@ -181,6 +181,7 @@ class _Builder:
             "signal": RECEPTORS[p.receptor].signal if p.receptor else "",
             "delay": m.delay if p.kind == "sensory" else 0.0,
             "offset_parameter": "",
+            "synaptic_input": p.synaptic_input,
             "label": p.label or pop,
             "muscle_label": m.label or muscle,
             "layer": LAYER[p.kind],
@@ -464,8 +465,9 @@ class _Builder:
                     return
             ends.append(node)
         u, v = ends
-        if self.g.nodes[v]["kind"] == "sensory":
-            self.error("sensory-target", f"patches[{i}].edges[{j}] targets sensory neuron {v}", self.where(*path, "target"))
+        if self.g.nodes[v]["kind"] == "sensory" and not self.g.nodes[v]["synaptic_input"]:
+            self.error("sensory-target", f"patches[{i}].edges[{j}] targets sensory neuron {v}, which its receptor alone drives",
+                       self.where(*path, "target"), f"set populations.{self.g.nodes[v]['population']}.synaptic_input: true")
             return
         du, dv = self.g.nodes[u], self.g.nodes[v]
         side = du["side"]

@@ -111,6 +111,8 @@ def check_references(loaded: object) -> list[Diagnostic]:
             err("receptor-mismatch", f"{p.kind} population {name} cannot have a receptor", where("populations", name, "receptor"), "receptors on sensory populations only")
         elif p.receptor is not None and p.receptor not in RECEPTORS:
             err("unknown-receptor", f"populations.{name}.receptor '{p.receptor}' is not registered", where("populations", name, "receptor"), allowed_list(RECEPTORS))
+        if p.synaptic_input and p.kind != "sensory":
+            err("receptor-mismatch", f"{p.kind} population {name}: synaptic_input is for sensory populations", where("populations", name, "synaptic_input"), "synaptic_input on sensory populations only")
         if p.offset is not None and p.kind != "sensory":
             err("receptor-mismatch", f"{p.kind} population {name} cannot have a receptor offset", where("populations", name, "offset"), "offsets on sensory populations only")
 
@@ -130,8 +132,9 @@ def check_references(loaded: object) -> list[Diagnostic]:
             pop = getattr(r, end).population
             if pop not in pops:
                 err("unknown-population", f"rule {name}: {end} population '{pop}': no such population", where(*path, end, "population"), allowed_list(pops))
-            elif end == "target" and pops[pop].kind == "sensory":
-                err("sensory-target", f"rule {name} targets sensory population {pop}", where(*path, end, "population"), "inter, motor or pattern populations")
+            elif end == "target" and pops[pop].kind == "sensory" and not pops[pop].synaptic_input:
+                err("sensory-target", f"rule {name} targets sensory population {pop}, which its receptor alone drives",
+                    where(*path, end, "population"), f"inter or motor populations, or set populations.{pop}.synaptic_input: true")
         prior = r.prior or (spec.defaults.excite if r.action == "excite" else inhibit_default(spec))
         problem = sign_problem(prior, r.action)
         if problem:

@@ -78,7 +78,7 @@ def cmd_compile(args: argparse.Namespace) -> int:
         print(f"  {action:9s} {n}")
     if args.params:
         for p in circuit.parameters:
-            print(f"  {p.name:45s} {p.group:8s} {p.prior.to_scone():20s} {fmt_number(p.value)}")
+            print(f"  {p.name:45s} {p.group:8s} {p.prior.to_scone():20s} {fmt_number(p.value):12s} {p.origin}")
     return 0
 
 

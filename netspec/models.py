@@ -47,6 +47,11 @@ class Population(Strict):
     receptor: str | None = Field(None, description="registered receptor (sensory only)")
     tau: float | None = Field(None, gt=0, description="time constant in s (default: defaults.tau)")
     offset: Offset | None = Field(None, description="free offset added to the receptor signal")
+    synaptic_input: bool = Field(
+        False,
+        description="sensory only: also sum weighted inputs from other neurons (e.g. presynaptic "
+        "inhibition of the afferent's terminals); otherwise the receptor is its only input",
+    )
     label: str | None = Field(None, description="short label for drawings")
     description: str | None = None
 
