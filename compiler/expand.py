@@ -62,9 +62,6 @@ class Circuit:
     #: without effect). A parameter file of the base spec may name them: they are not errors.
     removed: tuple[str, ...] = ()
 
-    def edge_name(self, u: str, v: str) -> str:
-        return f"{u}->{v}"
-
     def summary(self) -> dict[str, Any]:
         """Counts of parameters, neurons and edges (the ``netspec compile --json`` payload)."""
         g = self.graph
@@ -465,6 +462,10 @@ class _Builder:
                     return
             ends.append(node)
         u, v = ends
+        if self.g.nodes[v]["kind"] not in ("sensory", "inter", "motor"):
+            self.error("unknown-node", f"patches[{i}].edges[{j}].target {v} is a {self.g.nodes[v]['kind']} node",
+                       self.where(*path, "target"), "a sensory, inter or motor neuron")
+            return
         if self.g.nodes[v]["kind"] == "sensory" and not self.g.nodes[v]["synaptic_input"]:
             self.error("sensory-target", f"patches[{i}].edges[{j}] targets sensory neuron {v}, which its receptor alone drives",
                        self.where(*path, "target"), f"set populations.{self.g.nodes[v]['population']}.synaptic_input: true")

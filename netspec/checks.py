@@ -87,6 +87,11 @@ def check_references(loaded: object) -> list[Diagnostic]:
                 where(*path),
                 ", ".join(sorted(TEMPLATE_FIELDS[kind])),
             )
+            return
+        try:  # conversions and format specs must work too
+            text.format(**dict.fromkeys(TEMPLATE_FIELDS[kind], "x"))
+        except (ValueError, KeyError, IndexError, AttributeError) as exc:
+            err("bad-template", f"template '{text}' cannot be filled: {exc}", where(*path), "plain {field} names")
 
     # populations
     motors = [n for n, p in pops.items() if p.kind == "motor"]
@@ -116,6 +121,13 @@ def check_references(loaded: object) -> list[Diagnostic]:
         if p.offset is not None and p.kind != "sensory":
             err("receptor-mismatch", f"{p.kind} population {name} cannot have a receptor offset", where("populations", name, "offset"), "offsets on sensory populations only")
 
+    # sides
+    seen_suffix: dict[str, str] = {}
+    for side, sd in spec.sides.names.items():
+        if sd.suffix in seen_suffix:
+            err("duplicate-name", f"sides {seen_suffix[sd.suffix]} and {side} share the suffix '{sd.suffix}'", where("sides", "names", side, "suffix"), "a distinct suffix per side")
+        seen_suffix[sd.suffix] = side
+
     # muscles
     for name, m in spec.muscles.items():
         for field in ("antagonists", "synergists"):
@@ -132,6 +144,9 @@ def check_references(loaded: object) -> list[Diagnostic]:
             pop = getattr(r, end).population
             if pop not in pops:
                 err("unknown-population", f"rule {name}: {end} population '{pop}': no such population", where(*path, end, "population"), allowed_list(pops))
+            elif pops[pop].kind == "pattern":
+                err("bad-value", f"rule {name}: {end} population {pop} is a pattern population; pattern neurons belong to the cpg block",
+                    where(*path, end, "population"), "sensory, inter or motor populations")
             elif end == "target" and pops[pop].kind == "sensory" and not pops[pop].synaptic_input:
                 err("sensory-target", f"rule {name} targets sensory population {pop}, which its receptor alone drives",
                     where(*path, end, "population"), f"inter or motor populations, or set populations.{pop}.synaptic_input: true")
@@ -194,6 +209,8 @@ def check_references(loaded: object) -> list[Diagnostic]:
                 err("bad-value", f"cpg.patterns.{pname}.shape '{pat.shape}' is not registered", where("cpg", "patterns", pname, "shape"), allowed_list(PATTERN_SHAPES))
         if cpg.weights.population not in pops:
             err("unknown-population", f"cpg.weights.population '{cpg.weights.population}': no such population", where("cpg", "weights", "population"), allowed_list(pops))
+        elif pops[cpg.weights.population].kind not in ("inter", "motor"):
+            err("bad-value", f"cpg.weights.population {cpg.weights.population} is of kind {pops[cpg.weights.population].kind}", where("cpg", "weights", "population"), "an inter or motor population")
         muscle_globs(cpg.weights.muscles, ("cpg", "weights", "muscles"))
 
     # balance
@@ -204,6 +221,8 @@ def check_references(loaded: object) -> list[Diagnostic]:
         states(bal.gate, ("balance", "gate"))
         if bal.population not in pops:
             err("unknown-population", f"balance.population '{bal.population}': no such population", where("balance", "population"), allowed_list(pops))
+        elif pops[bal.population].kind != "motor":
+            err("bad-value", f"balance.population {bal.population} is of kind {pops[bal.population].kind}; the PD is added after the motoneuron's nonlinearity (eq. 4)", where("balance", "population"), "the motor population")
         for m in bal.muscles:
             if m not in spec.muscles:
                 err("unknown-muscle", f"balance.muscles: '{m}': no such muscle", where("balance", "muscles", m, key=True), allowed_list(muscles))

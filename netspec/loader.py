@@ -137,11 +137,6 @@ _WRONG_TYPE = {
     "bool_type", "string_type", "dict_type", "list_type", "model_type", "model_attributes_type",
     "mapping_type", "is_instance_of", "none_required", "tuple_type",
 }
-_BAD_VALUE = {
-    "literal_error", "greater_than", "greater_than_equal", "less_than", "less_than_equal",
-    "string_pattern_mismatch", "value_error", "enum", "union_tag_invalid", "too_short", "too_long",
-    "finite_number", "assertion_error",
-}
 _CUSTOM = {"bad-prior", "inverted-bounds", "mean-out-of-bounds"}
 
 
@@ -237,7 +232,7 @@ def pydantic_diagnostics(
             got = type(err.get("input")).__name__
             out.append(Diagnostic("wrong-type", f"{where}: {msg} (got {got} {err.get('input')!r})", location))
         else:
-            code = "bad-value" if etype in _BAD_VALUE or etype not in _WRONG_TYPE else "wrong-type"
+            code = "bad-value"
             text = msg.removeprefix("Value error, ")
             allowed = None
             if etype == "literal_error":
