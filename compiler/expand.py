@@ -136,7 +136,8 @@ class _Builder:
                     "duplicate-parameter",
                     f"parameter name '{name}' is produced by {owner[0]} and by {self.param_owner[name][0]}"
                     " for different connections",
-                    self.where(*loc_path),
+                    self.where(*loc_path, "parameter") if loc_path[0] == "rules" and self.rules.get(loc_path[-1]) is not None
+                    and self.rules[loc_path[-1]].parameter else self.where(*loc_path),
                     "distinct names (check the naming templates or the rule's parameter:)",
                 )
                 return name
@@ -544,7 +545,8 @@ class _Builder:
         used |= {d.get(k) for _, d in self.g.nodes(data=True) for k in ("offset_parameter", "omega_parameter", "phase_offset_parameter")}
         params = [p for n, p in self.params.items() if n in used]
         if any(d.severity == "error" for d in self.diags):
-            raise SpecError(sorted(self.diags, key=lambda d: (d.location or Location(""), d.code)))
+            unique = {d.format(): d for d in self.diags}
+            raise SpecError(sorted(unique.values(), key=lambda d: (d.location or Location(""), d.code)))
         return Circuit(
             name=self.spec.name,
             graph=self.g,

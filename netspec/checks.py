@@ -174,7 +174,8 @@ def check_references(loaded: object) -> list[Diagnostic]:
                 prior = e.prior or (spec.defaults.excite if e.action == "excite" else inhibit_default(spec))
                 problem = sign_problem(prior, e.action)
                 if problem:
-                    err("sign-conflict", f"added edge {e.source}->{e.target}: {problem}", where("patches", i, "edges", j))
+                    err("sign-conflict", f"added edge {e.source}->{e.target}: {problem}",
+                        where("patches", i, "edges", j, "prior") if e.prior else where("patches", i, "edges", j, "action"))
                 if e.states:
                     states(e.states, ("patches", i, "edges", j, "states"))
 
@@ -209,7 +210,10 @@ def check_references(loaded: object) -> list[Diagnostic]:
                 err("bad-value", f"cpg.patterns.{pname}.shape '{pat.shape}' is not registered", where("cpg", "patterns", pname, "shape"), allowed_list(PATTERN_SHAPES))
         if cpg.weights.population not in pops:
             err("unknown-population", f"cpg.weights.population '{cpg.weights.population}': no such population", where("cpg", "weights", "population"), allowed_list(pops))
-        elif pops[cpg.weights.population].kind not in ("inter", "motor"):
+        elif pops[cpg.weights.population].kind == "sensory" and not pops[cpg.weights.population].synaptic_input:
+            err("sensory-target", f"cpg.weights.population {cpg.weights.population} is a sensory population, which its receptor alone drives",
+                where("cpg", "weights", "population"), "an inter or motor population")
+        elif pops[cpg.weights.population].kind not in ("inter", "motor", "sensory"):
             err("bad-value", f"cpg.weights.population {cpg.weights.population} is of kind {pops[cpg.weights.population].kind}", where("cpg", "weights", "population"), "an inter or motor population")
         muscle_globs(cpg.weights.muscles, ("cpg", "weights", "muscles"))
 

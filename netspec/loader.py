@@ -210,7 +210,11 @@ def pydantic_diagnostics(
         loc = tuple(err["loc"])
         where = _dotted(_doc_loc(loc, pos)) or "(top level)"
         msg = err["msg"]
-        location = pos.lookup(loc) or Location(file)
+        if "[key]" in loc:  # a mapping key failed its own validation: point at the key
+            at = loc[: loc.index("[key]")]
+            location = pos.lookup(at, prefer_key=True) or Location(file)
+        else:
+            location = pos.lookup(loc) or Location(file)
         if etype == "extra_forbidden":
             model = _model_at(root, loc)
             allowed = allowed_list(model.model_fields) if model else None
@@ -220,11 +224,19 @@ def pydantic_diagnostics(
                 )
             )
         elif etype in ("missing", "union_tag_not_found"):
-            name = loc[-1] if etype == "missing" else err.get("ctx", {}).get("discriminator", "op")
-            parent = _dotted(_doc_loc(loc[:-1], pos)) or "(top level)"
+            # for a missing key the loc ends with the key; for a missing union tag it is the mapping
+            owner = loc[:-1] if etype == "missing" else loc
+            name = loc[-1] if etype == "missing" else str(err.get("ctx", {}).get("discriminator", "op")).strip("'")
+            parent = _dotted(_doc_loc(owner, pos)) or "(top level)"
             out.append(
-                Diagnostic("missing-key", f"{parent}: required key {name} is missing", pos.lookup(loc[:-1]) or location)
+                Diagnostic("missing-key", f"{parent}: required key {name} is missing", pos.lookup(owner) or location)
             )
+        elif etype == "union_tag_invalid":
+            tag = err.get("ctx", {}).get("discriminator", "op").strip("'")
+            out.append(Diagnostic(
+                "bad-value", f"{where}: {tag} {err.get('ctx', {}).get('tag')!r} is not allowed",
+                pos.lookup((*loc, tag)) or location, str(err.get("ctx", {}).get("expected_tags", "")).replace("'", ""),
+            ))
         elif etype in _CUSTOM:
             text, _, allowed = msg.partition("; allowed: ")
             out.append(Diagnostic(etype, f"{where}: {text}", location, allowed or None))
@@ -318,7 +330,8 @@ def _partial_reference_checks(data: dict[str, Any], pos: Positions, files: tuple
 
     if not isinstance(data, dict):
         return []
-    salvaged = dict(data)
+    # unknown top-level keys are reported by the schema pass; leave them out here
+    salvaged = {k: v for k, v in data.items() if k in NetworkSpec.model_fields}
     stand_ins: set[tuple[str, str]] = set()
     for section in ("muscles", "populations", "rules"):
         entries = data.get(section)
@@ -351,7 +364,9 @@ def _partial_reference_checks(data: dict[str, Any], pos: Positions, files: tuple
             except pydantic.ValidationError:
                 salvaged.pop(section)
     salvaged.setdefault("name", "partial")
-    salvaged.setdefault("sides", {"names": {"only": {"suffix": ""}}})
+    if "sides" not in salvaged:  # without valid sides, side names cannot be checked
+        salvaged["sides"] = {"names": {"only": {"suffix": ""}}}
+        salvaged.pop("cpg", None)
     try:
         spec = NetworkSpec.model_validate(salvaged)
     except pydantic.ValidationError:

@@ -88,6 +88,8 @@ def _bad(msg: str) -> PydanticCustomError:
 def _checked(mean: float, std: float, lo: float, hi: float) -> Prior:
     if any(math.isnan(v) for v in (mean, std, lo, hi)):
         raise _bad("NaN in a prior")
+    if math.isinf(mean) or math.isinf(std):
+        raise _bad("a prior's mean and std must be finite (only bounds may be infinite)")
     if lo >= hi:
         raise PydanticCustomError(
             "inverted-bounds",

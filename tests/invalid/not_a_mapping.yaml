@@ -1,0 +1,3 @@
+# not-a-mapping: the document is a sequence.
+- soleus
+- tib_ant
