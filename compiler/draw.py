@@ -12,6 +12,7 @@ from __future__ import annotations
 import io
 import json
 from collections.abc import Iterable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -56,7 +57,7 @@ def select(
     muscles
         Muscles to keep (all when None).
     pair
-        Keep this muscle and its antagonists (the paper's figure 4 view).
+        Keep this muscle, its antagonists and its synergists (the paper's figure 4 view).
     side
         A side name, ``"all"``, or ``"first"`` (the first side: both sides are mirror images).
     cpg, balance
@@ -73,7 +74,8 @@ def select(
     if pair:
         if pair not in spec.muscles:
             raise SpecError([Diagnostic("unknown-muscle", f"--pair '{pair}': no such muscle", Location("<command line>"), allowed_list(known))])
-        chosen = [pair, *[a for a in spec.muscles[pair].antagonists if a not in chosen and a != pair], *chosen]
+        partners = [*spec.muscles[pair].antagonists, *spec.muscles[pair].synergists]
+        chosen = [pair, *[a for a in dict.fromkeys(partners) if a not in chosen and a != pair], *chosen]
     bad = [m for m in chosen if m not in spec.muscles]
     if bad:
         raise SpecError([Diagnostic("unknown-muscle", f"--muscles '{m}': no such muscle", Location("<command line>"), allowed_list(known)) for m in bad])
@@ -108,34 +110,55 @@ def select(
 # ---------------------------------------------------------------- layout
 
 
-def layout(circuit: Circuit, g: nx.MultiDiGraph) -> dict[str, tuple[float, float]]:
-    """Positions: a column per muscle (and side), rows by layer, CPG and balance underneath."""
+ROW_HEIGHT = 4.8  # vertical distance between rows of muscle columns
+
+
+@dataclass(frozen=True)
+class Layout:
+    """Node positions, column labels ``(text, x, y)`` and the top y of each row of columns."""
+
+    pos: dict[str, tuple[float, float]]
+    labels: list[tuple[str, float, float]]
+    rows: list[float]
+
+
+def layout(circuit: Circuit, g: nx.MultiDiGraph, per_row: int = 5) -> Layout:
+    """A column per muscle (and side), ``per_row`` columns to a row; in each column the layers
+    top to bottom (sensory, inter, motor); the CPG and balance under the last row."""
     spec = circuit.spec
     pops = list(spec.populations)
     layers = {"sensory": 0.0, "inter": -1.3, "motor": -2.8}
-    per_layer: dict[str, list[str]] = {k: [p for p in pops if spec.populations[p].kind == k] for k in layers}
     present = {d["population"] for _, d in g.nodes(data=True)}
-    per_layer = {k: [p for p in v if p in present] for k, v in per_layer.items()}
+    per_layer = {k: [p for p in pops if spec.populations[p].kind == k and p in present] for k in layers}
     width = max(1, *(len(v) for v in per_layer.values()))
     dx, gap = 0.9, 1.2
     col_w = width * dx + gap
-    columns: list[tuple[str, str]] = []
+    per_row = max(1, per_row)
+    # (muscle, side, row, column): each side starts a new row, rows wrap after per_row columns
+    columns: list[tuple[str, str, int, int]] = []
+    row = -1
     for side in spec.sides.names:
-        for muscle in spec.muscles:
-            if any(d["muscle"] == muscle and d["side"] == side for _, d in g.nodes(data=True)):
-                columns.append((muscle, side))
+        here = [m for m in spec.muscles if any(d["muscle"] == m and d["side"] == side for _, d in g.nodes(data=True))]
+        for k, muscle in enumerate(here):
+            if k % per_row == 0:
+                row += 1
+            columns.append((muscle, side, row, k % per_row))
     pos: dict[str, tuple[float, float]] = {}
-    for ci, (muscle, side) in enumerate(columns):
-        x0 = ci * col_w
+    labels: list[tuple[str, float, float]] = []
+    rows = [-r * ROW_HEIGHT for r in range(max(1, row + 1))]
+    for muscle, side, r, c in columns:
+        x0, y0 = c * col_w, rows[r]
+        mid = f"{muscle}{spec.sides.names[side].suffix}"
+        label = spec.muscles[muscle].label or muscle
+        labels.append((label if len(spec.sides.names) == 1 else f"{label} ({side})", x0, y0 + 0.75))
         for kind, names in per_layer.items():
-            here = [p for p in names if f"{muscle}{spec.sides.names[side].suffix}.{p}" in g]
-            n = len(here)
+            here = [p for p in names if f"{mid}.{p}" in g]
             for k, p in enumerate(here):
-                x = x0 + (k - (n - 1) / 2) * dx
                 stagger = 0.25 * (k % 2) if kind == "inter" else 0.0
-                pos[f"{muscle}{spec.sides.names[side].suffix}.{p}"] = (x, layers[kind] - stagger)
-    total = max(1, len(columns)) * col_w - gap
+                pos[f"{mid}.{p}"] = (x0 + (k - (len(here) - 1) / 2) * dx, y0 + layers[kind] - stagger)
+    total = max(1, max((c for *_, c in columns), default=0) + 1) * col_w - gap
     left = -(width - 1) / 2 * dx
+    y_cpg = rows[-1] - 4.4
     order = list(spec.cpg.patterns) if spec.cpg else []
     pattern_nodes = sorted(
         (n for n, d in g.nodes(data=True) if d["kind"] == "pattern"),
@@ -146,27 +169,17 @@ def layout(circuit: Circuit, g: nx.MultiDiGraph) -> dict[str, tuple[float, float
         span = total / max(1, len(spec.sides.names))
         start = left + side_i * span
         for k, n in enumerate(mine):
-            pos[n] = (start + (k + 1) * span / (len(mine) + 1), -4.4)
+            pos[n] = (start + (k + 1) * span / (len(mine) + 1), y_cpg)
         rg = f"cpg{spec.sides.names[side].suffix}.RG"
         if rg in g:
-            pos[rg] = (start + span / 2, -5.4)
+            pos[rg] = (start + span / 2, y_cpg - 1.0)
         pd = f"balance{spec.sides.names[side].suffix}.PD"
         if pd in g:
-            pos[pd] = (start + span - 0.3, -5.4)
-    return pos
+            pos[pd] = (start + span - 0.3, y_cpg - 1.8)  # off the line between the oscillators
+    return Layout(pos, labels, rows)
 
 
-def _columns(circuit: Circuit, g: nx.MultiDiGraph, pos: dict[str, tuple[float, float]]) -> list[tuple[str, float]]:
-    out = []
-    seen = set()
-    for n, d in g.nodes(data=True):
-        if d["kind"] == "motor" and d["muscle_id"] not in seen:
-            seen.add(d["muscle_id"])
-            out.append((f"{d['muscle_label']}{'' if len(circuit.spec.sides.names) == 1 else ' (' + d['side'] + ')'}", pos[n][0]))
-    return out
-
-
-def render(circuit: Circuit, g: nx.MultiDiGraph, fmt: str, title: str | None = None) -> bytes:
+def render(circuit: Circuit, g: nx.MultiDiGraph, fmt: str, title: str | None = None, per_row: int = 5) -> bytes:
     """Draw ``g`` (a selection of ``circuit``) with matplotlib; returns the file's bytes."""
     import matplotlib
 
@@ -175,12 +188,14 @@ def render(circuit: Circuit, g: nx.MultiDiGraph, fmt: str, title: str | None = N
     from matplotlib.lines import Line2D
     from matplotlib.patches import FancyArrowPatch
 
-    pos = layout(circuit, g)
+    lay = layout(circuit, g, per_row)
+    pos = lay.pos
     xs = [p[0] for p in pos.values()] or [0.0]
     ys = [p[1] for p in pos.values()] or [0.0]
     wide = max(xs) - min(xs) + 3
+    tall = max(ys) - min(ys) + 2.5
     fig_w = min(60.0, max(8.0, wide * 0.75))
-    fig, ax = plt.subplots(figsize=(fig_w, 8.5))
+    fig, ax = plt.subplots(figsize=(fig_w, max(6.0, tall * 0.75)))
     radius = 0.26
     dense = g.number_of_edges() > 150
     for u, v, d in g.edges(data=True):
@@ -189,7 +204,7 @@ def render(circuit: Circuit, g: nx.MultiDiGraph, fmt: str, title: str | None = N
         st = EDGE_STYLE[d["action"]]
         (x1, y1), (x2, y2) = pos[u], pos[v]
         same_col = abs(x1 - x2) < 3.0 and g.nodes[u].get("muscle_id") == g.nodes[v].get("muscle_id")
-        if d["action"] in ("pattern", "phase", "balance"):
+        if d["action"] in ("pattern", "phase", "balance", "coupling"):
             rad = 0.0
         elif u == v:
             rad = 0.0
@@ -197,13 +212,14 @@ def render(circuit: Circuit, g: nx.MultiDiGraph, fmt: str, title: str | None = N
             rad = 0.35 if (y1 > y2) else -0.35
         else:
             rad = 0.18 if x1 < x2 else -0.18
+        linestyle = (0, (4, 2)) if d["states"] and d["action"] in ("excite", "inhibit") else st["linestyle"]
         alpha = 0.25 if d["action"] == "pattern" else (0.55 if dense else 0.85)
         lw = (0.6 if dense else 1.1) * max(0.3, min(4.0, abs(d["gain"])))
         if d["gain"] != 1.0:
             alpha = 0.95
         arrow = FancyArrowPatch(
             (x1, y1), (x2, y2), arrowstyle=st["arrowstyle"] + (",widthB=0.9,lengthB=0" if st["arrowstyle"] == "-[" else ",head_length=5,head_width=3"),
-            connectionstyle=f"arc3,rad={rad}", color=st["color"], linestyle=st["linestyle"],
+            connectionstyle=f"arc3,rad={rad}", color=st["color"], linestyle=linestyle,
             linewidth=lw, alpha=alpha, shrinkA=10, shrinkB=10, mutation_scale=1.0 if st["arrowstyle"] != "-[" else 12,
             zorder=1,
         )
@@ -214,14 +230,15 @@ def render(circuit: Circuit, g: nx.MultiDiGraph, fmt: str, title: str | None = N
         x, y = pos[n]
         ax.add_patch(plt.Circle((x, y), radius, facecolor=NODE_COLOURS[d["kind"]], edgecolor="#222222", linewidth=0.8, zorder=3))
         ax.text(x, y, d["label"], ha="center", va="center", fontsize=6.5 if len(d["label"]) > 4 else 7.5, color="white", fontweight="bold", zorder=4)
-    for label, x in _columns(circuit, g, pos):
-        ax.text(x, 0.75, label, ha="center", va="bottom", fontsize=11, fontweight="bold", color="#222222")
+    for label, x, y in lay.labels:
+        ax.text(x, y, label, ha="center", va="bottom", fontsize=11, fontweight="bold", color="#222222")
     # layer labels
     x_left = min(xs) - 1.6
-    for text, y in (("sensory", 0.0), ("inter", -1.4), ("motor", -2.8)):
-        ax.text(x_left, y, text, ha="right", va="center", fontsize=9, color="#555555", style="italic")
+    for y0 in lay.rows:
+        for text, y in (("sensory", 0.0), ("inter", -1.4), ("motor", -2.8)):
+            ax.text(x_left, y0 + y, text, ha="right", va="center", fontsize=9, color="#555555", style="italic")
     if any(d["kind"] == "pattern" for _, d in g.nodes(data=True)):
-        ax.text(x_left, -4.4, "CPG patterns", ha="right", va="center", fontsize=9, color="#555555", style="italic")
+        ax.text(x_left, lay.rows[-1] - 4.4, "CPG patterns", ha="right", va="center", fontsize=9, color="#555555", style="italic")
     actions = {d["action"] for _, _, d in g.edges(data=True)}
     kinds = {d["kind"] for _, d in g.nodes(data=True)}
     handles = [
@@ -232,6 +249,8 @@ def render(circuit: Circuit, g: nx.MultiDiGraph, fmt: str, title: str | None = N
         Line2D([], [], color=EDGE_STYLE[a]["color"], linestyle=EDGE_STYLE[a]["linestyle"], linewidth=1.6, marker={"excite": ">", "inhibit": "|"}.get(a, ""), markevery=[1], label=EDGE_STYLE[a]["label"])
         for a in EDGE_STYLE if a in actions
     ]
+    if any(d["states"] and d["action"] in ("excite", "inhibit") for _, _, d in g.edges(data=True)):
+        handles.append(Line2D([], [], color="#444444", linestyle=(0, (4, 2)), linewidth=1.6, label="gated by gait state"))
     if any(d["gain"] != 1.0 for _, _, d in g.edges(data=True)):
         handles.append(Line2D([], [], color="#444444", linewidth=3.2, label="line width: gain set by a patch"))
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=9, frameon=False)
@@ -242,7 +261,7 @@ def render(circuit: Circuit, g: nx.MultiDiGraph, fmt: str, title: str | None = N
         fontsize=12, loc="left",
     )
     ax.set_xlim(min(xs) - 2.2, max(xs) + 1.0)
-    ax.set_ylim(min(ys) - 0.8, 1.4)
+    ax.set_ylim(min(ys) - 1.2, 1.4)
     ax.set_aspect("equal")
     ax.axis("off")
     buf = io.BytesIO()
@@ -302,7 +321,11 @@ def to_dot(circuit: Circuit, g: nx.MultiDiGraph) -> str:
     for u, v, d in g.edges(data=True):
         st = EDGE_STYLE[d["action"]]
         style = {"-": "solid", ":": "dotted", "-.": "dashed", "--": "dashed"}[st["linestyle"]]
-        label = f", label={q('x' + format(d['gain'], 'g'))}" if d["gain"] != 1.0 else ""
+        parts = [f"x{d['gain']:g}"] if d["gain"] != 1.0 else []
+        if d["states"] and d["action"] in ("excite", "inhibit"):
+            parts.append("/".join(d["states"]))
+            style = "dashed"
+        label = f", label={q(' '.join(parts))}" if parts else ""
         lines.append(f"  {q(u)} -> {q(v)} [color={q(st['color'])}, arrowhead={heads[d['action']]}, style={style}, tooltip={q(d['parameter'] or d['rule'])}{label}];")
     lines.append("}")
     return "\n".join(lines) + "\n"
@@ -320,9 +343,10 @@ def draw(circuit: Circuit, out: str | Path, **selection: Any) -> nx.MultiDiGraph
     fmt = out.suffix.lower()
     if fmt not in FORMATS:
         raise SpecError([Diagnostic("bad-value", f"cannot draw to '{out.name}': unknown format '{fmt or '(none)'}'", Location("<command line>"), ", ".join(FORMATS))])
+    per_row = selection.pop("per_row", 5)
     g = select(circuit, **selection)
     if fmt in (".svg", ".png", ".pdf"):
-        atomic_write_bytes(out, render(circuit, g, fmt))
+        atomic_write_bytes(out, render(circuit, g, fmt, per_row=per_row))
     elif fmt == ".dot":
         atomic_write_text(out, to_dot(circuit, g))
     elif fmt == ".graphml":

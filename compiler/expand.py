@@ -18,6 +18,7 @@ Graph conventions (``networkx.MultiDiGraph``):
 
 from __future__ import annotations
 
+import difflib
 import fnmatch
 from collections import Counter
 from dataclasses import dataclass, field, replace
@@ -366,8 +367,13 @@ class _Builder:
         for j, g in enumerate(globs):
             hit = fnmatch.filter(universe, g)
             if not hit:
-                sample = allowed_list(universe, limit=8) if universe else "(nothing left to select)"
-                self.error("patch-selects-nothing", f"patches[{i}]: {kind} '{g}' selects nothing", self.where("patches", i, kind, j), sample)
+                close = difflib.get_close_matches(g, universe, n=5, cutoff=0.5)
+                if close:
+                    sample = "nearest: " + ", ".join(close)
+                else:
+                    sample = allowed_list(universe, limit=8) if universe else "(nothing left to select)"
+                self.error("patch-selects-nothing", f"patches[{i}]: {kind} '{g}' selects nothing "
+                           "(patches are numbered from the first base's)", self.where("patches", i, kind, j), sample)
             chosen.update(hit)
         return chosen
 
@@ -520,10 +526,15 @@ class _Builder:
             pruned.update(self.g.nodes[n]["population"] for n in dead)
             self.g.remove_nodes_from(dead)
         for pop, n in pruned.items():
-            path = ("populations", pop) if pop in self.spec.populations else ("cpg",)
+            if self.spec.patches:  # most likely the patches' doing: point at them
+                path: tuple = ("patches",)
+                why = " after the patches"
+            else:
+                path = ("populations", pop) if pop in self.spec.populations else ("cpg",)
+                why = ""
             self.diags.append(Diagnostic(
                 "pruned-neuron",
-                f"{n} {pop} neuron(s) dropped: they receive no input or reach no other neuron",
+                f"{n} {pop} neuron(s) dropped{why}: they receive no input or reach no other neuron",
                 self.where(*path, key=True), severity="warning",
             ))
 
@@ -553,7 +564,7 @@ class _Builder:
             parameters=ParameterTable(params),
             spec=self.spec,
             files=self.loaded.files,
-            warnings=tuple(self.loaded.warnings) + tuple(self.diags),
+            warnings=tuple(self.loaded.warnings) + tuple({d.format(): d for d in self.diags}.values()),
             removed=tuple(n for n in before if n not in used),
         )
 

@@ -12,6 +12,7 @@ offsets that belong to a scenario rather than to the network).
 
 from __future__ import annotations
 
+import difflib
 import json
 import math
 import re
@@ -51,6 +52,12 @@ class ParFile:
     newline: str = "\n"
     source: str = ""
     spec: str | None = None
+    #: the file these rows were read from (diagnostics point here); ``source`` is provenance
+    path: str = ""
+
+    @property
+    def where(self) -> str:
+        return self.path or self.source
 
     def names(self) -> list[str]:
         return [r.name for r in self.rows]
@@ -128,7 +135,7 @@ def read_par(path: str | Path) -> ParFile:
         raise SpecError(diags)
     if not rows:
         raise _bad("no parameters in file", file)
-    return ParFile(tuple(rows), newline=newline, source=file)
+    return ParFile(tuple(rows), newline=newline, source=file, path=file)
 
 
 def _is_float(x: str) -> bool:
@@ -188,7 +195,7 @@ def read_yaml_params(path: str | Path) -> ParFile:
     for name, e in model.parameters.items():
         loc = pos.lookup(("parameters", name), prefer_key=True)
         rows.append(ParRow(name, e.value, e.value if e.mean is None else e.mean, e.std or 0.0, e.group, loc.line if loc else 0))
-    return ParFile(tuple(rows), "\r\n" if model.newline == "crlf" else "\n", model.source or str(path), model.spec)
+    return ParFile(tuple(rows), "\r\n" if model.newline == "crlf" else "\n", model.source or str(path), model.spec, str(path))
 
 
 def format_yaml_params(pf: ParFile) -> str:
@@ -252,20 +259,37 @@ def match(pf: ParFile, table: ParameterTable, removed: tuple[str, ...] = ()) -> 
             scenario.append(r.name)
         else:
             unmatched.append(r.name)
-            diags.append(Diagnostic("unmatched-parameter", f"{r.name}: the circuit has no such parameter", Location(pf.source, r.line, 1) if r.line else Location(pf.source), "names from `netspec compile --params`"))
+            close = difflib.get_close_matches(r.name, table.names, n=1)
+            hint = f" (did you mean {close[0]}?)" if close else ""
+            diags.append(Diagnostic("unmatched-parameter", f"{r.name}: the circuit has no such parameter{hint}", Location(pf.where, r.line, 1) if r.line else Location(pf.where), "names from `netspec compile --params`"))
+        if r.name in table and table[r.name].fixed and r.value != table[r.name].value:
+            diags.append(Diagnostic(
+                "fixed-parameter", f"{r.name} is fixed by the spec at {fmt_number(table[r.name].value)}; the file's {fmt_number(r.value)} is ignored",
+                Location(pf.where, r.line, 1) if r.line else Location(pf.where), severity="warning",
+            ))
     names = {r.name for r in pf.rows}
     missing = [n for n in table.names if n not in names]
     for n in missing:
-        diags.append(Diagnostic("missing-parameter", f"{n} is not in {pf.source}; it keeps its prior mean", Location(pf.source), severity="warning"))
+        diags.append(Diagnostic("missing-parameter", f"{n} is not in the file; it takes its prior mean", Location(pf.where), severity="warning"))
     return Matching(tuple(matched), tuple(scenario), tuple(gone), tuple(unmatched), tuple(missing), tuple(diags))
 
 
-def grouped(pf: ParFile, table: ParameterTable) -> ParFile:
-    """The same rows, each tagged with its group from the table (``scenario`` for state offsets)."""
+def complete(pf: ParFile, table: ParameterTable) -> ParFile:
+    """The file's rows, tagged with their groups, made to hold the whole table.
+
+    Rows keep the file's order; a parameter the spec fixes keeps the spec's value; parameters the
+    file lacks are appended with their prior (value and mean = the table's value, std = the
+    prior's). Names the table lacks (scenario offsets, removed ones) are kept as they are.
+    """
     rows = []
     for r in pf.rows:
-        group = table[r.name].group if r.name in table else ("scenario" if STATE_OFFSET.match(r.name) else "")
-        rows.append(replace(r, group=group))
+        if r.name in table:
+            p = table[r.name]
+            rows.append(replace(r, group=p.group, value=p.value if p.fixed else r.value))
+        else:
+            rows.append(replace(r, group="scenario" if STATE_OFFSET.match(r.name) else ""))
+    names = {r.name for r in pf.rows}
+    rows += [ParRow(p.name, p.value, p.prior.mean, p.prior.std, p.group) for p in table if p.name not in names]
     return replace(pf, rows=tuple(rows))
 
 
@@ -282,10 +306,10 @@ def apply(table: ParameterTable, pf: ParFile, strict: bool = True, removed: tupl
     ------
     SpecError
         With ``unmatched-parameter`` for names neither in the table nor scenario offsets
-        (when ``strict``).
+        (when ``strict``). Parameters the spec fixes keep their value.
     """
     m = match(pf, table, removed)
     if strict and m.unmatched:
         raise SpecError([d for d in m.diagnostics if d.severity == "error"])
     values = pf.values()
-    return table.with_values({n: values[n] for n in m.matched})
+    return table.with_values({n: values[n] for n in m.matched if not table[n].fixed})

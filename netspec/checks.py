@@ -9,7 +9,7 @@ import fnmatch
 import string
 from collections.abc import Iterable
 
-from netspec.errors import Diagnostic, Location, allowed_list
+from netspec.errors import Diagnostic, Location, allowed_list, did_you_mean
 from netspec.models import NetworkSpec, Rule
 from netspec.priors import Prior
 from netspec.registry import (
@@ -45,9 +45,11 @@ def sign_problem(prior: Prior, action: str) -> str | None:
             return f"an {'excitatory' if action == 'excite' else 'inhibitory'} weight cannot be the constant {prior.mean:g}"
         return None
     if action == "excite" and prior.lower < 0:
-        return f"an excitatory weight must be >= 0, but the prior allows down to {prior.lower:g}"
+        return (f"an excitatory weight must be >= 0, but the prior allows down to {prior.lower:g} "
+                f"(give bounds, e.g. {prior.mean:g}~{prior.std:g}<0,2>)")
     if action == "inhibit" and prior.upper > 0:
-        return f"an inhibitory weight must be <= 0, but the prior allows up to {prior.upper:g}"
+        return (f"an inhibitory weight must be <= 0, but the prior allows up to {prior.upper:g} "
+                f"(give bounds, e.g. {prior.mean:g}~{prior.std:g}<-2,0>)")
     return None
 
 
@@ -66,7 +68,8 @@ def check_references(loaded: object) -> list[Diagnostic]:
     def muscle_globs(globs: Iterable[str], path: tuple) -> None:
         for i, g in enumerate(globs):
             if not fnmatch.filter(muscles, g):
-                err("unknown-muscle", f"'{g}' matches no muscle", where(*path, i), allowed_list(muscles))
+                dotted = ".".join(map(str, path))
+                err("unknown-muscle", f"{dotted}[{i}] '{g}' matches no muscle{did_you_mean(g, muscles)}", where(*path, i), allowed_list(muscles))
 
     def states(names: Iterable[str], path: tuple) -> None:
         for i, s in enumerate(names):
@@ -136,14 +139,14 @@ def check_references(loaded: object) -> list[Diagnostic]:
                 if other == name:
                     err("self-antagonist", f"muscles.{name}.{field}[{i}] is the muscle itself", loc, "other muscles")
                 elif other not in spec.muscles:
-                    err("unknown-muscle", f"muscles.{name}.{field}[{i}] '{other}': no such muscle", loc, allowed_list(muscles))
+                    err("unknown-muscle", f"muscles.{name}.{field}[{i}] '{other}': no such muscle{did_you_mean(other, muscles)}", loc, allowed_list(muscles))
 
     # rules (the spec's and those added by patches)
     def rule(name: str, r: Rule, path: tuple) -> None:
         for end in ("source", "target"):
             pop = getattr(r, end).population
             if pop not in pops:
-                err("unknown-population", f"rule {name}: {end} population '{pop}': no such population", where(*path, end, "population"), allowed_list(pops))
+                err("unknown-population", f"rule {name}: {end} population '{pop}': no such population{did_you_mean(pop, pops)}", where(*path, end, "population"), allowed_list(pops))
             elif pops[pop].kind == "pattern":
                 err("bad-value", f"rule {name}: {end} population {pop} is a pattern population; pattern neurons belong to the cpg block",
                     where(*path, end, "population"), "sensory, inter or motor populations")
@@ -229,7 +232,7 @@ def check_references(loaded: object) -> list[Diagnostic]:
             err("bad-value", f"balance.population {bal.population} is of kind {pops[bal.population].kind}; the PD is added after the motoneuron's nonlinearity (eq. 4)", where("balance", "population"), "the motor population")
         for m in bal.muscles:
             if m not in spec.muscles:
-                err("unknown-muscle", f"balance.muscles: '{m}': no such muscle", where("balance", "muscles", m, key=True), allowed_list(muscles))
+                err("unknown-muscle", f"balance.muscles: '{m}': no such muscle{did_you_mean(m, muscles)}", where("balance", "muscles", m, key=True), allowed_list(muscles))
 
     # naming
     for kind in TEMPLATE_FIELDS:

@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from pathlib import Path
 
 from netspec.errors import Diagnostic, Location, SpecError
@@ -72,10 +74,16 @@ def cmd_compile(args: argparse.Namespace) -> int:
         print(json.dumps(summary, indent=2))
         return 0
     c = summary["parameters"]
-    print(f"{circuit.name}: {summary['neurons']['total']} neurons, {summary['edges']['total']} connections")
+    e = summary["edges"]
+    print(f"{circuit.name}: {summary['neurons']['total']} neurons, {e['total']} connections")
     print(f"parameters: {c['total']} = {c['reflex']} reflex + {c['cpg']} CPG + {c['balance']} balance")
-    for action, n in summary["edges"]["by_action"].items():
-        print(f"  {action:9s} {n}")
+    print("connections by action: " + ", ".join(f"{a} {n}" for a, n in e["by_action"].items()))
+    changes = [f"{c['fixed']} parameters fixed"] if c["fixed"] else []
+    changes += [f"{e['scaled']} connections scaled"] if e["scaled"] else []
+    changes += [f"{len(circuit.removed)} parameters removed"] if circuit.removed else []
+    changes += [f"{e['gated']} connections gated by gait state"] if e["gated"] else []
+    if changes:
+        print("changes and gates: " + ", ".join(changes))
     if args.params:
         for p in circuit.parameters:
             print(f"  {p.name:45s} {p.group:8s} {p.prior.to_scone():20s} {fmt_number(p.value):12s} {p.origin}")
@@ -90,14 +98,14 @@ def cmd_draw(args: argparse.Namespace) -> int:
     _print_diags(circuit.warnings)
     muscles = [m for m in (args.muscles or "").split(",") if m]
     g = draw(circuit, args.output, muscles=muscles or None, pair=args.pair, side=args.side,
-             cpg=not args.no_cpg, balance=not args.no_balance)
+             cpg=not args.no_cpg, balance=not args.no_balance, per_row=args.per_row)
     print(f"wrote {args.output} ({g.number_of_nodes()} neurons, {g.number_of_edges()} connections)")
     return 0
 
 
 def cmd_params_import(args: argparse.Namespace) -> int:
     from compiler.expand import compile_spec
-    from compiler.scone_par import grouped, match, read_params, write_params
+    from compiler.scone_par import complete, match, read_params, write_params
 
     circuit = compile_spec(args.spec)
     pf = read_params(args.file)
@@ -109,20 +117,23 @@ def cmd_params_import(args: argparse.Namespace) -> int:
               file=sys.stderr)
         return 2
     _print_diags([d for d in m.diagnostics if d.severity == "warning"])
-    out = grouped(pf, circuit.parameters)
-    out = type(out)(out.rows, out.newline, str(args.file), str(args.spec))
+    here = Path(args.output).resolve().parent  # paths stored relative to the written file
+    out = replace(complete(pf, circuit.parameters),
+                  source=os.path.relpath(Path(args.file).resolve(), here),
+                  spec=os.path.relpath(Path(args.spec).resolve(), here))
     write_params(out, args.output)
     report = {"file": str(args.file), "spec": str(args.spec), "output": str(args.output), **m.summary(),
-              "circuit": circuit.parameters.counts(), "scenario_names": list(m.scenario)}
+              "rows_written": len(out.rows), "circuit": circuit.parameters.counts(),
+              "scenario_names": list(m.scenario)}
     print(json.dumps(report, indent=2) if args.json else
-          f"wrote {args.output}: {len(m.matched)} matched, {len(m.scenario)} initial-state offsets (scenario), "
-          f"{len(m.removed)} removed by the spec's patches, "
-          f"{len(m.unmatched)} unmatched, {len(m.missing)} missing from the file")
+          f"wrote {args.output} ({len(out.rows)} rows): {len(m.matched)} matched, "
+          f"{len(m.scenario)} initial-state offsets (scenario), {len(m.removed)} removed by the spec's patches, "
+          f"{len(m.unmatched)} unmatched, {len(m.missing)} missing from the file (added with their priors)")
     return 0
 
 
 def cmd_params_export(args: argparse.Namespace) -> int:
-    from compiler.scone_par import apply, from_table, match, read_params, write_params
+    from compiler.scone_par import apply, complete, from_table, match, read_params, write_params
 
     if args.file is None and args.spec is None:
         raise SpecError([Diagnostic("missing-key", "give a parameter file to convert, or --spec to export its priors",
@@ -137,6 +148,7 @@ def cmd_params_export(args: argparse.Namespace) -> int:
             pf = read_params(args.file)
             apply(circuit.parameters, pf, strict=True, removed=circuit.removed)  # every name must exist
             _print_diags([d for d in match(pf, circuit.parameters, circuit.removed).diagnostics if d.severity == "warning"])
+            pf = complete(pf, circuit.parameters)
     else:
         pf = read_params(args.file)
     write_params(pf, args.output)
@@ -188,12 +200,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("draw", help="draw the circuit (.svg .png .pdf .dot .graphml .json)")
     _spec_arg(p)
-    p.add_argument("-o", "--output", required=True, help="output file; the format follows the extension")
+    p.add_argument("-o", "--output", required=True,
+                   help="output file; the format follows the extension (missing directories are created)")
     p.add_argument("--muscles", help="comma-separated muscles to draw (default: all)")
-    p.add_argument("--pair", metavar="MUSCLE", help="draw this muscle and its antagonists (figure 4 view)")
+    p.add_argument("--pair", metavar="MUSCLE",
+                   help="draw this muscle with its antagonists and synergists (figure 4 view)")
     p.add_argument("--side", default="first", help="side to draw, or 'all' (default: the first side)")
     p.add_argument("--no-cpg", action="store_true", help="leave out the CPG")
     p.add_argument("--no-balance", action="store_true", help="leave out the balance controller")
+    p.add_argument("--per-row", type=int, default=5, metavar="N", help="muscle columns per row (default 5)")
     p.set_defaults(func=cmd_draw)
 
     p = sub.add_parser("params", help="import and export parameter files (SCONE .par, YAML)")

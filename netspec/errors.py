@@ -46,6 +46,7 @@ CODES: dict[str, str] = {
     "io-error": "a file cannot be read or written",
     "rule-no-edge": "warning: a rule produces no connection",
     "missing-parameter": "warning: the circuit has a parameter that the parameter file lacks",
+    "fixed-parameter": "warning: a parameter file sets a parameter the spec fixes; the spec's value is kept",
     "pruned-neuron": "warning: neurons that can never reach a motoneuron were dropped, with their connections",
 }
 
@@ -100,6 +101,14 @@ class SpecError(Exception):
     @property
     def errors(self) -> tuple[Diagnostic, ...]:
         return tuple(d for d in self.diagnostics if d.severity == "error")
+
+
+def did_you_mean(name: str, candidates: Iterable[str]) -> str:
+    """`` (did you mean 'x'?)`` for the closest candidate, or an empty string."""
+    import difflib
+
+    close = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""
 
 
 def allowed_list(names: Iterable[str], limit: int = 30) -> str:

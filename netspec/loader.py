@@ -12,6 +12,7 @@ deletes the key, lists replace, and ``patches`` accumulate (the base's first).
 from __future__ import annotations
 
 import copy
+import re
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,7 +21,7 @@ from typing import Any
 import pydantic
 from pydantic import BaseModel
 
-from netspec.errors import Diagnostic, Location, SpecError, allowed_list
+from netspec.errors import Diagnostic, Location, SpecError, allowed_list, did_you_mean
 from netspec.models import NetworkSpec
 from netspec.yamlpos import PathT, Positions, load_yaml
 
@@ -220,7 +221,8 @@ def pydantic_diagnostics(
             allowed = allowed_list(model.model_fields) if model else None
             out.append(
                 Diagnostic(
-                    "unknown-key", f"{where}: unknown key '{loc[-1]}'", pos.lookup(loc, prefer_key=True) or location, allowed
+                    "unknown-key", f"{where}: unknown key '{loc[-1]}'{did_you_mean(str(loc[-1]), model.model_fields if model else ())}",
+                    pos.lookup(loc, prefer_key=True) or location, allowed,
                 )
             )
         elif etype in ("missing", "union_tag_not_found"):
@@ -243,13 +245,16 @@ def pydantic_diagnostics(
         elif etype in _WRONG_TYPE:
             got = type(err.get("input")).__name__
             out.append(Diagnostic("wrong-type", f"{where}: {msg} (got {got} {err.get('input')!r})", location))
+        elif etype == "literal_error":
+            choices = re.findall(r"'([^']*)'|(\d+)", str(err.get("ctx", {}).get("expected", "")))
+            names = [a or b for a, b in choices]
+            got = err.get("input")
+            out.append(Diagnostic(
+                "bad-value", f"{where}: {got!r} is not allowed{did_you_mean(str(got), names)}", location, ", ".join(names),
+            ))
         else:
-            code = "bad-value"
             text = msg.removeprefix("Value error, ")
-            allowed = None
-            if etype == "literal_error":
-                allowed = err.get("ctx", {}).get("expected")
-            out.append(Diagnostic(code, f"{where}: {text} (got {err.get('input')!r})", location, allowed))
+            out.append(Diagnostic("bad-value", f"{where}: {text} (got {err.get('input')!r})", location))
     return out
 
 
@@ -371,9 +376,37 @@ def _partial_reference_checks(data: dict[str, Any], pos: Positions, files: tuple
         spec = NetworkSpec.model_validate(salvaged)
     except pydantic.ValidationError:
         return []
+    out = _raw_rule_references(data.get("rules"), spec, pos)
     inside = {pos.lookup((sec, name)) for sec, name in stand_ins} | {pos.lookup((sec, name), prefer_key=True) for sec, name in stand_ins}
     found = check_references(LoadedSpec(spec, pos, files))
-    return [d for d in found if d.code in _PARTIAL_CODES and d.severity == "error" and d.location not in inside]
+    return out + [d for d in found if d.code in _PARTIAL_CODES and d.severity == "error" and d.location not in inside]
+
+
+def _raw_rule_references(rules: Any, spec: NetworkSpec, pos: Positions) -> list[Diagnostic]:
+    """Name references inside rules that failed the schema (the valid ones are checked fully)."""
+    from netspec.registry import GAIT_STATES
+
+    out: list[Diagnostic] = []
+    if not isinstance(rules, dict):
+        return out
+    for name, raw in rules.items():
+        if not isinstance(raw, dict) or name in spec.rules:
+            continue
+        for end in ("source", "target"):
+            e = raw.get(end)
+            pop = e.get("population") if isinstance(e, dict) else None
+            if isinstance(pop, str) and pop not in spec.populations:
+                out.append(Diagnostic(
+                    "unknown-population", f"rule {name}: {end} population '{pop}': no such population{did_you_mean(pop, spec.populations)}",
+                    pos.lookup(("rules", name, end, "population")), allowed_list(spec.populations)))
+        when = raw.get("when")
+        states = when.get("states") if isinstance(when, dict) else None
+        for i, st in enumerate(states if isinstance(states, list) else []):
+            if isinstance(st, str) and st not in GAIT_STATES:
+                out.append(Diagnostic(
+                    "unknown-state", f"gait state '{st}' is not registered{did_you_mean(st, GAIT_STATES)}",
+                    pos.lookup(("rules", name, "when", "states", i)), ", ".join(GAIT_STATES)))
+    return out
 
 
 def _sorted(diags: list[Diagnostic]) -> list[Diagnostic]:

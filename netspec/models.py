@@ -240,7 +240,7 @@ class SetPatch(_Selecting):
     prior: PriorField | None = Field(None, description="new prior (rules, parameters)")
     value: float | None = Field(None, description="initial value (parameters)")
     fixed: bool | None = Field(None, description="freeze at the value (parameters)")
-    gain: float | None = Field(None, description="fixed multiplier of the weight (rules, edges)")
+    gain: float | None = Field(None, ge=0, description="fixed multiplier (>= 0) of the weight (rules, edges)")
 
     @model_validator(mode="after")
     def _what(self) -> SetPatch:
@@ -261,7 +261,8 @@ class ScalePatch(_Selecting):
     """Multiply the strength of the selected connections by a fixed factor (a pathology knob)."""
 
     op: Literal["scale"]
-    factor: float = Field(description="multiplier applied on top of the parameter")
+    factor: float = Field(ge=0, description="multiplier (>= 0) applied on top of the parameter; "
+                          "the sign stays the action's")
 
 
 class RemovePatch(_Selecting):

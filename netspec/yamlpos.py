@@ -179,7 +179,9 @@ def loads_yaml(text: str, file: str = "<string>") -> tuple[Any, Positions, list[
         what = exc.problem or exc.context or "invalid YAML"
         if exc.context and exc.problem:
             what = f"{exc.problem} ({exc.context})"
-        return None, Positions(), [Diagnostic("yaml-syntax", what, _loc(file, mark), "YAML 1.1 block or flow syntax")]
+        if "block end" in what or "mapping values are not allowed" in what:
+            what += "; check the indentation of this line and the one before"
+        return None, Positions(), [Diagnostic("yaml-syntax", what, _loc(file, mark))]
     except yaml.YAMLError as exc:  # pragma: no cover - PyYAML raises Marked errors for text input
         return None, Positions(), [Diagnostic("yaml-syntax", str(exc), Location(file))]
     if node is None:

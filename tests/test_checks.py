@@ -72,3 +72,31 @@ def test_explicit_edge_into_a_rhythm_generator_is_refused(tmp_path):
             edges: [{source: a_r.SN_Ia, target: cpg_r.RG, action: excite}]
         """)
     assert errors(tmp_path, text) == [("unknown-node", 22, 41)]
+
+
+def test_scale_factor_cannot_flip_the_sign(tmp_path):
+    text = BASE + "patches:\n  - {op: scale, rules: [mono], factor: -1}\n"
+    assert errors(tmp_path, text) == [("bad-value", 14, 40)]
+
+
+def test_errors_inside_an_unreadable_rule_are_reported_together(tmp_path):
+    text = BASE + "  bad: {source: {role: antagonists, population: SN_Ia}, action: excite, target: {role: agonist, population: MNs}, when: {states: [swing]}}\n"
+    p = tmp_path / "s.yaml"
+    p.write_text(text)
+    with pytest.raises(SpecError) as exc:
+        compile_spec(p)
+    msgs = {d.code: d.message for d in exc.value.errors}
+    assert set(msgs) == {"bad-value", "unknown-population", "unknown-state"}
+    assert "did you mean 'antagonist'?" in msgs["bad-value"]
+    assert "did you mean 'MN'?" in msgs["unknown-population"]
+    assert "did you mean 'Swing'?" in msgs["unknown-state"]
+
+
+def test_unknown_key_suggests_the_nearest(tmp_path):
+    text = BASE.replace("action: excite,", "acton: excite,")
+    p = tmp_path / "s.yaml"
+    p.write_text(text)
+    with pytest.raises(SpecError) as exc:
+        compile_spec(p)
+    (d,) = [d for d in exc.value.errors if d.code == "unknown-key"]
+    assert "did you mean 'action'?" in d.message and (d.location.line, d.location.col) == (12, 54)

@@ -122,3 +122,23 @@ def test_schema_accepts_the_bundled_specs(tmp_path):
 def test_usage_errors_exit_2():
     r = run("draw")
     assert r.returncode == 2 and "Traceback" not in r.stderr
+
+
+def test_import_into_an_extended_spec_writes_every_parameter(tmp_path):
+    par = reference_file(INIT / "spinal.par")
+    spec = SPECS / "examples" / "group_II_synergist.yaml"
+    y = tmp_path / "sub" / "s.yaml"
+    r = run("params", "import", str(par), "--spec", str(spec), "-o", str(y))
+    assert r.returncode == 0, r.stderr
+    assert r.stderr.count("warning[missing-parameter]") == 2
+    text = y.read_text()
+    assert "gastroc.L5.IN_II->soleus.L5.MN.w" in text and text.count("group:") == 258
+    assert 'spec: "../' in text  # stored relative to the written file
+    back = tmp_path / "s.par"
+    r = run("params", "export", str(y), "--spec", str(spec), "-o", str(back))
+    assert r.returncode == 0 and len(back.read_text().splitlines()) == 258
+
+
+def test_compile_text_shows_the_pathology():
+    r = run("compile", str(SPECS / "pathologies" / "hyperreflexia.yaml"))
+    assert r.returncode == 0 and "78 connections scaled" in r.stdout

@@ -34,7 +34,7 @@ def test_selection_options(paper_circuit):
 
 def test_layout_puts_layers_in_rows_and_muscles_in_columns(paper_circuit):
     g = select(paper_circuit, pair="gastroc")
-    pos = layout(paper_circuit, g)
+    pos = layout(paper_circuit, g).pos
     assert pos["gastroc_r.SN_Ia"][1] > pos["gastroc_r.IN_Ia"][1] > pos["gastroc_r.MN"][1] > pos["P0_r.PF"][1]
     assert pos["gastroc_r.MN"][0] < pos["tib_ant_r.MN"][0]  # agonist and antagonist side by side
 

@@ -9,10 +9,10 @@ from compiler.scone_par import (
     ParFile,
     ParRow,
     apply,
+    complete,
     format_par,
     format_yaml_params,
     from_table,
-    grouped,
     match,
     read_par,
     read_params,
@@ -60,8 +60,28 @@ def test_match_spinal_par_to_the_paper_circuit(paper_circuit):
     table = apply(paper_circuit.parameters, pf)
     assert table["phase_oscillator.omega"].value == 3.9668673
     assert table["S00011.iliopsoas-pelvis_tilt.KP"].value == -2.2375125
-    g = grouped(pf, paper_circuit.parameters)
+    g = complete(pf, paper_circuit.parameters)
     assert {r.group for r in g.rows} == {"reflex", "cpg", "balance", "scenario"}
+    assert format_par(g) == format_par(pf)  # nothing added, nothing changed
+
+
+def test_complete_adds_missing_and_keeps_fixed(tmp_path):
+    from conftest import SPECS
+
+    from compiler import compile_spec
+
+    circuit = compile_spec(SPECS / "pathologies" / "hip_cpg_only.yaml")
+    p = tmp_path / "x.par"
+    p.write_text("P0.ALL.PF->gastroc.ALL.MN.w\t0.7\t0.7\t0.1\t\nP0.ALL.PF->iliopsoas.ALL.MN.w\t0.3\t0.3\t0.1\t\n")
+    pf = read_par(p)
+    m = match(pf, circuit.parameters)
+    (w,) = [d for d in m.diagnostics if d.code == "fixed-parameter"]
+    assert w.location.line == 1 and "ignored" in w.message
+    full = complete(pf, circuit.parameters)
+    assert len(full.rows) == len(circuit.parameters)
+    assert full.rows[0].value == 0.0 and full.rows[1].value == 0.3  # fixed at 0 by the overlay
+    table = apply(circuit.parameters, pf)
+    assert table["P0.ALL.PF->gastroc.ALL.MN.w"].value == 0.0 and table["P0.ALL.PF->iliopsoas.ALL.MN.w"].value == 0.3
 
 
 def test_unmatched_names_are_errors_with_line(paper_circuit, tmp_path):
