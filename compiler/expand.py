@@ -133,10 +133,13 @@ class _Builder:
         """Create a parameter (or register one more side on a shared one)."""
         if name in self.params:
             if self.param_owner[name] != owner:
+                other = self.param_owner[name]
+                same_pair = owner[1:] == other[1:] and owner[0] != other[0]
                 self.error(
                     "duplicate-parameter",
-                    f"parameter name '{name}' is produced by {owner[0]} and by {self.param_owner[name][0]}"
-                    " for different connections",
+                    f"parameter name '{name}' is produced by {owner[0]} and by {other[0]}"
+                    + (" for the same connection (give one rule a parameter: template with {rule})" if same_pair
+                       else " for different connections"),
                     self.where(*loc_path, "parameter") if loc_path[0] == "rules" and self.rules.get(loc_path[-1]) is not None
                     and self.rules[loc_path[-1]].parameter else self.where(*loc_path),
                     "distinct names (check the naming templates or the rule's parameter:)",
@@ -317,7 +320,7 @@ class _Builder:
                 if pnode not in self.g:
                     self.g.add_node(
                         pnode, kind="pattern", population=cpg.population, muscle="", muscle_id="", side=side,
-                        pattern=pname, shape=pat.shape, mean=pat.mean, half_width=pat.half_width,
+                        pattern=pname, shape=pat.shape, mean=pat.mean, half_width=pat.half_width, periodic=pat.periodic,
                         activation=self.spec.populations[cpg.population].activation, label=pname,
                         muscle_label="CPG", layer=LAYER["pattern"], tau=0.0, receptor="", signal="", delay=0.0,
                         segment="", offset_parameter="",

@@ -137,7 +137,8 @@ def spec_reference() -> str:
     lines += _table([(f"`{r.name}`", f"`{r.signal}`", r.scope, f"`{r.formula}`") for r in RECEPTORS.values()], ("name", "plant signal", "scope", "r(t)"))
     lines += ["", "### Gait states", "", "In SCONE's order (bit i of a state mask such as `S00011` is state i): "
               + ", ".join(f"`{s}`" for s in GAIT_STATES) + ".", ""]
-    for title, table in (("Events", EVENTS), ("Balance signals", BALANCE_SIGNALS), ("Oscillators", OSCILLATORS), ("Pattern shapes", PATTERN_SHAPES)):
+    shapes = {k: v.formula for k, v in PATTERN_SHAPES.items()}
+    for title, table in (("Events", EVENTS), ("Balance signals", BALANCE_SIGNALS), ("Oscillators", OSCILLATORS), ("Pattern shapes", shapes)):
         lines += [f"### {title}", ""] + _table([(f"`{k}`", v) for k, v in table.items()], ("name", "meaning")) + [""]
     lines += ["## Diagnostic codes", "", "Printed as `FILE:LINE:COL: error[CODE]: what; allowed: ...`; any error exits with code 2.", ""]
     lines += _table([(f"`{k}`", v) for k, v in CODES.items()], ("code", "meaning"))

@@ -127,6 +127,10 @@ class Pattern(Strict):
     shape: str = Field("raised_cosine", description="registered pattern shape")
     mean: float = Field(ge=0, le=1, description="phase of the peak, in [0, 1]")
     half_width: float = Field(gt=0, le=1, description="half width, in units of the cycle")
+    periodic: bool = Field(
+        True, description="measure the distance to the mean around the cycle, so that a pattern "
+        "near phase 0 or 1 continues across the wrap (eq. 8 read on a circle)",
+    )
 
 
 class PatternWeights(Strict):

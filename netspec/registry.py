@@ -8,6 +8,7 @@ reference implementation without this module importing either.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -93,9 +94,31 @@ OSCILLATORS: dict[str, str] = {
     "phase": "dphi_i/dt = omega - coupling * sin(phi_i - phi_j - pi) (Aoi; Di Russo 2023 eq. 6)",
 }
 
-#: Pattern shapes for the pattern-formation layer.
-PATTERN_SHAPES: dict[str, str] = {
-    "raised_cosine": "0.5 * (1 + cos(pi * (phase - mean) / half_width)) within half_width of mean",
+@dataclass(frozen=True)
+class PatternShape:
+    """A pattern-formation primitive ``fn(phase, mean, half_width, periodic, ops)`` of the
+    normalized phase in [0, 1)."""
+
+    name: str
+    formula: str
+    fn: Callable[[Any, float, float, bool, Ops], Any]
+
+
+def _raised_cosine(phase: Any, mean: float, half_width: float, periodic: bool, ops: Ops) -> Any:
+    d = phase - mean
+    if periodic:  # distance around the cycle, in [-0.5, 0.5)
+        d = d - ops.floor(d + 0.5)
+    bump = 0.5 * (1.0 + ops.cos(math.pi * d / half_width))
+    return bump * (ops.fabs(d) <= half_width)
+
+
+#: Pattern shapes for the pattern-formation layer (Di Russo 2023 eq. 8).
+PATTERN_SHAPES: dict[str, PatternShape] = {
+    "raised_cosine": PatternShape(
+        "raised_cosine",
+        "0.5 (1 + cos(pi d / half_width)) for |d| <= half_width, d = phase - mean (around the cycle if periodic)",
+        _raised_cosine,
+    ),
 }
 
 

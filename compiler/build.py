@@ -1,0 +1,179 @@
+"""Building: C code generation, gcc, a cache, and a low-overhead call wrapper.
+
+``build(lowered)`` writes ``network_step`` and ``network_init`` as C, compiles them with gcc
+(``-O2`` by default) into a shared library and loads it with ``casadi.external``. Libraries are
+cached under ``$NETSPEC_CACHE`` (default ``~/.cache/netspec``) by a hash of the functions'
+serialized expression graphs, the CasADi version, the compiler and its flags, so an unchanged
+circuit is built once. Without a C compiler the functions run in CasADi's virtual machine,
+with one warning.
+
+:class:`StepFunction` calls ``network_step`` through ``Function.buffer()`` with preallocated
+numpy arrays: a normal CasADi call from Python costs 100-200 us in conversions, the buffer call
+a few us. The arrays are owned by the wrapper and must stay alive as long as it does.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+import time
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from compiler.layout import NetworkLayout
+from compiler.lower import LoweredNetwork
+
+DEFAULT_FLAGS = ("-O2",)
+
+
+def cache_dir() -> Path:
+    """Where built libraries are kept (``$NETSPEC_CACHE`` or ``~/.cache/netspec``)."""
+    env = os.environ.get("NETSPEC_CACHE")
+    if env:
+        return Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "netspec"
+
+
+def build_key(functions: list[ca.Function], compiler: str, flags: tuple[str, ...]) -> str:
+    """Hash of everything that determines the library."""
+    h = hashlib.sha256()
+    for part in (*(f.serialize() for f in functions), ca.__version__, compiler, " ".join(flags)):
+        h.update(part.encode())
+        h.update(b"\0")
+    return h.hexdigest()[:24]
+
+
+@dataclass(frozen=True)
+class BuildInfo:
+    """How a set of functions was built."""
+
+    backend: str  # "c" or "casadi-vm"
+    key: str
+    library: Path | None
+    cached: bool
+    seconds: float
+    flags: tuple[str, ...] = field(default=())
+
+
+_warned_no_compiler = False
+
+
+def compile_functions(
+    functions: list[ca.Function],
+    compiler: str = "gcc",
+    flags: tuple[str, ...] = DEFAULT_FLAGS,
+    cache: Path | None = None,
+) -> tuple[dict[str, ca.Function], BuildInfo]:
+    """Generate C for ``functions``, compile them into one cached library, load them by name.
+
+    Without the compiler the functions are returned as they are (CasADi's virtual machine),
+    with one warning per process.
+    """
+    global _warned_no_compiler
+    t0 = time.perf_counter()
+    key = build_key(functions, compiler, flags)
+    if shutil.which(compiler) is None:
+        if not _warned_no_compiler:
+            warnings.warn(f"no C compiler '{compiler}' found: running the network in CasADi's virtual machine "
+                          "(correct, but slower)", RuntimeWarning, stacklevel=2)
+            _warned_no_compiler = True
+        return ({f.name(): f for f in functions},
+                BuildInfo("casadi-vm", key, None, False, time.perf_counter() - t0, flags))
+    folder = (cache or cache_dir()) / key
+    lib = folder / "libnetwork.so"
+    cached = lib.exists()
+    if not cached:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryDirectory(dir=folder) as tmp:
+            gen = ca.CodeGenerator("network.c", {"with_header": False})
+            for f in functions:
+                gen.add(f)
+            gen.generate(tmp + os.sep)
+            out = Path(tmp) / "libnetwork.so"
+            cmd = [compiler, *flags, "-shared", "-fPIC", "-o", str(out), str(Path(tmp) / "network.c"), "-lm"]
+            res = subprocess.run(cmd, capture_output=True, text=True)
+            if res.returncode != 0:
+                raise RuntimeError(f"building the network failed: {' '.join(cmd)}\n{res.stderr[-2000:]}")
+            shutil.copy(Path(tmp) / "network.c", folder / "network.c")
+            os.replace(out, lib)  # atomic: a concurrent build never sees half a library
+    loaded = {f.name(): ca.external(f.name(), str(lib)) for f in functions}
+    return loaded, BuildInfo("c", key, lib, cached, time.perf_counter() - t0, flags)
+
+
+@dataclass(frozen=True)
+class CompiledNetwork:
+    """Callable ``network_step`` and ``network_init`` with the layout of their vectors."""
+
+    lowered: LoweredNetwork
+    step: ca.Function
+    init: ca.Function
+    info: BuildInfo
+
+    @property
+    def layout(self) -> NetworkLayout:
+        return self.lowered.layout
+
+    def stepper(self) -> StepFunction:
+        return StepFunction(self)
+
+
+def build(
+    lowered: LoweredNetwork,
+    compiler: str = "gcc",
+    flags: tuple[str, ...] = DEFAULT_FLAGS,
+    cache: Path | None = None,
+) -> CompiledNetwork:
+    """Compile ``network_step`` and ``network_init`` (or reuse the cached library) and load them."""
+    funcs, info = compile_functions([lowered.step, lowered.init], compiler, flags, cache)
+    return CompiledNetwork(lowered, funcs["network_step"], funcs["network_init"], info)
+
+
+class StepFunction:
+    """``network_step`` through ``Function.buffer()`` on preallocated arrays.
+
+    Write the inputs into :attr:`x`, :attr:`sensors`, :attr:`events` and :attr:`p`, call
+    :meth:`step`, read :attr:`excitation` and :attr:`probes`; :meth:`step` leaves the new
+    state in :attr:`x` (and in :attr:`x_next`).
+    """
+
+    def __init__(self, net: CompiledNetwork) -> None:
+        lay = net.layout
+        self.net = net
+        self.x = np.zeros(lay.n_x)
+        self.sensors = np.zeros(len(lay.sensors))
+        self.events = np.zeros(len(lay.events))
+        self.p = np.zeros(len(lay.parameters))
+        self.x_next = np.zeros(lay.n_x)
+        self.excitation = np.zeros(len(lay.motors))
+        self.probes = np.zeros(3 * len(lay.motors))
+        # the buffer keeps raw pointers into these arrays: they live as long as self does
+        self._buf, self._trigger = net.step.buffer()
+        for i, a in enumerate((self.x, self.sensors, self.events, self.p)):
+            self._buf.set_arg(i, memoryview(a))
+        for i, a in enumerate((self.x_next, self.excitation, self.probes)):
+            self._buf.set_res(i, memoryview(a))
+        self._ibuf, self._itrigger = net.init.buffer()
+        self._ibuf.set_arg(0, memoryview(self.p))
+        self._ibuf.set_arg(1, memoryview(self.sensors))
+        self._ibuf.set_res(0, memoryview(self.x))
+
+    def reset(self, p: np.ndarray, sensors: np.ndarray | None = None) -> np.ndarray:
+        """Set the parameters and the initial state (delay lines filled with ``sensors``)."""
+        self.p[:] = p
+        if sensors is not None:
+            self.sensors[:] = sensors
+        self._itrigger()
+        return self.x
+
+    def step(self) -> None:
+        """One control step; the new state replaces :attr:`x`."""
+        self._trigger()
+        np.copyto(self.x, self.x_next)

@@ -1,0 +1,160 @@
+"""The numerical interface of a lowered circuit: what each entry of each vector means.
+
+Shared by the CasADi lowering (:mod:`compiler.lower`) and the numpy reference
+(:mod:`compiler.reference`), and by the runtime that fills the sensor and event vectors. It
+decides orders and sizes only; it computes nothing.
+
+Vectors of ``network_step(x, sensors, events, p) -> (x_next, excitation, probes)``:
+
+- ``x``: neuron states ``y`` (sensory, inter and motor neurons, in graph order), then the
+  oscillator phases (one per rhythm generator), then the delay lines (slot 0 newest);
+- ``sensors``: one channel per plant signal the circuit reads: ``<muscle_id>.<signal>`` for
+  muscle receptors, ``<side>.<signal>`` for leg receptors, ``<signal>.angle`` and
+  ``<signal>.rate`` for the balance signal;
+- ``events``: ``<side>.heel_strike`` (1 on the step of the event), then one flag per side and
+  gait state, ``<side>.<state>`` (1 while the leg is in that state);
+- ``p``: the parameter table's vector;
+- ``excitation``: one per motoneuron, in side-then-muscle order (``muscles``);
+- ``probes``: per motoneuron the CPG input, the reflex input and the balance input, in three
+  blocks of ``len(muscles)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from compiler.expand import Circuit
+from netspec.registry import GAIT_STATES, RECEPTORS
+
+
+@dataclass(frozen=True)
+class DelayLine:
+    """``length`` past samples of sensor channel ``channel``, stored at ``x[start:start+length]``.
+
+    Slot 0 holds the previous step's sample and slot ``length - 1`` the one ``length`` steps
+    old, which is what a reader with this delay sees.
+    """
+
+    channel: int
+    length: int
+    start: int
+
+
+@dataclass(frozen=True)
+class NetworkLayout:
+    dt: float
+    neurons: tuple[str, ...]
+    rhythms: tuple[str, ...]
+    motors: tuple[str, ...]
+    muscles: tuple[str, ...]
+    sensors: tuple[str, ...]
+    events: tuple[str, ...]
+    delay_lines: tuple[DelayLine, ...]
+    #: per sensory neuron: (index into sensors, delay line index or -1 when not delayed)
+    sensor_input: dict[str, tuple[int, int]]
+    #: the balance signal's (angle, rate) channels and their delay lines, or None
+    balance_input: tuple[tuple[int, int], tuple[int, int]] | None
+    parameters: tuple[str, ...]
+
+    @property
+    def n_x(self) -> int:
+        return len(self.neurons) + len(self.rhythms) + sum(d.length for d in self.delay_lines)
+
+    @property
+    def probes(self) -> tuple[str, ...]:
+        return tuple(f"{m}.{k}" for k in ("cpg", "reflex", "balance") for m in self.motors)
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        names = [f"{n}.y" for n in self.neurons] + [f"{r}.phase" for r in self.rhythms]
+        for d in self.delay_lines:
+            names += [f"{self.sensors[d.channel]}[t-{k + 1}]" for k in range(d.length)]
+        return tuple(names)
+
+    def neuron_index(self, node: str) -> int:
+        return self.neurons.index(node)
+
+    def phase_index(self, node: str) -> int:
+        return len(self.neurons) + self.rhythms.index(node)
+
+    def event_index(self, side: str, what: str) -> int:
+        return self.events.index(f"{side}.{what}")
+
+
+def steps_of(delay: float, dt: float) -> int:
+    """A delay in whole control steps (delays are rounded to the step)."""
+    return int(round(delay / dt))
+
+
+def make_layout(circuit: Circuit, dt: float) -> NetworkLayout:
+    """Orders and sizes of every vector for ``circuit`` at control step ``dt``."""
+    if dt <= 0:
+        raise ValueError("dt must be positive")
+    g = circuit.graph
+    spec = circuit.spec
+    neurons = tuple(n for n, d in g.nodes(data=True) if d["kind"] in ("sensory", "inter", "motor"))
+    rhythms = tuple(n for n, d in g.nodes(data=True) if d["kind"] == "rhythm")
+    motor_pop = next(p for p, d in spec.populations.items() if d.kind == "motor")
+    motors, muscles = [], []
+    for s in spec.sides.names.values():
+        for m in spec.muscles:
+            node = f"{m}{s.suffix}.{motor_pop}"
+            motors.append(node)
+            muscles.append(f"{m}{s.suffix}")
+    sensors: list[str] = []
+
+    def channel(name: str) -> int:
+        if name not in sensors:
+            sensors.append(name)
+        return sensors.index(name)
+
+    lines: list[tuple[int, int]] = []  # (channel, length), in order of first use
+
+    def line(ch: int, n: int) -> int:
+        if n == 0:
+            return -1
+        key = (ch, n)
+        if key not in lines:
+            lines.append(key)
+        return lines.index(key)
+
+    sensor_input: dict[str, tuple[int, int]] = {}
+    side_order, muscle_order, pop_order = list(spec.sides.names), list(spec.muscles), list(spec.populations)
+    sensory = sorted(
+        (n for n in neurons if g.nodes[n]["kind"] == "sensory"),
+        key=lambda n: (side_order.index(g.nodes[n]["side"]), muscle_order.index(g.nodes[n]["muscle"]),
+                       pop_order.index(g.nodes[n]["population"])),
+    )
+    for n in sensory:
+        d = g.nodes[n]
+        rec = RECEPTORS[d["receptor"]]
+        name = f"{d['muscle_id']}.{rec.signal}" if rec.scope == "muscle" else f"{d['side']}.{rec.signal}"
+        ch = channel(name)
+        sensor_input[n] = (ch, line(ch, steps_of(d["delay"], dt)))
+    balance_input = None
+    pds = [n for n, d in g.nodes(data=True) if d["kind"] == "balance"]
+    if pds:
+        d = g.nodes[pds[0]]
+        n_b = steps_of(d["delay"], dt)
+        a, r = channel(f"{d['signal']}.angle"), channel(f"{d['signal']}.rate")
+        balance_input = ((a, line(a, n_b)), (r, line(r, n_b)))
+    events = [f"{side}.heel_strike" for side in spec.sides.names]
+    events += [f"{side}.{st}" for side in spec.sides.names for st in GAIT_STATES]
+    start = len(neurons) + len(rhythms)
+    delay_lines = []
+    for ch, n in lines:
+        delay_lines.append(DelayLine(ch, n, start))
+        start += n
+    return NetworkLayout(
+        dt=dt,
+        neurons=neurons,
+        rhythms=rhythms,
+        motors=tuple(motors),
+        muscles=tuple(muscles),
+        sensors=tuple(sensors),
+        events=tuple(events),
+        delay_lines=tuple(delay_lines),
+        sensor_input=sensor_input,
+        balance_input=balance_input,
+        parameters=circuit.parameters.names,
+    )

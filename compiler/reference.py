@@ -1,0 +1,151 @@
+"""A plain numpy implementation of the circuit semantics, for tests only.
+
+Written from the circuit graph directly, not from the CasADi expressions, so that comparing the
+two checks the lowering. Same vector layout (:mod:`compiler.layout`) and the same step scheme
+as documented in :mod:`compiler.lower`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from compiler.expand import Circuit
+from compiler.layout import NetworkLayout, make_layout
+from netspec.registry import ACTIVATIONS, PATTERN_SHAPES, RECEPTORS
+
+MIN_EXCITATION = 0.01
+TWO_PI = 2.0 * math.pi
+
+
+class ReferenceNetwork:
+    """``init(p, sensors) -> x0`` and ``step(x, sensors, events, p) -> (x_next, excitation, probes)``."""
+
+    def __init__(self, circuit: Circuit, dt: float = 0.001) -> None:
+        self.layout: NetworkLayout = make_layout(circuit, dt)
+        lay = self.layout
+        g = circuit.graph
+        self.g = g
+        self.dt = dt
+        self.n = len(lay.neurons)
+        self.index = {n: i for i, n in enumerate(lay.neurons)}
+        pidx = {n: i for i, n in enumerate(lay.parameters)}
+        self.decay = np.array([math.exp(-dt / g.nodes[n]["tau"]) for n in lay.neurons])
+        self.by_activation: dict[str, np.ndarray] = {}
+        for i, n in enumerate(lay.neurons):
+            self.by_activation.setdefault(g.nodes[n]["activation"], []).append(i)  # type: ignore[union-attr]
+        self.by_activation = {k: np.array(v) for k, v in self.by_activation.items()}
+        # pattern neurons get indices after the neurons in the output vector
+        self.patterns = [n for n, d in g.nodes(data=True) if d["kind"] == "pattern"]
+        out_index = dict(self.index)
+        for k, n in enumerate(self.patterns):
+            out_index[n] = self.n + k
+        self.pattern_rg = [next(u for u in g.predecessors(n) if g.nodes[u]["kind"] == "rhythm") for n in self.patterns]
+        self.sensory = [
+            (self.index[n], RECEPTORS[g.nodes[n]["receptor"]].fn, ch, line,
+             pidx[g.nodes[n]["offset_parameter"]] if g.nodes[n]["offset_parameter"] else -1)
+            for n, (ch, line) in lay.sensor_input.items()
+        ]
+        motors = {m: k for k, m in enumerate(lay.motors)}
+        self.motor_index = motors
+        src, dst, par, gain, gates, kind, mot = [], [], [], [], [], [], []
+        self.balance = []
+        for u, v, d in g.edges(data=True):
+            side = g.nodes[v]["side"]
+            if d["action"] in ("excite", "inhibit", "pattern"):
+                src.append(out_index[u])
+                dst.append(self.index[v])
+                par.append(pidx[d["parameter"]])
+                gain.append(d["gain"])
+                gates.append([lay.event_index(side, st) for st in d["states"]])
+                kind.append(0 if d["action"] == "pattern" else 1)
+                mot.append(motors.get(v, -1))
+            elif d["action"] == "balance":
+                states = g.nodes[u]["gate"].split(",")
+                self.balance.append((motors[v], [pidx[n] for n in d["parameters"]], d["gain"],
+                                     [lay.event_index(g.nodes[u]["side"], st) for st in states]))
+        self.e_src, self.e_dst, self.e_par = np.array(src, int), np.array(dst, int), np.array(par, int)
+        self.e_gain, self.e_gates, self.e_kind, self.e_motor = np.array(gain), gates, np.array(kind), np.array(mot, int)
+        self.rhythm = []
+        for r in lay.rhythms:
+            d = g.nodes[r]
+            partners = [lay.phase_index(o) for o in g.successors(r) if g.nodes[o]["kind"] == "rhythm"]
+            self.rhythm.append((lay.phase_index(r), pidx[d["omega_parameter"]], d["coupling"], partners,
+                                lay.event_index(d["side"], "heel_strike"), d["initial_phase"], pidx[d["phase_offset_parameter"]]))
+        self.balance_targets = {b[0] for b in self.balance}
+
+    # -------------------------------------------------------------------------
+    def delayed(self, x: np.ndarray, s: np.ndarray, channel: int, line: int) -> float:
+        if line < 0:
+            return float(s[channel])
+        d = self.layout.delay_lines[line]
+        return float(x[d.start + d.length - 1])
+
+    def outputs(self, y: np.ndarray) -> np.ndarray:
+        out = np.empty_like(y)
+        for name, idx in self.by_activation.items():
+            out[idx] = ACTIVATIONS[name].fn(y[idx], np)
+        return out
+
+    def init(self, p: np.ndarray, sensors: np.ndarray) -> np.ndarray:
+        x = np.zeros(self.layout.n_x)
+        for ix, _, _, _, _, phase0, off in self.rhythm:
+            x[ix] = (phase0 + p[off]) % TWO_PI
+        for dl in self.layout.delay_lines:
+            x[dl.start:dl.start + dl.length] = sensors[dl.channel]
+        return x
+
+    def step(self, x: np.ndarray, s: np.ndarray, e: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        lay, g, n = self.layout, self.g, self.n
+        y = x[:n]
+        out = np.concatenate([self.outputs(y), np.zeros(len(self.patterns))])
+        for k, node in enumerate(self.patterns):
+            d = g.nodes[node]
+            phi = x[lay.phase_index(self.pattern_rg[k])] % TWO_PI / TWO_PI
+            value = PATTERN_SHAPES[d["shape"]].fn(phi, d["mean"], d["half_width"], d["periodic"], np)
+            out[n + k] = ACTIVATIONS[d["activation"]].fn(value, np)
+        u = np.zeros(n)
+        for i, fn, ch, line, off in self.sensory:
+            u[i] = fn(self.delayed(x, s, ch, line), np) + (p[off] if off >= 0 else 0.0)
+        gate = np.array([sum(e[j] for j in gs) if gs else 1.0 for gs in self.e_gates])
+        terms = self.e_gain * p[self.e_par] * gate * out[self.e_src]
+        np.add.at(u, self.e_dst, terms)
+        m = len(lay.motors)
+        u_cpg, u_ref, u_bal = np.zeros(m), np.zeros(m), np.zeros(m)
+        to_motor = self.e_motor >= 0
+        np.add.at(u_cpg, self.e_motor[to_motor & (self.e_kind == 0)], terms[to_motor & (self.e_kind == 0)])
+        np.add.at(u_ref, self.e_motor[to_motor & (self.e_kind == 1)], terms[to_motor & (self.e_kind == 1)])
+        if self.balance:
+            (a_ch, a_line), (r_ch, r_line) = lay.balance_input
+            angle, rate = self.delayed(x, s, a_ch, a_line), self.delayed(x, s, r_ch, r_line)
+            for k, (p0, kp, kv), gain, gates in self.balance:
+                u_bal[k] += gain * sum(e[j] for j in gates) * (p[kp] * (angle - p[p0]) + p[kv] * rate)
+        x_next = np.empty_like(x)
+        x_next[:n] = self.decay * y + (1.0 - self.decay) * u
+        # oscillators: RK4 of eq. 6, wrapped, reset on heel strike
+        idx = [r[0] for r in self.rhythm]
+
+        def rates(ph: dict[int, float]) -> dict[int, float]:
+            return {ix: p[om] - c * sum(math.sin(ph[ix] - ph[o] - math.pi) for o in partners)
+                    for ix, om, c, partners, *_ in self.rhythm}
+
+        ph0 = {ix: float(x[ix]) for ix in idx}
+        k1 = rates(ph0)
+        k2 = rates({i: ph0[i] + 0.5 * self.dt * k1[i] for i in idx})
+        k3 = rates({i: ph0[i] + 0.5 * self.dt * k2[i] for i in idx})
+        k4 = rates({i: ph0[i] + self.dt * k3[i] for i in idx})
+        for ix, _, _, _, strike, *_ in self.rhythm:
+            new = ph0[ix] + self.dt / 6.0 * (k1[ix] + 2 * k2[ix] + 2 * k3[ix] + k4[ix])
+            x_next[ix] = 0.0 if e[strike] > 0.5 else new - TWO_PI * math.floor(new / TWO_PI)
+        for dl in lay.delay_lines:
+            x_next[dl.start] = s[dl.channel]
+            x_next[dl.start + 1:dl.start + dl.length] = x[dl.start:dl.start + dl.length - 1]
+        y_next = x_next[:n]
+        exc = np.empty(m)
+        for k, mn in enumerate(lay.motors):
+            o = ACTIVATIONS[g.nodes[mn]["activation"]].fn(y_next[self.index[mn]], np)
+            if k in self.balance_targets:
+                o = max(0.0, u_bal[k] + o)
+            exc[k] = min(max(o, MIN_EXCITATION), 1.0)
+        return x_next, exc, np.concatenate([u_cpg, u_ref, u_bal])

@@ -1,0 +1,374 @@
+"""Lowering to CasADi: exact solutions, parity with the numpy reference, gates, gradients."""
+
+from __future__ import annotations
+
+import math
+import textwrap
+
+import numpy as np
+import pytest
+from conftest import PAPER_SPEC
+
+from compiler import compile_spec
+from compiler.batch import imitation_function, rollout_function
+from compiler.build import build
+from compiler.lower import lower
+from compiler.reference import ReferenceNetwork
+
+DT = 0.001
+
+ONE = """\
+netspec: 1
+name: one
+sides: {names: {right: {suffix: _r}}}
+populations:
+  SN_II: {kind: sensory, receptor: spindle_length, activation: relu, tau: 0.02}
+  IN: {kind: inter, activation: identity, tau: 0.05}
+  MN: {kind: motor}
+muscles:
+  a: {role: extensor, antagonists: [b], delay: DELAY}
+  b: {role: flexor, antagonists: [a], delay: 0.0}
+rules:
+  to_in: {source: {role: agonist, population: SN_II}, action: excite, target: {role: agonist, population: IN}}
+  to_mn: {source: {role: agonist, population: IN}, action: excite, target: {role: agonist, population: MN}}
+  swing_only: {source: {role: agonist, population: SN_II}, action: inhibit, target: {role: antagonist, population: MN}, when: {states: [Swing]}}
+"""
+
+OSC = """\
+netspec: 1
+name: osc
+sides: {names: {right: {suffix: _r}, left: {suffix: _l}}}
+populations:
+  MN: {kind: motor}
+  PF: {kind: pattern, activation: identity}
+muscles:
+  a: {role: extensor, delay: 0.0}
+cpg:
+  omega: 4.5~0.1<3,7>
+  coupling: COUPLING
+  initial_phase: {right: 0.0, left: 0.5}
+  phase_offset: 0~0.01<-0.5,0.5>
+  patterns: {P0: {mean: 0.25, half_width: 0.2}}
+  weights: {prior: "0.5~0.1<-1,1>"}
+"""
+
+
+def circuit_from(tmp_path, text, name="c.yaml"):
+    p = tmp_path / name
+    p.write_text(textwrap.dedent(text))
+    return compile_spec(p)
+
+
+def compiled(circuit, tmp_path):
+    return build(lower(circuit, DT), cache=tmp_path / "cache")
+
+
+@pytest.fixture(scope="module")
+def paper_net(tmp_path_factory):
+    c = compile_spec(PAPER_SPEC)
+    return c, build(lower(c, DT), cache=tmp_path_factory.mktemp("cache"))
+
+
+# ---------------------------------------------------------------- exact solutions
+
+
+def test_leaky_integrator_matches_the_exact_solution(tmp_path):
+    c = circuit_from(tmp_path, ONE.replace("DELAY", "0.0"))
+    net = compiled(c, tmp_path)
+    lay = net.layout
+    sf = net.stepper()
+    sf.reset(c.parameters.values(), np.zeros(len(lay.sensors)))
+    current = 0.8
+    sf.sensors[lay.sensors.index("a_r.fiber_length_norm")] = current
+    i = lay.neuron_index("a_r.SN_II")
+    ys = []
+    for _ in range(200):
+        sf.step()
+        ys.append(sf.x[i])
+    t = DT * np.arange(1, 201)
+    assert np.max(np.abs(np.array(ys) - current * (1 - np.exp(-t / 0.02)))) < 1e-13
+
+
+def test_a_step_reaches_the_sensory_neuron_exactly_delay_steps_later(tmp_path):
+    c = circuit_from(tmp_path, ONE.replace("DELAY", "0.02"))
+    net = compiled(c, tmp_path)
+    lay = net.layout
+    sf = net.stepper()
+    sf.reset(c.parameters.values(), np.zeros(len(lay.sensors)))
+    ch = lay.sensors.index("a_r.fiber_length_norm")
+    i = lay.neuron_index("a_r.SN_II")
+    trace = []
+    for k in range(60):
+        sf.sensors[ch] = 1.0 if k >= 10 else 0.0  # the receptor steps at step 10
+        trace.append(sf.x[i])  # state before step k
+        sf.step()
+    first = next(k for k, v in enumerate(trace) if v != 0.0)
+    assert first == 10 + 20 + 1  # input seen at step 30, so the state moves after it
+    assert trace[first] == pytest.approx(1 - math.exp(-DT / 0.02), abs=1e-15)
+
+
+def test_oscillators_lock_in_antiphase_at_omega(tmp_path):
+    c = circuit_from(tmp_path, OSC.replace("COUPLING", "2.0"))
+    net = compiled(c, tmp_path)
+    lay = net.layout
+    sf = net.stepper()
+    p = c.parameters.values()
+    sf.reset(p, np.zeros(len(lay.sensors)))
+    ir, il = lay.phase_index("cpg_r.RG"), lay.phase_index("cpg_l.RG")
+    for _ in range(8000):  # 8 s, locking rate 2 * coupling = 4 /s
+        sf.step()
+    diff = (sf.x[ir] - sf.x[il]) % (2 * math.pi)
+    assert diff == pytest.approx(math.pi, abs=1e-6)
+    before = sf.x[ir]
+    sf.step()
+    assert ((sf.x[ir] - before) % (2 * math.pi)) / DT == pytest.approx(4.5, abs=1e-6)
+
+
+def test_heel_strike_resets_the_phase(tmp_path):
+    c = circuit_from(tmp_path, OSC.replace("COUPLING", "1.0"))
+    net = compiled(c, tmp_path)
+    lay = net.layout
+    sf = net.stepper()
+    sf.reset(c.parameters.values(), np.zeros(len(lay.sensors)))
+    for _ in range(100):
+        sf.step()
+    ir, il = lay.phase_index("cpg_r.RG"), lay.phase_index("cpg_l.RG")
+    left_before = sf.x[il]
+    sf.events[lay.event_index("right", "heel_strike")] = 1.0
+    sf.step()
+    assert sf.x[ir] == 0.0 and sf.x[il] != 0.0 and sf.x[il] != left_before
+    sf.events[:] = 0.0
+    sf.step()
+    assert 0.0 < sf.x[ir] < 0.01
+
+
+def test_raised_cosine_patterns(tmp_path):
+    c = circuit_from(tmp_path, OSC.replace("COUPLING", "0.0"))
+    ref = ReferenceNetwork(c, DT)
+    lay = ref.layout
+    p = c.parameters.values()
+    x = ref.init(p, np.zeros(len(lay.sensors)))
+    ir = lay.phase_index("cpg_r.RG")
+    for phase, expected in ((0.25, 1.0), (0.15, 0.5), (0.45, 0.0), (0.05, 0.0)):
+        x[ir] = phase * 2 * math.pi
+        _, _, probes = ref.step(x, np.zeros(len(lay.sensors)), np.zeros(len(lay.events)), p)
+        assert probes[0] == pytest.approx(0.5 * expected, abs=1e-12)  # weight 0.5
+
+
+# ---------------------------------------------------------------- gates, balance, clamp
+
+
+def test_gated_rule_conducts_only_in_its_state(tmp_path):
+    c = circuit_from(tmp_path, ONE.replace("DELAY", "0.0"))
+    net = compiled(c, tmp_path)
+    lay = net.layout
+    s = np.zeros(len(lay.sensors))
+    s[lay.sensors.index("a_r.fiber_length_norm")] = 1.0
+    p = c.parameters.values()
+
+    def run(state: str | None) -> np.ndarray:
+        sf = net.stepper()
+        sf.reset(p, s)
+        if state:
+            sf.events[lay.event_index("right", state)] = 1.0
+        for _ in range(50):
+            sf.step()
+        return sf.probes.copy()
+
+    off, on, other = run(None), run("Swing"), run("EarlyStance")
+    k = lay.motors.index("b_r.MN")
+    reflex = len(lay.motors) + k
+    assert off[reflex] == 0.0 and other[reflex] == 0.0
+    assert on[reflex] < -0.1  # the inhibition reaches b's motoneuron in swing only
+
+
+def test_balance_is_added_after_the_motoneuron_and_gated_by_stance(paper_net):
+    c, net = paper_net
+    lay = net.layout
+    p = c.parameters.values()
+    sf = net.stepper()
+    sf.reset(p, np.zeros(len(lay.sensors)))
+    sf.sensors[lay.sensors.index("pelvis_tilt.angle")] = 0.3
+    sf.events[lay.event_index("right", "EarlyStance")] = 1.0
+    for _ in range(10):
+        sf.step()
+    m = lay.motors
+    bal = sf.probes[2 * len(m):]
+    k = m.index("iliopsoas_r.MN")
+    assert bal[k] == pytest.approx(-1.0 * (0.3 - 0.0))  # KP (theta - P0), KV * rate = 0
+    assert bal[m.index("glut_max_r.MN")] == pytest.approx(0.2 * 0.3)
+    assert bal[m.index("glut_max_l.MN")] == 0.0  # left leg not in stance
+    assert np.all(sf.excitation >= 0.01) and np.all(sf.excitation <= 1.0)
+    assert sf.excitation[k] == 0.01  # max(0, u_balance + m) clamped to the minimum
+
+
+# ---------------------------------------------------------------- parity with the reference
+
+
+def run_both(c, net, steps=1000, seed=0):
+    lay = net.layout
+    ref = ReferenceNetwork(c, lay.dt)
+    rng = np.random.default_rng(seed)
+    lo, hi = c.parameters.bounds()
+    p = np.clip(c.parameters.values() + rng.normal(0, 0.2, len(lay.parameters)), lo, hi)
+    s0 = rng.uniform(0, 1, len(lay.sensors))
+    sf = net.stepper()
+    sf.reset(p, s0)
+    x = ref.init(p, s0)
+    worst = float(np.max(np.abs(x - sf.x)))
+    for _ in range(steps):
+        s = rng.uniform(-0.3, 1.5, len(lay.sensors))
+        e = np.zeros(len(lay.events))
+        for side in c.spec.sides.names:  # one gait state per leg, rare heel strikes
+            e[lay.event_index(side, rng.choice(["EarlyStance", "LateStance", "Liftoff", "Swing", "Landing"]))] = 1.0
+            e[lay.event_index(side, "heel_strike")] = float(rng.uniform() < 0.01)
+        sf.sensors[:], sf.events[:] = s, e
+        sf.step()
+        x, exc, probes = ref.step(x, s, e, p)
+        worst = max(worst, float(np.max(np.abs(x - sf.x))), float(np.max(np.abs(exc - sf.excitation))),
+                    float(np.max(np.abs(probes - sf.probes))))
+    return worst
+
+
+def test_parity_on_the_paper_circuit(paper_net):
+    c, net = paper_net
+    assert run_both(c, net) < 1e-9
+
+
+def random_spec(seed: int) -> str:
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(2, 6))
+    names = [f"m{i}" for i in range(n)]
+    pops = {
+        "SN_Ia": "{kind: sensory, receptor: spindle_velocity, activation: relu}",
+        "SN_II": '{kind: sensory, receptor: spindle_length, activation: relu, offset: {prior: "-0.5~0.1<-1,0>"}}',
+        "SN_Ib": "{kind: sensory, receptor: tendon_force, activation: relu, synaptic_input: true}",
+        "IN_A": f"{{kind: inter, activation: {rng.choice(['clip01', 'sigmoid', 'relu'])}, tau: {rng.uniform(0.005, 0.05):.4f}}}",
+        "IN_B": "{kind: inter, activation: clip01}",
+        "MN": "{kind: motor, activation: clip01}",
+        "PF": "{kind: pattern, activation: identity}",
+    }
+    lines = ["netspec: 1", f"name: random{seed}", "sides: {names: {right: {suffix: _r}, left: {suffix: _l}}, share_parameters: %s}" % ("true" if seed % 2 else "false"), "populations:"]
+    lines += [f"  {k}: {v}" for k, v in pops.items()]
+    lines.append("muscles:")
+    for i, m in enumerate(names):
+        ants = [x for x in names if x != m and rng.uniform() < 0.5] or [names[(i + 1) % n]]
+        lines.append(f"  {m}: {{role: {rng.choice(['extensor', 'flexor', 'both'])}, antagonists: [{', '.join(ants)}], "
+                     f"synergists: [{names[(i + 2) % n] if n > 2 else ''}], delay: {rng.choice([0.0, 0.005, 0.01, 0.02])}}}".replace("synergists: [], ", ""))
+    lines.append("rules:")
+    sources, targets = ["SN_Ia", "SN_II", "SN_Ib", "IN_A", "IN_B", "MN"], ["IN_A", "IN_B", "MN", "SN_Ib"]
+    for r in range(int(rng.integers(4, 12))):
+        action = rng.choice(["excite", "inhibit"])
+        prior = '"0.5~0.2<0,2>"' if action == "excite" else '"-0.5~0.2<-2,0>"'
+        when = ", when: {states: [Swing, Landing]}" if rng.uniform() < 0.3 else ""
+        lines.append(f"  r{r}: {{source: {{role: {rng.choice(['agonist', 'antagonist', 'synergist'])}, population: {rng.choice(sources)}}}, "
+                     f"action: {action}, target: {{role: {rng.choice(['agonist', 'antagonist', 'extensor', 'flexor'])}, population: {rng.choice(targets)}}}, prior: {prior}{when}, "
+                     "parameter: '{src}.{src_pop}->{dst}.{dst_pop}.{rule}'}")
+    lines += ["  base: {source: {role: agonist, population: SN_Ia}, action: excite, target: {role: agonist, population: MN}}"]
+    lines += ["cpg:", "  omega: 4.5~0.3<3,7>", f"  coupling: {rng.uniform(0, 3):.3f}", "  initial_phase: {right: 0.0, left: 3.14}",
+              "  phase_offset: 0~0.1<-0.5,0.5>", "  patterns:"]
+    lines += [f"    P{k}: {{mean: {rng.uniform(0, 1):.3f}, half_width: {rng.uniform(0.05, 0.4):.3f}, periodic: {str(bool(rng.uniform() < 0.7)).lower()}}}" for k in range(3)]
+    lines += ['  weights: {muscles: ["*"], prior: "0~0.3<-1,1>"}']
+    lines += ["balance:", "  delay: 0.005", "  gate: [EarlyStance, LateStance]", "  muscles:",
+              f"    {names[0]}: {{P0: \"0~0.1<-0.5,0.5>\", KP: \"1~0.5<-10,10>\", KV: \"0.5~0.5<-10,10>\"}}"]
+    lines += ["patches:", f"  - {{op: scale, rules: [base], factor: {rng.uniform(0.2, 3):.3f}}}"]
+    return "\n".join(lines) + "\n"
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_parity_on_random_circuits(tmp_path, seed):
+    c = circuit_from(tmp_path, random_spec(seed))
+    net = compiled(c, tmp_path)
+    assert run_both(c, net, seed=seed) < 1e-9
+
+
+def test_the_virtual_machine_fallback_gives_the_same_numbers(tmp_path):
+    c = circuit_from(tmp_path, random_spec(3))
+    with pytest.warns(RuntimeWarning, match="virtual machine"):
+        import compiler.build as b
+
+        b._warned_no_compiler = False
+        vm = build(lower(c, DT), compiler="no-such-compiler-cc", cache=tmp_path / "cache")
+    assert vm.info.backend == "casadi-vm"
+    assert run_both(c, vm, steps=200, seed=3) < 1e-9
+
+
+# ---------------------------------------------------------------- building
+
+
+def test_build_is_cached_by_circuit(tmp_path):
+    c = circuit_from(tmp_path, ONE.replace("DELAY", "0.01"))
+    cache = tmp_path / "cache"
+    first = build(lower(c, DT), cache=cache)
+    again = build(lower(c, DT), cache=cache)
+    assert not first.info.cached and again.info.cached and first.info.key == again.info.key
+    assert again.info.library.exists() and (again.info.library.parent / "network.c").exists()
+    other = build(lower(c, 0.002), cache=cache)  # another dt is another circuit
+    assert other.info.key != first.info.key
+    flags = build(lower(c, DT), cache=cache, flags=("-O3",))
+    assert flags.info.key != first.info.key
+
+
+def test_signature_is_named_and_stable(paper_net):
+    _, net = paper_net
+    f = net.lowered.step
+    assert f.name() == "network_step"
+    assert [f.name_in(i) for i in range(4)] == ["x", "sensors", "events", "p"]
+    assert [f.name_out(i) for i in range(3)] == ["x_next", "excitation", "probes"]
+    lay = net.layout
+    assert f.size1_in(3) == len(lay.parameters) == 240
+    assert f.size1_out(1) == 18 and f.size1_out(2) == 54
+    assert lay.sensors[-2:] == ("pelvis_tilt.angle", "pelvis_tilt.rate")
+
+
+# ---------------------------------------------------------------- batch forms
+
+
+def test_rollout_equals_repeated_steps(paper_net):
+    c, net = paper_net
+    lay = net.layout
+    n = 50
+    rng = np.random.default_rng(5)
+    s = rng.uniform(0, 1, (len(lay.sensors), n))
+    e = np.zeros((len(lay.events), n))
+    e[lay.event_index("right", "EarlyStance"), :] = 1
+    p = c.parameters.values()
+    x0 = np.array(net.lowered.init(p, s[:, 0])).ravel()
+    X, E, _ = rollout_function(net.lowered, n)(x0, s, e, p)
+    sf = net.stepper()
+    sf.reset(p, s[:, 0])
+    for t in range(n):
+        sf.sensors[:], sf.events[:] = s[:, t], e[:, t]
+        sf.step()
+    assert np.max(np.abs(np.array(X)[:, -1] - sf.x)) < 1e-12
+    assert np.max(np.abs(np.array(E)[:, -1] - sf.excitation)) < 1e-12
+
+
+def test_imitation_gradient_matches_finite_differences(paper_net):
+    c, net = paper_net
+    lay = net.layout
+    n = 120
+    rng = np.random.default_rng(7)
+    s = rng.uniform(0, 1, (len(lay.sensors), n))
+    e = np.zeros((len(lay.events), n))
+    e[lay.event_index("right", "EarlyStance"), : n // 2] = 1
+    e[lay.event_index("left", "Swing"), :] = 1
+    e[lay.event_index("right", "heel_strike"), 60] = 1
+    target = rng.uniform(0, 0.5, (len(lay.motors), n))
+    f = imitation_function(net.lowered, n)
+    lo, hi = c.parameters.bounds()
+    p = np.clip(c.parameters.values() + rng.normal(0, 0.05, len(lay.parameters)), lo, hi)
+    j, g, _ = f(p, s, e, target)
+    g = np.array(g).ravel()
+    idx = [c.parameters.index(n) for n in (
+        "phase_oscillator.omega", "phase_right.offset", "S00011.glut_max-pelvis_tilt.KP",
+        "soleus.L5.SN_II.w0", "gastroc.L5.SN_Ia->gastroc.L5.MN.w", "vasti.L5.IN_RC->hamstrings.L5.IN_Ia.w",
+        "P2.ALL.PF->tib_ant.ALL.MN.w")]
+    h = 1e-6
+    for i in idx:
+        up, dn = p.copy(), p.copy()
+        up[i] += h
+        dn[i] -= h
+        fd = (float(f(up, s, e, target)[0]) - float(f(dn, s, e, target)[0])) / (2 * h)
+        assert g[i] == pytest.approx(fd, rel=1e-4, abs=1e-6), c.parameters.names[i]
+    assert np.count_nonzero(g) > 100
