@@ -156,6 +156,17 @@ def cmd_params_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_import_osim(args: argparse.Namespace) -> int:
+    from netspec.fileio import atomic_write_text
+    from netspec.osim import import_osim, plant_yaml
+
+    spec = import_osim(args.model)
+    atomic_write_text(args.output, plant_yaml(spec))
+    print(f"wrote {args.output}: {len(spec.bodies)} bodies, {len(spec.joints)} joints, {len(spec.coordinates)} coordinates, "
+          f"{len(spec.muscles)} muscles, {len(spec.contact_geometry)} contact geometries, {len(spec.limit_forces)} limit forces")
+    return 0
+
+
 def cmd_schema(args: argparse.Namespace) -> int:
     from netspec.docgen import json_schema
 
@@ -225,6 +236,11 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--spec", help="check names against this spec, or export its priors")
     q.add_argument("-o", "--output", required=True, help="output .par (or .yaml)")
     q.set_defaults(func=cmd_params_export)
+
+    p = sub.add_parser("import-osim", help="import an OpenSim 3 model (.osim) into a plant spec")
+    p.add_argument("model", help="the .osim file")
+    p.add_argument("-o", "--output", required=True, help="plant spec to write (.yaml)")
+    p.set_defaults(func=cmd_import_osim)
 
     p = sub.add_parser("schema", help="JSON Schema of the spec language (for editor completion)")
     p.add_argument("-o", "--output", help="output file (default: stdout)")

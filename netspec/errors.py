@@ -44,6 +44,8 @@ CODES: dict[str, str] = {
     "bad-parameter-file": "a parameter file (.par or YAML) cannot be read",
     "unmatched-parameter": "a parameter file names a parameter that the circuit does not have",
     "io-error": "a file cannot be read or written",
+    "unsupported-element": "an OpenSim model element the plant spec cannot represent",
+    "bad-model": "an OpenSim model that is not well-formed or lacks a required element",
     "rule-no-edge": "warning: a rule produces no connection",
     "missing-parameter": "warning: the circuit has a parameter that the parameter file lacks",
     "fixed-parameter": "warning: a parameter file sets a parameter the spec fixes; the spec's value is kept",

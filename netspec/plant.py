@@ -1,0 +1,168 @@
+"""The plant language: a musculoskeletal model as data (bodies, joints, muscles, contact).
+
+Written by ``netspec import-osim`` from an OpenSim model; every constant the simulation uses is
+stated here, including the Thelen 2003 muscle properties that OpenSim fills in by default and
+whose defaults changed between OpenSim 3.3 (used by the paper) and 4.x.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field
+
+from netspec.models import Strict
+
+Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
+
+
+class Constant(Strict):
+    kind: Literal["constant"] = "constant"
+    value: float
+
+
+class Linear(Strict):
+    kind: Literal["linear"] = "linear"
+    slope: float
+    intercept: float = 0.0
+
+
+class Spline(Strict):
+    """OpenSim's SimmSpline: a cubic spline with Forsythe-Malcolm-Moler end conditions."""
+
+    kind: Literal["spline"] = "spline"
+    x: list[float] = Field(min_length=2)
+    y: list[float] = Field(min_length=2)
+
+
+Function = Annotated[Constant | Linear | Spline, Field(discriminator="kind")]
+
+
+class Body(Strict):
+    mass: float = Field(ge=0, description="kg")
+    com: Vec3 = Field(description="centre of mass in the body frame (m)")
+    inertia: list[float] = Field(min_length=6, max_length=6, description="xx yy zz xy xz yz about the COM (kg m^2)")
+
+
+class Coordinate(Strict):
+    motion: Literal["rotational", "translational"]
+    range: list[float] = Field(min_length=2, max_length=2, description="rad or m")
+    default: float = 0.0
+    locked: bool = False
+    clamped: bool = False
+
+
+class Axis(Strict):
+    """One axis of a custom joint's spatial transform: a function of (at most) one coordinate."""
+
+    kind: Literal["rotation", "translation"]
+    axis: Vec3
+    coordinate: str | None = None
+    function: Function
+
+
+class Joint(Strict):
+    """The joint that attaches a body (its child) to its parent; keyed by the child's name."""
+
+    name: str = Field(description="OpenSim's joint name (not necessarily unique)")
+    type: Literal["planar", "pin", "custom", "weld"]
+    parent: str
+    child: str
+    location_in_parent: Vec3
+    orientation_in_parent: Vec3
+    location: Vec3
+    orientation: Vec3
+    coordinates: list[str] = Field(default_factory=list)
+    transform: list[Axis] = Field(default_factory=list, description="custom joints only, in OpenSim's order")
+
+
+class PathPoint(Strict):
+    """A muscle path point: fixed, conditional (active while a coordinate is in a range) or
+    moving (its location a function of a coordinate)."""
+
+    kind: Literal["fixed", "conditional", "moving"] = "fixed"
+    body: str
+    location: Vec3
+    coordinate: str | None = None
+    range: list[float] | None = Field(None, min_length=2, max_length=2)
+    x: Function | None = None
+    y: Function | None = None
+    z: Function | None = None
+
+
+class ThelenMuscle(Strict):
+    """Thelen 2003 muscle (OpenSim's Thelen2003Muscle), every property explicit."""
+
+    max_isometric_force: float = Field(gt=0, description="N")
+    optimal_fiber_length: float = Field(gt=0, description="m")
+    tendon_slack_length: float = Field(gt=0, description="m")
+    pennation_angle_at_optimal: float = Field(ge=0, description="rad")
+    max_contraction_velocity: float = Field(gt=0, description="optimal fiber lengths per s")
+    activation_time_constant: float = Field(gt=0, description="s")
+    deactivation_time_constant: float = Field(gt=0, description="s")
+    FmaxTendonStrain: float = Field(gt=0, description="tendon strain at max isometric force")
+    FmaxMuscleStrain: float = Field(gt=0, description="passive fiber strain at max isometric force")
+    KshapeActive: float = Field(gt=0, description="shape of the active force-length Gaussian")
+    KshapePassive: float = Field(gt=0, description="exponential shape of the passive force-length curve")
+    Af: float = Field(gt=0, description="force-velocity shape factor")
+    Flen: float = Field(gt=0, description="maximum normalized lengthening force")
+    fv_linear_extrap_threshold: float = Field(gt=0)
+    maximum_pennation_angle: float = Field(gt=0, description="rad")
+    minimum_activation: float = Field(ge=0)
+    min_control: float = 0.0
+    max_control: float = 1.0
+    path: list[PathPoint] = Field(min_length=2)
+    defaults_used: list[str] = Field(default_factory=list, description="properties taken from the defaults")
+
+
+class ContactSphere(Strict):
+    body: str
+    location: Vec3
+    radius: float = Field(gt=0)
+
+
+class HalfSpace(Strict):
+    body: str
+    location: Vec3
+    orientation: Vec3
+
+
+class HuntCrossley(Strict):
+    """OpenSim/Simbody Hunt-Crossley contact between spheres and a half space."""
+
+    geometry: list[str]
+    stiffness: float = Field(gt=0)
+    dissipation: float = Field(ge=0)
+    static_friction: float = Field(ge=0)
+    dynamic_friction: float = Field(ge=0)
+    viscous_friction: float = Field(ge=0)
+    transition_velocity: float = Field(gt=0)
+
+
+class LimitForce(Strict):
+    """OpenSim CoordinateLimitForce: stiffness in N m / deg, limits in deg (as in the file)."""
+
+    coordinate: str
+    upper_stiffness: float
+    upper_limit: float
+    lower_stiffness: float
+    lower_limit: float
+    damping: float
+    transition: float
+
+
+class PlantSpec(Strict):
+    netspec: Literal[1] = 1
+    kind: Literal["plant"] = "plant"
+    name: str
+    source: str = Field(description="the model file this was imported from")
+    semantics: str = Field(description="which OpenSim version's defaults the constants follow")
+    gravity: Vec3
+    bodies: dict[str, Body]
+    joints: dict[str, Joint] = Field(description="child body name -> the joint that attaches it")
+    coordinates: dict[str, Coordinate]
+    muscles: dict[str, ThelenMuscle]
+    contact_geometry: dict[str, ContactSphere | HalfSpace]
+    contact_forces: dict[str, HuntCrossley]
+    limit_forces: dict[str, LimitForce]
+    notes: list[str] = Field(default_factory=list)
