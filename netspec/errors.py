@@ -44,6 +44,8 @@ CODES: dict[str, str] = {
     "bad-parameter-file": "a parameter file (.par or YAML) cannot be read",
     "unmatched-parameter": "a parameter file names a parameter that the circuit does not have",
     "io-error": "a file cannot be read or written",
+    "unknown-body": "a body name that the plant spec does not define",
+    "unknown-coordinate": "a coordinate name that the plant spec does not define",
     "unsupported-element": "an OpenSim model element the plant spec cannot represent",
     "bad-model": "an OpenSim model that is not well-formed or lacks a required element",
     "rule-no-edge": "warning: a rule produces no connection",

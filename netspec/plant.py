@@ -7,6 +7,7 @@ whose defaults changed between OpenSim 3.3 (used by the paper) and 4.x.
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Annotated, Literal
 
 from pydantic import Field
@@ -166,3 +167,49 @@ class PlantSpec(Strict):
     contact_forces: dict[str, HuntCrossley]
     limit_forces: dict[str, LimitForce]
     notes: list[str] = Field(default_factory=list)
+
+
+def load_plant(path: str | Path) -> PlantSpec:
+    """Load and check a plant spec (same diagnostics as network specs).
+
+    Raises
+    ------
+    SpecError
+        With every schema and reference error, each with its location.
+    """
+    import pydantic
+
+    from netspec.errors import Diagnostic, SpecError, allowed_list
+    from netspec.loader import pydantic_diagnostics
+    from netspec.yamlpos import load_yaml
+
+    data, pos, diags = load_yaml(path)
+    if diags or data is None:
+        raise SpecError(diags)
+    try:
+        spec = PlantSpec.model_validate(data)
+    except pydantic.ValidationError as exc:
+        raise SpecError(pydantic_diagnostics(exc, pos, PlantSpec, str(path))) from None
+    errs: list[Diagnostic] = []
+    bodies = set(spec.bodies)
+    for child, j in spec.joints.items():
+        for end, body in (("parent", j.parent), ("child", j.child)):
+            if body not in bodies:
+                errs.append(Diagnostic("unknown-body", f"joints.{child}.{end} '{body}': no such body", pos.lookup(("joints", child, end)), allowed_list(bodies)))
+        for i, c in enumerate(j.coordinates):
+            if c not in spec.coordinates:
+                errs.append(Diagnostic("unknown-coordinate", f"joints.{child}.coordinates[{i}] '{c}': no such coordinate", pos.lookup(("joints", child, "coordinates", i)), allowed_list(spec.coordinates)))
+    for name, m in spec.muscles.items():
+        for i, pt in enumerate(m.path):
+            if pt.body not in bodies:
+                errs.append(Diagnostic("unknown-body", f"muscles.{name}.path[{i}].body '{pt.body}': no such body", pos.lookup(("muscles", name, "path", i, "body")), allowed_list(bodies)))
+            if pt.coordinate is not None and pt.coordinate not in spec.coordinates:
+                errs.append(Diagnostic("unknown-coordinate", f"muscles.{name}.path[{i}].coordinate '{pt.coordinate}'", pos.lookup(("muscles", name, "path", i, "coordinate")), allowed_list(spec.coordinates)))
+        if m.path[0].kind == "conditional" or m.path[-1].kind == "conditional":
+            errs.append(Diagnostic("bad-value", f"muscles.{name}: the first and last path points cannot be conditional", pos.lookup(("muscles", name, "path")), "fixed or moving end points"))
+    for name, lf in spec.limit_forces.items():
+        if lf.coordinate not in spec.coordinates:
+            errs.append(Diagnostic("unknown-coordinate", f"limit_forces.{name}.coordinate '{lf.coordinate}'", pos.lookup(("limit_forces", name, "coordinate")), allowed_list(spec.coordinates)))
+    if errs:
+        raise SpecError(errs)
+    return spec

@@ -1,0 +1,254 @@
+"""Muscle-tendon geometry of a plant spec as CasADi expressions of the coordinates.
+
+Forward kinematics follows OpenSim 3's joint definitions: a body's frame is its parent's, moved
+to the joint frame in the parent (``location_in_parent``, ``orientation_in_parent``), moved by
+the joint's motion, and back from the joint frame in the child (``location``, ``orientation``).
+Orientations are body-fixed X-Y-Z rotations. A planar joint rotates about z and translates in
+x and y of its parent frame; a pin joint rotates about z; a custom joint applies its rotation
+axes in order and translates along its translation axes in the parent frame; a weld is rigid.
+
+MTU length is the sum of the distances between consecutive active path points (a conditional
+point is active while its coordinate is in its range; a moving point's location is a function
+of its coordinate). Moment arms are minus the derivative of the length, by automatic
+differentiation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from netspec.plant import Constant, Joint, Linear, PlantSpec, Spline
+
+
+def spline_coefficients(x: list[float], y: list[float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Cubic spline coefficients ``b, c, d`` with Forsythe-Malcolm-Moler end conditions.
+
+    ``s(t) = y[i] + b[i] h + c[i] h^2 + d[i] h^3`` for ``h = t - x[i]`` on ``[x[i], x[i+1]]``
+    (OpenSim's SimmSpline). With two points the spline is the line through them.
+    """
+    xa, ya = np.asarray(x, float), np.asarray(y, float)
+    n = len(xa)
+    b, c, d = np.zeros(n), np.zeros(n), np.zeros(n)
+    if n < 2:
+        raise ValueError("a spline needs two points")
+    if n < 3:
+        b[:] = (ya[1] - ya[0]) / (xa[1] - xa[0])
+        return b, c, d
+    nm1 = n - 1
+    d[0] = xa[1] - xa[0]
+    c[1] = (ya[1] - ya[0]) / d[0]
+    for i in range(1, nm1):
+        d[i] = xa[i + 1] - xa[i]
+        b[i] = 2.0 * (d[i - 1] + d[i])
+        c[i + 1] = (ya[i + 1] - ya[i]) / d[i]
+        c[i] = c[i + 1] - c[i]
+    b[0] = -d[0]
+    b[nm1] = -d[n - 2]
+    c[0] = c[nm1] = 0.0
+    if n > 3:
+        c[0] = c[2] / (xa[3] - xa[1]) - c[1] / (xa[2] - xa[0])
+        c[nm1] = c[n - 2] / (xa[nm1] - xa[n - 3]) - c[n - 3] / (xa[n - 2] - xa[n - 4])
+        c[0] = c[0] * d[0] ** 2 / (xa[3] - xa[0])
+        c[nm1] = -c[nm1] * d[n - 2] ** 2 / (xa[nm1] - xa[n - 4])
+    for i in range(1, n):
+        t = d[i - 1] / b[i - 1]
+        b[i] -= t * d[i - 1]
+        c[i] -= t * c[i - 1]
+    c[nm1] /= b[nm1]
+    for i in range(n - 2, -1, -1):
+        c[i] = (c[i] - d[i] * c[i + 1]) / b[i]
+    b[nm1] = (ya[nm1] - ya[n - 2]) / d[n - 2] + d[n - 2] * (c[n - 2] + 2.0 * c[nm1])
+    for i in range(nm1):
+        b[i] = (ya[i + 1] - ya[i]) / d[i] - d[i] * (c[i + 1] + 2.0 * c[i])
+        d[i] = (c[i + 1] - c[i]) / d[i]
+        c[i] = 3.0 * c[i]
+    c[nm1] = 3.0 * c[nm1]
+    d[nm1] = d[n - 2]
+    return b, c, d
+
+
+def function_value(fn: Constant | Linear | Spline, q: ca.SX) -> ca.SX:
+    """A plant-spec function of one coordinate, as an expression (linear outside a spline)."""
+    if isinstance(fn, Constant):
+        return ca.SX(fn.value)
+    if isinstance(fn, Linear):
+        return fn.slope * q + fn.intercept
+    b, c, d = spline_coefficients(fn.x, fn.y)
+    x, y = fn.x, fn.y
+    n = len(x)
+    value = y[-1] + b[-1] * (q - x[-1])  # beyond the last knot
+    for i in range(n - 2, -1, -1):
+        h = q - x[i]
+        piece = y[i] + h * (b[i] + h * (c[i] + h * d[i]))
+        value = ca.if_else(q < x[i + 1], piece, value)
+    return ca.if_else(q < x[0], y[0] + b[0] * (q - x[0]), value)
+
+
+def rotation_xyz(angles: list[float] | ca.SX) -> ca.SX:
+    """Body-fixed X-Y-Z rotation matrix."""
+    a, b, c = angles[0], angles[1], angles[2]
+    rx = ca.vertcat(ca.horzcat(1, 0, 0), ca.horzcat(0, ca.cos(a), -ca.sin(a)), ca.horzcat(0, ca.sin(a), ca.cos(a)))
+    ry = ca.vertcat(ca.horzcat(ca.cos(b), 0, ca.sin(b)), ca.horzcat(0, 1, 0), ca.horzcat(-ca.sin(b), 0, ca.cos(b)))
+    rz = ca.vertcat(ca.horzcat(ca.cos(c), -ca.sin(c), 0), ca.horzcat(ca.sin(c), ca.cos(c), 0), ca.horzcat(0, 0, 1))
+    return ca.mtimes([rx, ry, rz])
+
+
+def axis_rotation(axis: list[float], angle: ca.SX) -> ca.SX:
+    """Rotation by ``angle`` about a unit ``axis`` (Rodrigues)."""
+    k = np.asarray(axis, float)
+    k = k / np.linalg.norm(k)
+    kx = ca.DM([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return ca.DM.eye(3) + ca.sin(angle) * kx + (1 - ca.cos(angle)) * ca.mtimes(kx, kx)
+
+
+@dataclass(frozen=True)
+class Frame:
+    """A body frame in ground: rotation ``R`` and origin ``o``."""
+
+    R: ca.SX
+    o: ca.SX
+
+    def point(self, local: list[float] | ca.SX) -> ca.SX:
+        return ca.mtimes(self.R, ca.vertcat(*local) if isinstance(local, list) else local) + self.o
+
+
+@dataclass(frozen=True)
+class Pin:
+    """A pin that stands in for a custom joint's translations: the child origin, in the joint
+    frame of the parent, is ``centre + R(angle) offset`` (a fixed axis at ``centre``)."""
+
+    centre: tuple[float, float, float]
+    offset: tuple[float, float, float]
+
+
+def fit_pin(plant: PlantSpec, child: str, lo: float | None = None, hi: float | None = None, n: int = 400) -> tuple[Pin, float]:
+    """Least-squares pin for the custom joint of ``child`` over its coordinate range.
+
+    ``c + Rz(q) r`` is linear in ``c`` and ``r``, so the best fixed axis is one linear
+    least-squares solve. Returns the pin and the largest error of the child origin (m).
+    """
+    j = plant.joints[child]
+    (coord,) = j.coordinates
+    rng = plant.coordinates[coord].range
+    qs = np.linspace(rng[0] if lo is None else lo, rng[1] if hi is None else hi, n)
+    qv = ca.SX.sym("q")
+    trans = ca.SX.zeros(3)
+    angle = ca.SX(0)
+    for ax in j.transform:
+        value = function_value(ax.function, qv if ax.coordinate else ca.SX(0))
+        if ax.kind == "translation":
+            trans = trans + value * ca.DM(ax.axis)
+        elif ax.coordinate:
+            angle = value
+    f = ca.Function("t", [qv], [trans, angle])
+    rows, rhs = [], []
+    for qq in qs:
+        t, a = (np.array(v, float).ravel() for v in f(qq))
+        c, s = np.cos(a[0]), np.sin(a[0])
+        rows += [[1, 0, c, -s], [0, 1, s, c]]
+        rhs += [t[0], t[1]]
+    A, b = np.array(rows), np.array(rhs)
+    sol = np.linalg.lstsq(A, b, rcond=None)[0]
+    err = np.linalg.norm((A @ sol - b).reshape(-1, 2), axis=1).max()
+    z = float(np.array(f(0.0)[0]).ravel()[2])
+    return Pin((float(sol[0]), float(sol[1]), z), (float(sol[2]), float(sol[3]), 0.0)), float(err)
+
+
+class Kinematics:
+    """Forward kinematics of a plant spec over the coordinate vector ``q`` (spec order).
+
+    ``pins`` replaces the translations of the named children's custom joints by a fixed axis
+    (:class:`Pin`), as a simulator without spline joints has to.
+    """
+
+    def __init__(self, plant: PlantSpec, q: ca.SX, pins: dict[str, Pin] | None = None) -> None:
+        self.plant = plant
+        self.q = q
+        self.names = list(plant.coordinates)
+        self.pins = pins or {}
+        self.frames: dict[str, Frame] = {}
+        roots = [b for b in plant.bodies if b not in plant.joints]
+        for r in roots:
+            self.frames[r] = Frame(ca.SX.eye(3), ca.SX.zeros(3))
+        pending = dict(plant.joints)
+        while pending:
+            ready = [c for c, j in pending.items() if j.parent in self.frames]
+            if not ready:
+                raise ValueError(f"bodies not connected to ground: {sorted(pending)}")
+            for child in ready:
+                self.frames[child] = self._child(pending.pop(child))
+
+    def coord(self, name: str) -> ca.SX:
+        return self.q[self.names.index(name)]
+
+    def _motion(self, j: Joint) -> tuple[ca.SX, ca.SX]:
+        """Rotation and translation of the joint's child frame in its parent frame."""
+        R, t = ca.SX.eye(3), ca.SX.zeros(3)
+        if j.type == "planar":
+            rz, tx, ty = (self.coord(c) for c in j.coordinates)
+            return axis_rotation([0, 0, 1], rz), ca.vertcat(tx, ty, 0)
+        if j.type == "pin":
+            return axis_rotation([0, 0, 1], self.coord(j.coordinates[0])), t
+        if j.type == "weld":
+            return R, t
+        for ax in j.transform:  # custom: rotations in order, translations in the parent frame
+            qv = ca.SX(0) if ax.coordinate is None else self.coord(ax.coordinate)
+            value = function_value(ax.function, qv)
+            if ax.kind == "rotation":
+                R = ca.mtimes(R, axis_rotation(ax.axis, value))
+            else:
+                t = t + value * ca.DM(ax.axis)
+        pin = self.pins.get(j.child)
+        if pin is not None:
+            t = ca.DM(pin.centre) + ca.mtimes(R, ca.DM(pin.offset))
+        return R, t
+
+    def _child(self, j: Joint) -> Frame:
+        parent = self.frames[j.parent]
+        r_pj = rotation_xyz(j.orientation_in_parent)
+        r_cj = rotation_xyz(j.orientation)
+        r_m, t_m = self._motion(j)
+        # parent -> joint frame in parent -> motion -> inverse of the joint frame in the child
+        R = ca.mtimes([parent.R, r_pj, r_m, r_cj.T])
+        o = parent.point(ca.vertcat(*j.location_in_parent) + ca.mtimes(r_pj, t_m - ca.mtimes(r_m, ca.mtimes(r_cj.T, ca.vertcat(*j.location)))))
+        return Frame(R, o)
+
+
+def mtu_length(kin: Kinematics, muscle: str) -> ca.SX:
+    """Length of one muscle-tendon unit (conditional points skipped when inactive)."""
+    m = kin.plant.muscles[muscle]
+    last = None
+    length = ca.SX(0)
+    for pt in m.path:
+        if pt.kind == "moving":
+            qc = kin.coord(pt.coordinate)
+            local = ca.vertcat(*(function_value(getattr(pt, a), qc) for a in "xyz"))
+        else:
+            local = ca.vertcat(*pt.location)
+        p = kin.frames[pt.body].point(local)
+        if last is None:
+            last = p
+            continue
+        seg = ca.norm_2(p - last)
+        if pt.kind == "conditional":
+            qc = kin.coord(pt.coordinate)
+            active = ca.logic_and(qc >= pt.range[0], qc <= pt.range[1])
+            length = length + ca.if_else(active, seg, 0.0)
+            last = ca.if_else(active, p, last)
+        else:
+            length = length + seg
+            last = p
+    return length
+
+
+def geometry_function(plant: PlantSpec, pins: dict[str, Pin] | None = None) -> ca.Function:
+    """``muscle_geometry(q) -> (lengths, moment_arms, body_origins)``; ``moment_arms[m, j] = -dL_m/dq_j``."""
+    q = ca.SX.sym("q", len(plant.coordinates))
+    kin = Kinematics(plant, q, pins)
+    lengths = ca.vertcat(*(mtu_length(kin, m) for m in plant.muscles))
+    arms = -ca.jacobian(lengths, q)
+    origins = ca.horzcat(*(kin.frames[b].o for b in plant.bodies)).T
+    return ca.Function("muscle_geometry", [q], [lengths, arms, origins], ["q"], ["lengths", "moment_arms", "body_origins"])

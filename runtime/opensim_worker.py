@@ -1,0 +1,73 @@
+"""Reference data from OpenSim 4.6, computed in its own process.
+
+``casadi`` and ``opensim`` cannot be imported in one process (the OpenSim wheel bundles its own
+libcasadi), so netspec never imports opensim: it runs this file as a script,
+``python -m runtime.opensim_worker REQUEST.json OUT.npz``, and reads the arrays back. This module
+imports nothing from netspec, compiler or casadi.
+
+Requests (JSON): ``{"task": "geometry", "model": PATH, "coordinates": [names], "postures": [[q..]]}``
+returns MTU lengths, moment arms about every listed coordinate, and body origins and rotations
+in ground.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+import numpy as np
+
+
+def geometry(req: dict) -> dict[str, np.ndarray]:
+    import opensim as osim
+
+    model = osim.Model(req["model"])
+    state = model.initSystem()
+    cs = model.getCoordinateSet()
+    names = req["coordinates"]
+    coords = [cs.get(n) for n in names]
+    muscles = model.getMuscles()
+    mnames = [muscles.get(i).getName() for i in range(muscles.getSize())]
+    bodies = model.getBodySet()
+    bnames = [bodies.get(i).getName() for i in range(bodies.getSize())]
+    postures = np.asarray(req["postures"], dtype=float)
+    n = len(postures)
+    lengths = np.zeros((n, len(mnames)))
+    arms = np.zeros((n, len(mnames), len(names)))
+    pos = np.zeros((n, len(bnames), 3))
+    rot = np.zeros((n, len(bnames), 3, 3))
+    for k, q in enumerate(postures):
+        for c, v in zip(coords, q, strict=True):
+            c.setValue(state, float(v), False)
+        model.realizePosition(state)
+        for i in range(len(mnames)):
+            m = muscles.get(i)
+            lengths[k, i] = m.getLength(state)
+            for j, c in enumerate(coords):
+                arms[k, i, j] = m.computeMomentArm(state, c)
+        for b in range(len(bnames)):
+            body = bodies.get(b)
+            p = body.getPositionInGround(state)
+            pos[k, b] = [p.get(0), p.get(1), p.get(2)]
+            r = body.getTransformInGround(state).R()
+            rot[k, b] = [[r.get(i, j) for j in range(3)] for i in range(3)]
+    return {"muscles": np.array(mnames), "bodies": np.array(bnames), "lengths": lengths, "moment_arms": arms,
+            "body_positions": pos, "body_rotations": rot}
+
+
+TASKS = {"geometry": geometry}
+
+
+def main(argv: list[str]) -> int:
+    if len(argv) != 3:
+        print("usage: python -m runtime.opensim_worker REQUEST.json OUT.npz", file=sys.stderr)
+        return 2
+    with open(argv[1]) as fh:
+        req = json.load(fh)
+    out = TASKS[req["task"]](req)
+    np.savez(argv[2], **out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
