@@ -63,7 +63,8 @@ def main() -> int:
         for _ in range(args.repeats):
             t = time.perf_counter()
             for k in range(args.steps):
-                sf.sensors[:] = s[k]
+                sf.sensors[:] = s[k]  # what a runtime writes every step
+                sf.events[:] = e[k]
                 sf.step()
             per_step.append((time.perf_counter() - t) / args.steps)
         # the bare trigger, without writing the inputs (what the loop above adds)
@@ -101,12 +102,14 @@ def main() -> int:
         "lower_s": round(lower_s, 4),
         "build_cold_s": round(cold.info.seconds, 3),
         "build_cached_s": round(warm.info.seconds, 4),
+        "lower_plus_cached_build_s": round(lower_s + warm.info.seconds, 4),
         "backend": warm.info.backend,
         "step_us": round(step_us, 3),
         "step_bare_us": round(statistics.median(bare) * 1e6, 3),
         "plain_call_us": round(plain * 1e6, 1),
         "numpy_reference_step_us": round(ref_us, 1),
         "speedup_vs_numpy": round(ref_us / step_us, 1),
+        "note": "the numpy reference is compiler/reference.py, the test oracle (per-node Python loops)",
         "goal": {"step_us_max": 5.0, "speedup_min": 20.0},
         "meets_goal": bool(step_us <= 5.0 and ref_us / step_us >= 20.0),
         "casadi": ca.__version__,

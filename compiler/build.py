@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import platform
 import shutil
 import subprocess
 import tempfile
@@ -42,10 +43,21 @@ def cache_dir() -> Path:
     return Path(base) / "netspec"
 
 
+def _compiler_id(compiler: str) -> str:
+    """The compiler's version and target (a gcc upgrade or another machine is another key)."""
+    try:
+        res = subprocess.run([compiler, "-dumpfullversion", "-dumpmachine"], capture_output=True, text=True, timeout=30)
+        return res.stdout.strip().replace("\n", " ")
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
 def build_key(functions: list[ca.Function], compiler: str, flags: tuple[str, ...]) -> str:
     """Hash of everything that determines the library."""
     h = hashlib.sha256()
-    for part in (*(f.serialize() for f in functions), ca.__version__, compiler, " ".join(flags)):
+    parts = (*(f.serialize() for f in functions), ca.__version__, compiler, _compiler_id(compiler),
+             platform.machine(), platform.system(), " ".join(flags))
+    for part in parts:
         h.update(part.encode())
         h.update(b"\0")
     return h.hexdigest()[:24]
@@ -102,8 +114,8 @@ def compile_functions(
             res = subprocess.run(cmd, capture_output=True, text=True)
             if res.returncode != 0:
                 raise RuntimeError(f"building the network failed: {' '.join(cmd)}\n{res.stderr[-2000:]}")
-            shutil.copy(Path(tmp) / "network.c", folder / "network.c")
-            os.replace(out, lib)  # atomic: a concurrent build never sees half a library
+            os.replace(Path(tmp) / "network.c", folder / "network.c")
+            os.replace(out, lib)  # atomic: a concurrent build never sees half a file
     loaded = {f.name(): ca.external(f.name(), str(lib)) for f in functions}
     return loaded, BuildInfo("c", key, lib, cached, time.perf_counter() - t0, flags)
 
@@ -139,31 +151,41 @@ def build(
 class StepFunction:
     """``network_step`` through ``Function.buffer()`` on preallocated arrays.
 
-    Write the inputs into :attr:`x`, :attr:`sensors`, :attr:`events` and :attr:`p`, call
-    :meth:`step`, read :attr:`excitation` and :attr:`probes`; :meth:`step` leaves the new
-    state in :attr:`x` (and in :attr:`x_next`).
+    Write the inputs into :attr:`x`, :attr:`sensors`, :attr:`events` and :attr:`p` (in place:
+    ``step.sensors[:] = values``), call :meth:`step`, read :attr:`excitation` and
+    :attr:`probes`; :meth:`step` leaves the new state in :attr:`x` (and in :attr:`x_next`).
+    The arrays cannot be rebound: the compiled code holds raw pointers into them.
     """
+
+    __slots__ = ("_arrays", "_buf", "_ibuf", "_itrigger", "_trigger", "net")
 
     def __init__(self, net: CompiledNetwork) -> None:
         lay = net.layout
         self.net = net
-        self.x = np.zeros(lay.n_x)
-        self.sensors = np.zeros(len(lay.sensors))
-        self.events = np.zeros(len(lay.events))
-        self.p = np.zeros(len(lay.parameters))
-        self.x_next = np.zeros(lay.n_x)
-        self.excitation = np.zeros(len(lay.motors))
-        self.probes = np.zeros(3 * len(lay.motors))
+        self._arrays = {
+            "x": np.zeros(lay.n_x), "sensors": np.zeros(len(lay.sensors)), "events": np.zeros(len(lay.events)),
+            "p": np.zeros(len(lay.parameters)), "x_next": np.zeros(lay.n_x),
+            "excitation": np.zeros(len(lay.motors)), "probes": np.zeros(3 * len(lay.motors)),
+        }
+        a = self._arrays
         # the buffer keeps raw pointers into these arrays: they live as long as self does
         self._buf, self._trigger = net.step.buffer()
-        for i, a in enumerate((self.x, self.sensors, self.events, self.p)):
-            self._buf.set_arg(i, memoryview(a))
-        for i, a in enumerate((self.x_next, self.excitation, self.probes)):
-            self._buf.set_res(i, memoryview(a))
+        for i, k in enumerate(("x", "sensors", "events", "p")):
+            self._buf.set_arg(i, memoryview(a[k]))
+        for i, k in enumerate(("x_next", "excitation", "probes")):
+            self._buf.set_res(i, memoryview(a[k]))
         self._ibuf, self._itrigger = net.init.buffer()
-        self._ibuf.set_arg(0, memoryview(self.p))
-        self._ibuf.set_arg(1, memoryview(self.sensors))
-        self._ibuf.set_res(0, memoryview(self.x))
+        self._ibuf.set_arg(0, memoryview(a["p"]))
+        self._ibuf.set_arg(1, memoryview(a["sensors"]))
+        self._ibuf.set_res(0, memoryview(a["x"]))
+
+    x = property(lambda self: self._arrays["x"], doc="state (write in place)")
+    sensors = property(lambda self: self._arrays["sensors"], doc="sensor channels (write in place)")
+    events = property(lambda self: self._arrays["events"], doc="event and gait-state flags (write in place)")
+    p = property(lambda self: self._arrays["p"], doc="parameter vector (write in place)")
+    x_next = property(lambda self: self._arrays["x_next"], doc="state after the last step")
+    excitation = property(lambda self: self._arrays["excitation"], doc="muscle excitations of the last step")
+    probes = property(lambda self: self._arrays["probes"], doc="CPG, reflex and balance inputs per motoneuron")
 
     def reset(self, p: np.ndarray, sensors: np.ndarray | None = None) -> np.ndarray:
         """Set the parameters and the initial state (delay lines filled with ``sensors``)."""
@@ -176,4 +198,4 @@ class StepFunction:
     def step(self) -> None:
         """One control step; the new state replaces :attr:`x`."""
         self._trigger()
-        np.copyto(self.x, self.x_next)
+        np.copyto(self._arrays["x"], self._arrays["x_next"])

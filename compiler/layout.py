@@ -11,8 +11,9 @@ Vectors of ``network_step(x, sensors, events, p) -> (x_next, excitation, probes)
 - ``sensors``: one channel per plant signal the circuit reads: ``<muscle_id>.<signal>`` for
   muscle receptors, ``<side>.<signal>`` for leg receptors, ``<signal>.angle`` and
   ``<signal>.rate`` for the balance signal;
-- ``events``: ``<side>.heel_strike`` (1 on the step of the event), then one flag per side and
-  gait state, ``<side>.<state>`` (1 while the leg is in that state);
+- ``events``: ``<side>.<event>`` for every registered event (``heel_strike``, ``toe_off``: 1 on
+  the step of the event), then one flag per side and gait state, ``<side>.<state>`` (1 while the
+  leg is in that state; a gated connection conducts when any of its states' flags is set);
 - ``p``: the parameter table's vector;
 - ``excitation``: one per motoneuron, in side-then-muscle order (``muscles``);
 - ``probes``: per motoneuron the CPG input, the reflex input and the balance input, in three
@@ -21,10 +22,12 @@ Vectors of ``network_step(x, sensors, events, p) -> (x_next, excitation, probes)
 
 from __future__ import annotations
 
+import math
+import warnings
 from dataclasses import dataclass
 
 from compiler.expand import Circuit
-from netspec.registry import GAIT_STATES, RECEPTORS
+from netspec.registry import EVENTS, GAIT_STATES, RECEPTORS
 
 
 @dataclass(frozen=True)
@@ -82,8 +85,12 @@ class NetworkLayout:
 
 
 def steps_of(delay: float, dt: float) -> int:
-    """A delay in whole control steps (delays are rounded to the step)."""
-    return int(round(delay / dt))
+    """A delay in whole control steps, rounded half up; a warning when it is not a whole number."""
+    n = int(math.floor(delay / dt + 0.5))
+    if abs(delay / dt - n) > 1e-9:
+        warnings.warn(f"a delay of {delay * 1e3:g} ms is not a whole number of {dt * 1e3:g} ms steps: "
+                      f"using {n * dt * 1e3:g} ms", RuntimeWarning, stacklevel=3)
+    return n
 
 
 def make_layout(circuit: Circuit, dt: float) -> NetworkLayout:
@@ -138,7 +145,7 @@ def make_layout(circuit: Circuit, dt: float) -> NetworkLayout:
         n_b = steps_of(d["delay"], dt)
         a, r = channel(f"{d['signal']}.angle"), channel(f"{d['signal']}.rate")
         balance_input = ((a, line(a, n_b)), (r, line(r, n_b)))
-    events = [f"{side}.heel_strike" for side in spec.sides.names]
+    events = [f"{side}.{ev}" for side in spec.sides.names for ev in EVENTS]
     events += [f"{side}.{st}" for side in spec.sides.names for st in GAIT_STATES]
     start = len(neurons) + len(rhythms)
     delay_lines = []

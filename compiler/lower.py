@@ -11,12 +11,14 @@ Integration scheme (one step, inputs held over the step):
   ``y' = a y + (1 - a) u`` with ``a = exp(-dt/tau)``. It is exact for a constant input (so the
   tests compare with ``I (1 - exp(-t/tau))`` to rounding), stable for any ``dt``, and costs one
   multiply-add; ``u`` is computed from every neuron's output at the start of the step;
-- oscillator phases: one classical Runge-Kutta 4 step of eq. 6, then wrapped to [0, 2 pi); a
-  heel strike in the step sets the leg's phase to 0 (eq. 7);
+- oscillator phases: one classical Runge-Kutta 4 step of eq. 6, then wrapped to [0, 2 pi); the
+  CPG's reset event (a heel strike) in the step sets the leg's phase to 0 (eq. 7); with more
+  than two sides each oscillator is coupled to every other one;
 - delays: shift registers in the state, one slot per control step, so the function is pure.
 
 Outputs: a motoneuron's output ``m = f(y')`` (after the step); for balance targets
-``max(0, u_balance + m)`` (eq. 4); the excitation is clamped to [0.01, 1].
+``max(0, u_balance + m)`` (eq. 4) with SCONE's ``u_balance = KP (P0 - q) - KV dq`` on the
+delayed pelvis tilt; the excitation is clamped to [0.01, 1].
 """
 
 from __future__ import annotations
@@ -70,8 +72,8 @@ def lower(circuit: Circuit, dt: float = 0.001) -> LoweredNetwork:
 
     def gate(side: str, states: tuple[str, ...] | list[str]) -> ca.SX | float:
         if not states:
-            return 1.0
-        return ca.sum1(ca.vertcat(*[e[lay.event_index(side, st)] for st in states]))
+            return 1.0  # conducts when the leg is in any of the states (flags are 0 or 1)
+        return ca.fmin(1.0, ca.sum1(ca.vertcat(*[e[lay.event_index(side, st)] for st in states])))
 
     y = {n: x[i] for i, n in enumerate(lay.neurons)}
     out: dict[str, ca.SX] = {n: ACTIVATIONS[g.nodes[n]["activation"]].fn(y[n], ca) for n in lay.neurons}
@@ -109,7 +111,7 @@ def lower(circuit: Circuit, dt: float = 0.001) -> LoweredNetwork:
             assert lay.balance_input is not None
             (a_ch, a_line), (r_ch, r_line) = lay.balance_input
             p0, kp, kv = (p[pidx[n]] for n in d["parameters"])
-            pd = kp * (delayed(a_ch, a_line) - p0) + kv * delayed(r_ch, r_line)
+            pd = kp * (p0 - delayed(a_ch, a_line)) - kv * delayed(r_ch, r_line)  # SCONE's DofReflex
             u_bal[dst] = u_bal[dst] + d["gain"] * gate(g.nodes[src]["side"], g.nodes[src]["gate"].split(",")) * pd
             balance_targets.add(dst)
 
@@ -136,8 +138,12 @@ def lower(circuit: Circuit, dt: float = 0.001) -> LoweredNetwork:
     k4 = f({r: phase[r] + dt * k3[r] for r in lay.rhythms})
     for r in lay.rhythms:
         advanced = _wrap(phase[r] + dt / 6.0 * (k1[r] + 2 * k2[r] + 2 * k3[r] + k4[r]))
-        strike = e[lay.event_index(g.nodes[r]["side"], "heel_strike")]
-        x_next[lay.phase_index(r)] = ca.if_else(strike > 0.5, 0.0, advanced)
+        reset = g.nodes[r]["reset"]
+        if reset:
+            event = e[lay.event_index(g.nodes[r]["side"], reset)]
+            x_next[lay.phase_index(r)] = ca.if_else(event > 0.5, 0.0, advanced)
+        else:
+            x_next[lay.phase_index(r)] = advanced
     for dl in lay.delay_lines:
         x_next[dl.start] = s[dl.channel]
         for k in range(1, dl.length):

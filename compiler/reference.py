@@ -19,6 +19,18 @@ MIN_EXCITATION = 0.01
 TWO_PI = 2.0 * math.pi
 
 
+def pattern_value(shape: str, phase: float, mean: float, half_width: float, periodic: bool) -> float:
+    """Eq. 8, written out here (not taken from the registry) for the known shapes."""
+    if shape != "raised_cosine":
+        return float(PATTERN_SHAPES[shape].fn(phase, mean, half_width, periodic, np))
+    d = phase - mean
+    if periodic:
+        d = (d + 0.5) % 1.0 - 0.5
+    if abs(d) > half_width:
+        return 0.0
+    return 0.5 * (1.0 + math.cos(math.pi * d / half_width))
+
+
 class ReferenceNetwork:
     """``init(p, sensors) -> x0`` and ``step(x, sensors, events, p) -> (x_next, excitation, probes)``."""
 
@@ -71,8 +83,9 @@ class ReferenceNetwork:
         for r in lay.rhythms:
             d = g.nodes[r]
             partners = [lay.phase_index(o) for o in g.successors(r) if g.nodes[o]["kind"] == "rhythm"]
+            reset = lay.event_index(d["side"], d["reset"]) if d["reset"] else -1
             self.rhythm.append((lay.phase_index(r), pidx[d["omega_parameter"]], d["coupling"], partners,
-                                lay.event_index(d["side"], "heel_strike"), d["initial_phase"], pidx[d["phase_offset_parameter"]]))
+                                reset, d["initial_phase"], pidx[d["phase_offset_parameter"]]))
         self.balance_targets = {b[0] for b in self.balance}
 
     # -------------------------------------------------------------------------
@@ -103,12 +116,12 @@ class ReferenceNetwork:
         for k, node in enumerate(self.patterns):
             d = g.nodes[node]
             phi = x[lay.phase_index(self.pattern_rg[k])] % TWO_PI / TWO_PI
-            value = PATTERN_SHAPES[d["shape"]].fn(phi, d["mean"], d["half_width"], d["periodic"], np)
+            value = pattern_value(d["shape"], phi, d["mean"], d["half_width"], d["periodic"])
             out[n + k] = ACTIVATIONS[d["activation"]].fn(value, np)
         u = np.zeros(n)
         for i, fn, ch, line, off in self.sensory:
             u[i] = fn(self.delayed(x, s, ch, line), np) + (p[off] if off >= 0 else 0.0)
-        gate = np.array([sum(e[j] for j in gs) if gs else 1.0 for gs in self.e_gates])
+        gate = np.array([min(1.0, sum(e[j] for j in gs)) if gs else 1.0 for gs in self.e_gates])
         terms = self.e_gain * p[self.e_par] * gate * out[self.e_src]
         np.add.at(u, self.e_dst, terms)
         m = len(lay.motors)
@@ -120,7 +133,7 @@ class ReferenceNetwork:
             (a_ch, a_line), (r_ch, r_line) = lay.balance_input
             angle, rate = self.delayed(x, s, a_ch, a_line), self.delayed(x, s, r_ch, r_line)
             for k, (p0, kp, kv), gain, gates in self.balance:
-                u_bal[k] += gain * sum(e[j] for j in gates) * (p[kp] * (angle - p[p0]) + p[kv] * rate)
+                u_bal[k] += gain * min(1.0, sum(e[j] for j in gates)) * (p[kp] * (p[p0] - angle) - p[kv] * rate)
         x_next = np.empty_like(x)
         x_next[:n] = self.decay * y + (1.0 - self.decay) * u
         # oscillators: RK4 of eq. 6, wrapped, reset on heel strike
@@ -137,7 +150,7 @@ class ReferenceNetwork:
         k4 = rates({i: ph0[i] + self.dt * k3[i] for i in idx})
         for ix, _, _, _, strike, *_ in self.rhythm:
             new = ph0[ix] + self.dt / 6.0 * (k1[ix] + 2 * k2[ix] + 2 * k3[ix] + k4[ix])
-            x_next[ix] = 0.0 if e[strike] > 0.5 else new - TWO_PI * math.floor(new / TWO_PI)
+            x_next[ix] = 0.0 if strike >= 0 and e[strike] > 0.5 else new - TWO_PI * math.floor(new / TWO_PI)
         for dl in lay.delay_lines:
             x_next[dl.start] = s[dl.channel]
             x_next[dl.start + 1:dl.start + dl.length] = x[dl.start:dl.start + dl.length - 1]

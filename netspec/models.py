@@ -156,7 +156,9 @@ class CPG(Strict):
 
 
 class Gains(Strict):
-    """PD gains of one balance target: u = KP (theta - P0) + KV dtheta (eq. 5)."""
+    """PD gains of one balance target, as SCONE's DofReflex: u = KP (P0 - q) + KV (0 - dq) on the
+    delayed coordinate q (OpenSim's pelvis_tilt: positive tilts backward). With the paper's forward
+    lean theta = -q and theta0 = -P0 this is eq. 5."""
 
     P0: PriorField = Field(description="target angle (rad)")
     KP: PriorField = Field(description="proportional gain")

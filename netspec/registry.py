@@ -86,7 +86,7 @@ EVENTS: dict[str, str] = {
 
 #: Body signals a balance controller can feed back (angle and its rate).
 BALANCE_SIGNALS: dict[str, str] = {
-    "pelvis_tilt": "pelvis tilt angle (rad) and angular velocity (rad/s), forward lean positive",
+    "pelvis_tilt": "the pelvis_tilt coordinate (rad, OpenSim's sign: positive tilts backward) and its rate (rad/s)",
 }
 
 #: Oscillator models for the rhythm generator.

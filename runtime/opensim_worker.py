@@ -55,7 +55,38 @@ def geometry(req: dict) -> dict[str, np.ndarray]:
             "body_positions": pos, "body_rotations": rot}
 
 
-TASKS = {"geometry": geometry}
+def muscle_states(req: dict) -> dict[str, np.ndarray]:
+    """Tendon force and fiber velocity of Thelen2003Muscle at given states.
+
+    ``samples``: ``[muscle, activation, fiber_length, [q...], [u...]]``; ``overrides``: per
+    muscle, properties to set before the system is built (e.g. OpenSim 3.3's Flen).
+    """
+    import opensim as osim
+
+    model = osim.Model(req["model"])
+    for name, props in req.get("overrides", {}).items():
+        m = osim.Thelen2003Muscle.safeDownCast(model.getMuscles().get(name))
+        for k, v in props.items():
+            getattr(m, f"set_{k}")(float(v))
+    state = model.initSystem()
+    cs = model.getCoordinateSet()
+    coords = [cs.get(n) for n in req["coordinates"]]
+    muscles = model.getMuscles()
+    out = np.zeros((len(req["samples"]), 6))
+    for k, (name, a, lce, q, u) in enumerate(req["samples"]):
+        for c, v, w in zip(coords, q, u, strict=True):
+            c.setValue(state, float(v), False)
+            c.setSpeedValue(state, float(w))
+        m = muscles.get(name)
+        m.setActivation(state, float(a))
+        m.setFiberLength(state, float(lce))
+        model.realizeDynamics(state)
+        out[k] = [m.getLength(state), m.getLengtheningSpeed(state), m.getActivation(state), m.getFiberLength(state),
+                  m.getTendonForce(state), m.getFiberVelocity(state)]
+    return {"values": out, "columns": np.array(["length", "lengthening_speed", "activation", "fiber_length", "tendon_force", "fiber_velocity"])}
+
+
+TASKS = {"geometry": geometry, "muscle_states": muscle_states}
 
 
 def main(argv: list[str]) -> int:

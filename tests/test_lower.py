@@ -142,19 +142,6 @@ def test_heel_strike_resets_the_phase(tmp_path):
     assert 0.0 < sf.x[ir] < 0.01
 
 
-def test_raised_cosine_patterns(tmp_path):
-    c = circuit_from(tmp_path, OSC.replace("COUPLING", "0.0"))
-    ref = ReferenceNetwork(c, DT)
-    lay = ref.layout
-    p = c.parameters.values()
-    x = ref.init(p, np.zeros(len(lay.sensors)))
-    ir = lay.phase_index("cpg_r.RG")
-    for phase, expected in ((0.25, 1.0), (0.15, 0.5), (0.45, 0.0), (0.05, 0.0)):
-        x[ir] = phase * 2 * math.pi
-        _, _, probes = ref.step(x, np.zeros(len(lay.sensors)), np.zeros(len(lay.events)), p)
-        assert probes[0] == pytest.approx(0.5 * expected, abs=1e-12)  # weight 0.5
-
-
 # ---------------------------------------------------------------- gates, balance, clamp
 
 
@@ -182,24 +169,88 @@ def test_gated_rule_conducts_only_in_its_state(tmp_path):
     assert on[reflex] < -0.1  # the inhibition reaches b's motoneuron in swing only
 
 
-def test_balance_is_added_after_the_motoneuron_and_gated_by_stance(paper_net):
+def test_balance_is_scone_pd_added_after_the_motoneuron(paper_net):
+    """u = KP (P0 - q) - KV dq on the 5 ms delayed pelvis tilt, gated by the leg's stance,
+    added to the motoneuron's output (eq. 4), then clamped."""
     c, net = paper_net
     lay = net.layout
-    p = c.parameters.values()
+    table = c.parameters.with_values({
+        "S00011.glut_max-pelvis_tilt.P0": -0.05, "S00011.glut_max-pelvis_tilt.KP": 0.8,
+        "S00011.glut_max-pelvis_tilt.KV": 0.3})
+    p = table.values()
     sf = net.stepper()
     sf.reset(p, np.zeros(len(lay.sensors)))
-    sf.sensors[lay.sensors.index("pelvis_tilt.angle")] = 0.3
+    ia, ir = lay.sensors.index("pelvis_tilt.angle"), lay.sensors.index("pelvis_tilt.rate")
     sf.events[lay.event_index("right", "EarlyStance")] = 1.0
-    for _ in range(10):
-        sf.step()
     m = lay.motors
-    bal = sf.probes[2 * len(m):]
-    k = m.index("iliopsoas_r.MN")
-    assert bal[k] == pytest.approx(-1.0 * (0.3 - 0.0))  # KP (theta - P0), KV * rate = 0
-    assert bal[m.index("glut_max_r.MN")] == pytest.approx(0.2 * 0.3)
-    assert bal[m.index("glut_max_l.MN")] == 0.0  # left leg not in stance
+    k = m.index("glut_max_r.MN")
+    expected = 0.8 * (-0.05 - 0.2) - 0.3 * 0.4
+    seen = []
+    for step in range(8):
+        sf.sensors[ia], sf.sensors[ir] = (0.2, 0.4) if step >= 1 else (0.0, 0.0)
+        sf.step()
+        seen.append(sf.probes[2 * len(m) + k])
+    # the new angle is set at step 1 and read 5 steps later
+    assert seen[5] == pytest.approx(0.8 * (-0.05 - 0.0))
+    assert seen[6] == pytest.approx(expected)
+    mn_out = min(max(sf.x[lay.neuron_index("glut_max_r.MN")], 0.0), 1.0)
+    assert sf.excitation[k] == pytest.approx(min(max(max(0.0, expected + mn_out), 0.01), 1.0))
+    assert sf.probes[2 * len(m) + m.index("glut_max_l.MN")] == 0.0  # left leg not in stance
+    # on the right leg, stance in two states at once does not double the gain
+    sf.events[lay.event_index("right", "LateStance")] = 1.0
+    sf.step()
+    assert sf.probes[2 * len(m) + k] == pytest.approx(expected)
     assert np.all(sf.excitation >= 0.01) and np.all(sf.excitation <= 1.0)
-    assert sf.excitation[k] == 0.01  # max(0, u_balance + m) clamped to the minimum
+
+
+def test_raised_cosines_in_the_compiled_function(tmp_path):
+    c = circuit_from(tmp_path, OSC.replace("COUPLING", "0.0").replace("{mean: 0.25, half_width: 0.2}", "{mean: 0.1, half_width: 0.2}"))
+    net = compiled(c, tmp_path)
+    lay = net.layout
+    sf = net.stepper()
+    sf.reset(c.parameters.values(), np.zeros(len(lay.sensors)))
+    ir = lay.phase_index("cpg_r.RG")
+    k = lay.motors.index("a_r.MN")
+    cases = [(0.1, 1.0), (0.2, 0.5), (0.0, 0.5), (0.95, 0.5 * (1 + math.cos(math.pi * 0.15 / 0.2))),
+             (0.5, 0.0), (0.35, 0.0), (0.85, 0.0)]
+    for phase, expected in cases:
+        sf.x[ir] = phase * 2 * math.pi
+        sf.step()
+        assert sf.probes[k] == pytest.approx(0.5 * expected, abs=1e-12), phase  # weight 0.5, wrap at 1
+
+
+def test_reset_follows_the_spec(tmp_path):
+    for reset, expect_reset in (("heel_strike", True), ("toe_off", False), ("null", False)):
+        c = circuit_from(tmp_path, OSC.replace("COUPLING", "1.0").replace("  phase_offset:", f"  reset: {reset}\n  phase_offset:"),
+                         name=f"{reset}.yaml")
+        net = compiled(c, tmp_path)
+        lay = net.layout
+        sf = net.stepper()
+        sf.reset(c.parameters.values(), np.zeros(len(lay.sensors)))
+        sf.x[lay.phase_index("cpg_r.RG")] = 2.0
+        sf.events[lay.event_index("right", "heel_strike")] = 1.0
+        sf.step()
+        assert bool(sf.x[lay.phase_index("cpg_r.RG")] == 0.0) is expect_reset, reset
+        if reset == "toe_off":
+            sf.events[:] = 0
+            sf.events[lay.event_index("right", "toe_off")] = 1.0
+            sf.step()
+            assert sf.x[lay.phase_index("cpg_r.RG")] == 0.0
+
+
+def test_step_arrays_cannot_be_rebound(paper_net):
+    _, net = paper_net
+    sf = net.stepper()
+    with pytest.raises(AttributeError):
+        sf.sensors = np.zeros(3)
+    with pytest.raises(AttributeError):
+        sf.x_next = np.zeros(3)
+
+
+def test_delays_off_the_step_grid_warn(tmp_path):
+    c = circuit_from(tmp_path, ONE.replace("DELAY", "0.0035"))
+    with pytest.warns(RuntimeWarning, match="3.5 ms is not a whole number"):
+        lower(c, DT)
 
 
 # ---------------------------------------------------------------- parity with the reference
@@ -219,9 +270,11 @@ def run_both(c, net, steps=1000, seed=0):
     for _ in range(steps):
         s = rng.uniform(-0.3, 1.5, len(lay.sensors))
         e = np.zeros(len(lay.events))
-        for side in c.spec.sides.names:  # one gait state per leg, rare heel strikes
-            e[lay.event_index(side, rng.choice(["EarlyStance", "LateStance", "Liftoff", "Swing", "Landing"]))] = 1.0
+        for side in c.spec.sides.names:  # one or two gait-state flags per leg, rare events
+            for st in rng.choice(["EarlyStance", "LateStance", "Liftoff", "Swing", "Landing"], size=int(rng.integers(1, 3))):
+                e[lay.event_index(side, st)] = 1.0
             e[lay.event_index(side, "heel_strike")] = float(rng.uniform() < 0.01)
+            e[lay.event_index(side, "toe_off")] = float(rng.uniform() < 0.01)
         sf.sensors[:], sf.events[:] = s, e
         sf.step()
         x, exc, probes = ref.step(x, s, e, p)
@@ -243,12 +296,15 @@ def random_spec(seed: int) -> str:
         "SN_Ia": "{kind: sensory, receptor: spindle_velocity, activation: relu}",
         "SN_II": '{kind: sensory, receptor: spindle_length, activation: relu, offset: {prior: "-0.5~0.1<-1,0>"}}',
         "SN_Ib": "{kind: sensory, receptor: tendon_force, activation: relu, synaptic_input: true}",
+        "SN_F": "{kind: sensory, receptor: foot_contact, activation: relu}",
         "IN_A": f"{{kind: inter, activation: {rng.choice(['clip01', 'sigmoid', 'relu'])}, tau: {rng.uniform(0.005, 0.05):.4f}}}",
         "IN_B": "{kind: inter, activation: clip01}",
         "MN": "{kind: motor, activation: clip01}",
         "PF": "{kind: pattern, activation: identity}",
     }
-    lines = ["netspec: 1", f"name: random{seed}", "sides: {names: {right: {suffix: _r}, left: {suffix: _l}}, share_parameters: %s}" % ("true" if seed % 2 else "false"), "populations:"]
+    sides = "{right: {suffix: _r}}" if seed % 3 == 2 else "{right: {suffix: _r}, left: {suffix: _l}}"
+    phases = "{right: 0.0}" if seed % 3 == 2 else "{right: 0.0, left: 3.14}"
+    lines = ["netspec: 1", f"name: random{seed}", "sides: {names: " + sides + ", share_parameters: " + ("true" if seed % 2 else "false") + "}", "populations:"]
     lines += [f"  {k}: {v}" for k, v in pops.items()]
     lines.append("muscles:")
     for i, m in enumerate(names):
@@ -256,7 +312,7 @@ def random_spec(seed: int) -> str:
         lines.append(f"  {m}: {{role: {rng.choice(['extensor', 'flexor', 'both'])}, antagonists: [{', '.join(ants)}], "
                      f"synergists: [{names[(i + 2) % n] if n > 2 else ''}], delay: {rng.choice([0.0, 0.005, 0.01, 0.02])}}}".replace("synergists: [], ", ""))
     lines.append("rules:")
-    sources, targets = ["SN_Ia", "SN_II", "SN_Ib", "IN_A", "IN_B", "MN"], ["IN_A", "IN_B", "MN", "SN_Ib"]
+    sources, targets = ["SN_Ia", "SN_II", "SN_Ib", "SN_F", "IN_A", "IN_B", "MN"], ["IN_A", "IN_B", "MN", "SN_Ib"]
     for r in range(int(rng.integers(4, 12))):
         action = rng.choice(["excite", "inhibit"])
         prior = '"0.5~0.2<0,2>"' if action == "excite" else '"-0.5~0.2<-2,0>"'
@@ -265,7 +321,7 @@ def random_spec(seed: int) -> str:
                      f"action: {action}, target: {{role: {rng.choice(['agonist', 'antagonist', 'extensor', 'flexor'])}, population: {rng.choice(targets)}}}, prior: {prior}{when}, "
                      "parameter: '{src}.{src_pop}->{dst}.{dst_pop}.{rule}'}")
     lines += ["  base: {source: {role: agonist, population: SN_Ia}, action: excite, target: {role: agonist, population: MN}}"]
-    lines += ["cpg:", "  omega: 4.5~0.3<3,7>", f"  coupling: {rng.uniform(0, 3):.3f}", "  initial_phase: {right: 0.0, left: 3.14}",
+    lines += ["cpg:", "  omega: 4.5~0.3<3,7>", f"  coupling: {rng.uniform(0, 3):.3f}", f"  initial_phase: {phases}",
               "  phase_offset: 0~0.1<-0.5,0.5>", "  patterns:"]
     lines += [f"    P{k}: {{mean: {rng.uniform(0, 1):.3f}, half_width: {rng.uniform(0.05, 0.4):.3f}, periodic: {str(bool(rng.uniform() < 0.7)).lower()}}}" for k in range(3)]
     lines += ['  weights: {muscles: ["*"], prior: "0~0.3<-1,1>"}']
@@ -349,7 +405,9 @@ def test_imitation_gradient_matches_finite_differences(paper_net):
     lay = net.layout
     n = 120
     rng = np.random.default_rng(7)
-    s = rng.uniform(0, 1, (len(lay.sensors), n))
+    s = rng.uniform(0.5, 1.5, (len(lay.sensors), n))  # fiber lengths above the II offsets
+    s[lay.sensors.index("pelvis_tilt.angle")] = rng.uniform(-0.1, -0.05, n)  # forward lean: hip extensors on
+    s[lay.sensors.index("pelvis_tilt.rate")] = rng.uniform(-0.2, 0.0, n)
     e = np.zeros((len(lay.events), n))
     e[lay.event_index("right", "EarlyStance"), : n // 2] = 1
     e[lay.event_index("left", "Swing"), :] = 1
@@ -362,7 +420,7 @@ def test_imitation_gradient_matches_finite_differences(paper_net):
     g = np.array(g).ravel()
     idx = [c.parameters.index(n) for n in (
         "phase_oscillator.omega", "phase_right.offset", "S00011.glut_max-pelvis_tilt.KP",
-        "soleus.L5.SN_II.w0", "gastroc.L5.SN_Ia->gastroc.L5.MN.w", "vasti.L5.IN_RC->hamstrings.L5.IN_Ia.w",
+        "gastroc.L5.SN_II.w0", "gastroc.L5.SN_Ia->gastroc.L5.MN.w", "vasti.L5.IN_RC->hamstrings.L5.IN_Ia.w",
         "P2.ALL.PF->tib_ant.ALL.MN.w")]
     h = 1e-6
     for i in idx:
@@ -370,5 +428,6 @@ def test_imitation_gradient_matches_finite_differences(paper_net):
         up[i] += h
         dn[i] -= h
         fd = (float(f(up, s, e, target)[0]) - float(f(dn, s, e, target)[0])) / (2 * h)
+        assert abs(g[i]) > 1e-6, c.parameters.names[i]  # every checked path is active
         assert g[i] == pytest.approx(fd, rel=1e-4, abs=1e-6), c.parameters.names[i]
     assert np.count_nonzero(g) > 100
