@@ -77,7 +77,7 @@ def muscle_states(req: dict) -> dict[str, np.ndarray]:
         for c, v, w in zip(coords, q, u, strict=True):
             c.setValue(state, float(v), False)
             c.setSpeedValue(state, float(w))
-        m = muscles.get(name)
+        m = osim.Thelen2003Muscle.safeDownCast(muscles.get(name))
         m.setActivation(state, float(a))
         m.setFiberLength(state, float(lce))
         model.realizeDynamics(state)
@@ -86,7 +86,64 @@ def muscle_states(req: dict) -> dict[str, np.ndarray]:
     return {"values": out, "columns": np.array(["length", "lengthening_speed", "activation", "fiber_length", "tendon_force", "fiber_velocity"])}
 
 
-TASKS = {"geometry": geometry, "muscle_states": muscle_states}
+def muscle_pulse(req: dict) -> dict[str, np.ndarray]:
+    """One Thelen muscle pulling a prescribed slider: forward simulation under an excitation.
+
+    ``muscle``: properties (OpenSim names); ``length``: MTU length samples at ``times`` (a
+    natural cubic spline through them prescribes the slider); ``excitation``: piecewise constant
+    values at ``times``. Returns tendon force, fiber length and activation every ``dt``.
+    """
+    import opensim as osim
+
+    t, lengths, exc = (np.asarray(req[k], float) for k in ("times", "length", "excitation"))
+    model = osim.Model()
+    model.setGravity(osim.Vec3(0, 0, 0))
+    block = osim.Body("block", 1.0, osim.Vec3(0), osim.Inertia(1, 1, 1))
+    model.addBody(block)
+    slider = osim.SliderJoint("slider", model.getGround(), block)
+    model.addJoint(slider)
+    x = slider.upd_coordinates(0)
+    x.setRangeMin(-10)
+    x.setRangeMax(10)
+    spline = osim.SimmSpline()
+    for ti, li in zip(t, lengths, strict=True):
+        spline.addPoint(float(ti), float(li))
+    x.setPrescribedFunction(spline)
+    x.setDefaultIsPrescribed(True)
+    p = req["muscle"]
+    m = osim.Thelen2003Muscle("m", p["max_isometric_force"], p["optimal_fiber_length"], p["tendon_slack_length"], p["pennation_angle_at_optimal"])
+    for k, v in p.items():
+        if k not in ("max_isometric_force", "optimal_fiber_length", "tendon_slack_length", "pennation_angle_at_optimal"):
+            getattr(m, f"set_{k}")(float(v))
+    m.addNewPathPoint("origin", model.getGround(), osim.Vec3(0, 0, 0))
+    m.addNewPathPoint("insertion", block, osim.Vec3(0, 0, 0))
+    model.addForce(m)
+    ctrl = osim.PrescribedController()
+    ctrl.addActuator(m)
+    step = osim.PiecewiseConstantFunction()
+    for ti, ei in zip(t, exc, strict=True):
+        step.addPoint(float(ti), float(ei))
+    ctrl.prescribeControlForActuator("m", step)
+    model.addController(ctrl)
+    state = model.initSystem()
+    m.setActivation(state, float(req.get("initial_activation", exc[0])))
+    model.equilibrateMuscles(state)
+    manager = osim.Manager(model)
+    manager.setIntegratorAccuracy(float(req.get("accuracy", 1e-8)))
+    state.setTime(float(t[0]))
+    manager.initialize(state)
+    dt = float(req["dt"])
+    n = int(round((t[-1] - t[0]) / dt))
+    out = np.zeros((n + 1, 5))
+    for k in range(n + 1):
+        if k:
+            state = manager.integrate(t[0] + k * dt)
+        model.realizeDynamics(state)
+        out[k] = [state.getTime(), m.getLength(state), m.getTendonForce(state), m.getFiberLength(state), m.getActivation(state)]
+    return {"values": out, "columns": np.array(["time", "length", "tendon_force", "fiber_length", "activation"])}
+
+
+TASKS = {"geometry": geometry, "muscle_states": muscle_states, "muscle_pulse": muscle_pulse}
 
 
 def main(argv: list[str]) -> int:
