@@ -143,7 +143,49 @@ def muscle_pulse(req: dict) -> dict[str, np.ndarray]:
     return {"values": out, "columns": np.array(["time", "length", "tendon_force", "fiber_length", "activation"])}
 
 
-TASKS = {"geometry": geometry, "muscle_states": muscle_states, "muscle_pulse": muscle_pulse}
+def plant_forces(req: dict) -> dict[str, np.ndarray]:
+    """Hunt-Crossley body forces (force x, y and torque z about the body origin, in ground, one
+    row per contact body) and CoordinateLimitForce generalized forces at given ``(q, u)``."""
+    import opensim as osim
+
+    model = osim.Model(req["model"])
+    state = model.initSystem()
+    cs = model.getCoordinateSet()
+    coords = [cs.get(n) for n in req["coordinates"]]
+    fs = model.getForceSet()
+    contacts = [fs.get(i) for i in range(fs.getSize()) if fs.get(i).getConcreteClassName() == "HuntCrossleyForce"]
+    limits = [fs.get(i) for i in range(fs.getSize()) if fs.get(i).getConcreteClassName() == "CoordinateLimitForce"]
+    bodies: list[str] = []
+    for hc in contacts:
+        labels = hc.getRecordLabels()
+        for i in range(0, labels.getSize(), 6):
+            b = labels.get(i).split(".")[1]
+            if b != "ground" and b not in bodies:
+                bodies.append(b)
+    n = len(req["samples"])
+    body_forces = np.zeros((n, len(bodies), 3))
+    limit_values = np.zeros((n, len(limits)))
+    for k, (q, u) in enumerate(req["samples"]):
+        for c, v, w in zip(coords, q, u, strict=True):
+            c.setValue(state, float(v), False)
+            c.setSpeedValue(state, float(w))
+        model.realizeDynamics(state)
+        for hc in contacts:
+            labels, values = hc.getRecordLabels(), hc.getRecordValues(state)
+            seen = set()
+            for i in range(0, labels.getSize(), 6):
+                b = labels.get(i).split(".")[1]
+                if b == "ground" or b in seen:  # a body's record repeats per geometry: count it once
+                    continue
+                seen.add(b)
+                body_forces[k, bodies.index(b)] = [values.get(i), values.get(i + 1), values.get(i + 5)]
+        for j, lf in enumerate(limits):
+            limit_values[k, j] = lf.getRecordValues(state).get(0)
+    return {"bodies": np.array(bodies), "body_forces": body_forces,
+            "limits": np.array([lf.getName() for lf in limits]), "limit_values": limit_values}
+
+
+TASKS = {"geometry": geometry, "muscle_states": muscle_states, "muscle_pulse": muscle_pulse, "plant_forces": plant_forces}
 
 
 def main(argv: list[str]) -> int:

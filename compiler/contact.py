@@ -1,0 +1,110 @@
+"""Foot contact and joint limits as CasADi expressions of the coordinates and their speeds.
+
+Hunt-Crossley contact between spheres and the ground half space (y < 0), with Simbody's law as
+OpenSim applies it (both surfaces of stiffness ``k``, so the effective stiffness is
+``k / 2^(3/2)``): for depth ``d`` and approach speed ``v``,
+``F_n = (4/3) k_eff sqrt(R) d^(3/2) (1 + 1.5 c v)`` (not below 0), friction
+``F_t = -mu(v_s) F_n`` with ``mu = mu_d min(v_s / v_t, 1)`` (static = dynamic friction, no
+viscous term, as in the paper's model) on the slip speed ``v_s`` of the contact point, which lies
+``d/2`` inside the sphere's lowest point. Coordinate limit forces follow OpenSim's
+CoordinateLimitForce (stiffness per degree, a smooth step over the transition, damping scaled
+by the same step; damping per degree per second). Both become generalized forces through the Jacobians of their points, so a
+simulator only has to apply one vector of joint forces.
+"""
+
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+
+from compiler.geometry import Kinematics
+from netspec.plant import ContactSphere, PlantSpec
+
+
+def step_up(x: ca.SX) -> ca.SX:
+    """Simbody's smooth step on [0, 1]: ``x^3 (10 - 15 x + 6 x^2)``, 0 below and 1 above."""
+    t = ca.fmin(ca.fmax(x, 0.0), 1.0)
+    return t**3 * (10.0 + t * (6.0 * t - 15.0))
+
+
+def smooth_step(x: ca.SX, x0: float, x1: float, y0: float, y1: float) -> ca.SX:
+    """SimTK::Function::Step: ``y0`` before ``x0``, ``y1`` after ``x1``, smooth between."""
+    return y0 + (y1 - y0) * step_up((x - x0) / (x1 - x0))
+
+
+def body_angle(kin: Kinematics, body: str) -> ca.SX:
+    """Rotation of a body about z (planar models)."""
+    R = kin.frames[body].R
+    return ca.atan2(R[1, 0], R[0, 0])
+
+
+def sphere_force(kin: Kinematics, qdot: ca.SX, sphere: ContactSphere, k: float, c: float, mu: float, vt: float) -> tuple[ca.SX, ca.SX, ca.SX]:
+    """Ground force on one sphere: ``(force[3], point[3], depth)`` in ground."""
+    q = kin.q
+    centre = kin.frames[sphere.body].point(list(sphere.location))
+    v = ca.mtimes(ca.jacobian(centre, q), qdot)
+    omega = ca.mtimes(ca.jacobian(body_angle(kin, sphere.body), q), qdot)
+    r = sphere.radius
+    depth = r - centre[1]
+    d = ca.fmax(depth, 0.0)
+    k_eff = k / 2.0 ** 1.5
+    approach = -v[1]
+    fn = ca.fmax(0.0, 4.0 / 3.0 * k_eff * ca.sqrt(r) * d**1.5 * (1.0 + 1.5 * c * approach))
+    lever = r - 0.5 * d  # contact point: halfway into the overlap
+    slip = v[0] + omega * lever  # spin about z moves the lowest point along +x
+    ft = -mu * ca.fmin(ca.fmax(slip / vt, -1.0), 1.0) * fn
+    force = ca.vertcat(ft, fn, 0.0)
+    point = centre - ca.vertcat(0.0, lever, 0.0)
+    return ca.if_else(depth > 0.0, force, ca.DM.zeros(3)), point, depth
+
+
+def contact_generalized_forces(plant: PlantSpec, kin: Kinematics, qdot: ca.SX) -> tuple[ca.SX, dict[str, ca.SX]]:
+    """Generalized forces of every Hunt-Crossley contact, and the force on each sphere."""
+    q = kin.q
+    tau = ca.SX.zeros(q.shape[0])
+    forces: dict[str, ca.SX] = {}
+    for hc in plant.contact_forces.values():
+        if abs(hc.static_friction - hc.dynamic_friction) > 1e-12 or hc.viscous_friction != 0.0:
+            raise NotImplementedError("only equal static and dynamic friction without viscous friction")
+        for gname in hc.geometry:
+            g = plant.contact_geometry[gname]
+            if not isinstance(g, ContactSphere):
+                continue  # the half space
+            f, point, _ = sphere_force(kin, qdot, g, hc.stiffness, hc.dissipation, hc.dynamic_friction, hc.transition_velocity)
+            # the force acts on the sphere's body at the contact point: J(point fixed in the body)^T f
+            local = ca.mtimes(kin.frames[g.body].R.T, point - kin.frames[g.body].o)
+            p_sym = ca.SX.sym("p", 3)
+            material = kin.frames[g.body].point(p_sym)
+            jac = ca.substitute(ca.jacobian(material, q), p_sym, local)
+            tau = tau + ca.mtimes(jac.T, f)
+            forces[gname] = f
+    return tau, forces
+
+
+def limit_generalized_forces(plant: PlantSpec, kin: Kinematics, qdot: ca.SX) -> ca.SX:
+    """OpenSim CoordinateLimitForce torques (limits in degrees for rotational coordinates)."""
+    names = list(plant.coordinates)
+    tau = [ca.SX(0)] * len(names)
+    for lf in plant.limit_forces.values():
+        i = names.index(lf.coordinate)
+        w = math.pi / 180.0 if plant.coordinates[lf.coordinate].motion == "rotational" else 1.0
+        q, u = kin.q[i], qdot[i]
+        k_up, k_lo = lf.upper_stiffness / w, lf.lower_stiffness / w
+        K_up = smooth_step(q, w * lf.upper_limit, w * (lf.upper_limit + lf.transition), 0.0, k_up)
+        K_lo = smooth_step(q, w * (lf.lower_limit - lf.transition), w * lf.lower_limit, k_lo, 0.0)
+        damping = lf.damping / w  # per degree per second, like the stiffness
+        f = -K_up * (q - w * lf.upper_limit) + K_lo * (w * lf.lower_limit - q) - damping * (K_up / k_up + K_lo / k_lo) * u
+        tau[i] = tau[i] + f
+    return ca.vertcat(*tau)
+
+
+def forces_function(plant: PlantSpec) -> ca.Function:
+    """``plant_forces(q, qdot) -> (tau_contact, tau_limits, sphere_forces[3 x n])``."""
+    q = ca.SX.sym("q", len(plant.coordinates))
+    qdot = ca.SX.sym("qdot", len(plant.coordinates))
+    kin = Kinematics(plant, q)
+    tau_c, forces = contact_generalized_forces(plant, kin, qdot)
+    tau_l = limit_generalized_forces(plant, kin, qdot)
+    return ca.Function("plant_forces", [q, qdot], [tau_c, tau_l, ca.horzcat(*forces.values())],
+                       ["q", "qdot"], ["tau_contact", "tau_limits", "sphere_forces"])

@@ -1,0 +1,106 @@
+"""Foot contact and joint limit forces against OpenSim 4.6 (in a subprocess).
+
+Random postures with the feet near and in the ground and random speeds; compares, per contact
+body, the ground force (x, y) and its moment about the body origin, and every coordinate limit
+force. Forces of a body's spheres are summed (OpenSim reports each body's total once per
+geometry).
+
+    python scripts/contact_parity.py [--json] [--states N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from compiler.contact import limit_generalized_forces, sphere_force  # noqa: E402
+from compiler.geometry import Kinematics  # noqa: E402
+from netspec.plant import ContactSphere, PlantSpec, load_plant  # noqa: E402
+from runtime.opensim_ref import run  # noqa: E402
+
+PLANT = ROOT / "specs" / "plants" / "gait9dof18musc.yaml"
+MODEL = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
+
+
+def body_wrenches(plant: PlantSpec) -> ca.Function:
+    names = list(plant.coordinates)
+    q, u = ca.SX.sym("q", len(names)), ca.SX.sym("u", len(names))
+    kin = Kinematics(plant, q)
+    per_body: dict[str, ca.SX] = {}
+    for hc in plant.contact_forces.values():
+        for g in hc.geometry:
+            sph = plant.contact_geometry[g]
+            if not isinstance(sph, ContactSphere):
+                continue
+            f, point, _ = sphere_force(kin, u, sph, hc.stiffness, hc.dissipation, hc.dynamic_friction, hc.transition_velocity)
+            r = point - kin.frames[sph.body].o
+            w = ca.vertcat(f[0], f[1], r[0] * f[1] - r[1] * f[0])
+            per_body[sph.body] = per_body.get(sph.body, ca.SX.zeros(3)) + w
+    return ca.Function("w", [q, u], [ca.horzcat(*per_body.values()).T, limit_generalized_forces(plant, kin, u)]), list(per_body)
+
+
+def depths(plant: PlantSpec) -> ca.Function:
+    q = ca.SX.sym("q", len(plant.coordinates))
+    kin = Kinematics(plant, q)
+    spheres = [g for g in plant.contact_geometry.values() if isinstance(g, ContactSphere)]
+    return ca.Function("d", [q], [ca.vertcat(*[(g.radius - kin.frames[g.body].point(list(g.location))[1]) / g.radius for g in spheres])])
+
+
+def compare(plant: PlantSpec, model: Path, n: int = 300, seed: int = 0) -> dict:
+    """Postures where no sphere sinks deeper than its radius: Simbody drops a contact once the
+    sphere's centre is below the ground (we keep pushing it out); walking stays far from that."""
+    rng = np.random.default_rng(seed)
+    names = list(plant.coordinates)
+    relative_depth = depths(plant)
+    samples = []
+    while len(samples) < n:
+        q = np.array([c.default if c.locked else rng.uniform(*c.range) for c in plant.coordinates.values()])
+        q[names.index("pelvis_tilt")] = rng.uniform(-0.3, 0.3)
+        for side in "rl":  # feet roughly under the body, so that some touch
+            q[names.index(f"hip_flexion_{side}")] = rng.uniform(-0.4, 0.6)
+            q[names.index(f"knee_angle_{side}")] = rng.uniform(-0.8, 0.0)
+            q[names.index(f"ankle_angle_{side}")] = rng.uniform(-0.4, 0.4)
+        q[names.index("pelvis_ty")] = rng.uniform(0.85, 0.97)
+        if float(np.max(np.array(relative_depth(q)))) >= 1.0:
+            continue
+        samples.append([q.tolist(), rng.uniform(-1.5, 1.5, len(names)).tolist()])
+    ref = run({"task": "plant_forces", "model": str(model), "coordinates": names, "samples": samples})
+    f, bodies = body_wrenches(plant)
+    order = [bodies.index(b) for b in ref["bodies"]]
+    limits = [names.index(plant.limit_forces[name].coordinate) for name in ref["limits"]]
+    force_err, moment_err, limit_err, peak = [], [], [], 0.0
+    for (q, u), bf, lv in zip(samples, ref["body_forces"], ref["limit_values"], strict=True):
+        w, tl = (np.array(v) for v in f(q, u))
+        w = w[order]
+        peak = max(peak, float(np.abs(bf[:, 1]).max()))
+        force_err.append(np.abs(w[:, :2] - bf[:, :2]).max() / max(1.0, np.abs(bf[:, :2]).max()))
+        moment_err.append(np.abs(w[:, 2] - bf[:, 2]).max())
+        limit_err.append(np.abs(tl.ravel()[limits] - lv).max())
+    contact_states = int(sum(np.abs(b[:, 1]).max() > 1e-9 for b in ref["body_forces"]))
+    return {"states": n, "states_in_contact": contact_states, "peak_normal_force_N": peak,
+            "contact_force_max_relative_error": float(np.max(force_err)),
+            "contact_force_p99_relative_error": float(np.percentile(force_err, 99)),
+            "states_off_by_more_than_1pct": int(np.sum(np.asarray(force_err) > 0.01)),
+            "contact_moment_max_error_Nm": float(np.max(moment_err)),
+            "limit_force_max_error_Nm": float(np.max(limit_err))}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--states", type=int, default=300)
+    args = ap.parse_args()
+    print(json.dumps(compare(load_plant(PLANT), MODEL, args.states), indent=None if args.json else 2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
