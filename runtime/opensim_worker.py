@@ -185,7 +185,51 @@ def plant_forces(req: dict) -> dict[str, np.ndarray]:
             "limits": np.array([lf.getName() for lf in limits]), "limit_values": limit_values}
 
 
-TASKS = {"geometry": geometry, "muscle_states": muscle_states, "muscle_pulse": muscle_pulse, "plant_forces": plant_forces}
+def forward(req: dict) -> dict[str, np.ndarray]:
+    """Forward simulation of the whole model from ``q0, u0`` with constant excitations.
+
+    Returns the coordinates every ``dt`` and the muscles' fiber lengths after OpenSim's
+    equilibration (so that another simulator can start from the same muscle state).
+    """
+    import opensim as osim
+
+    model = osim.Model(req["model"])
+    for name, props in req.get("overrides", {}).items():
+        m = osim.Thelen2003Muscle.safeDownCast(model.getMuscles().get(name))
+        for k, v in props.items():
+            getattr(m, f"set_{k}")(float(v))
+    ctrl = osim.PrescribedController()
+    muscles = model.getMuscles()
+    for i in range(muscles.getSize()):
+        ctrl.addActuator(muscles.get(i))
+        ctrl.prescribeControlForActuator(muscles.get(i).getName(), osim.Constant(float(req["excitation"])))
+    model.addController(ctrl)
+    state = model.initSystem()
+    cs = model.getCoordinateSet()
+    names = req["coordinates"]
+    for n, v, w in zip(names, req["q0"], req["u0"], strict=True):
+        c = cs.get(n)
+        if not c.getLocked(state):
+            c.setValue(state, float(v), False)
+            c.setSpeedValue(state, float(w))
+    model.assemble(state)
+    for i in range(muscles.getSize()):
+        osim.Thelen2003Muscle.safeDownCast(muscles.get(i)).setActivation(state, float(req["activation"]))
+    model.equilibrateMuscles(state)
+    fibers = np.array([muscles.get(i).getFiberLength(state) for i in range(muscles.getSize())])
+    manager = osim.Manager(model)
+    manager.setIntegratorAccuracy(float(req.get("accuracy", 1e-6)))
+    manager.initialize(state)
+    dt, n = float(req["dt"]), int(round(float(req["duration"]) / float(req["dt"])))
+    out = np.zeros((n + 1, len(names)))
+    for k in range(n + 1):
+        if k:
+            state = manager.integrate(k * dt)
+        out[k] = [cs.get(c).getValue(state) for c in names]
+    return {"q": out, "fiber_lengths": fibers}
+
+
+TASKS = {"geometry": geometry, "forward": forward, "muscle_states": muscle_states, "muscle_pulse": muscle_pulse, "plant_forces": plant_forces}
 
 
 def main(argv: list[str]) -> int:

@@ -1,0 +1,113 @@
+"""The plant's compiled step: muscles, geometry, contact and limits in one CasADi function.
+
+``plant_step(q, qdot, muscles, excitation) -> (tau, muscles_next, sensors, grf)``:
+
+- ``q``, ``qdot``: every coordinate of the plant spec, in its order (locked ones at their value);
+- ``muscles``: per muscle its activation then its fiber length (``2 n``);
+- ``tau``: generalized forces of the muscles (``-J^T F`` with ``J = dL/dq``), the foot contacts
+  and the coordinate limits, to be applied for the next control step;
+- ``sensors``: per muscle the normalized fiber velocity (OpenSim's ``dlce / (vmax lopt)``),
+  the normalized fiber length and the normalized tendon force;
+- ``grf``: per side, the ground force on its foot (x, y) in newtons.
+
+The kinematics are those of the simulated skeleton (a pin knee, see
+:func:`compiler.geometry.fit_pin`), so that muscle and contact forces do virtual work on the
+same mechanism that is integrated.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from compiler.contact import limit_generalized_forces, sphere_force
+from compiler.geometry import Kinematics, Pin, fit_pin, mtu_length
+from compiler.muscle import Thelen, muscle_step
+from netspec.plant import ContactSphere, PlantSpec
+
+
+def default_pins(plant: PlantSpec) -> dict[str, Pin]:
+    """A least-squares pin for every custom joint (the knees)."""
+    return {c: fit_pin(plant, c)[0] for c, j in plant.joints.items() if j.type == "custom"}
+
+
+def foot_side(body: str) -> str:
+    return "r" if body.endswith("_r") else "l" if body.endswith("_l") else ""
+
+
+@dataclass(frozen=True)
+class LoweredPlant:
+    plant: PlantSpec
+    dt: float
+    pins: dict[str, Pin]
+    step: ca.Function
+    fiber_rate: ca.Function
+    coordinates: tuple[str, ...]
+    muscles: tuple[str, ...]
+
+    def equilibrium(self, q: np.ndarray, activation: float | np.ndarray) -> np.ndarray:
+        """Fiber lengths at which every fiber is at rest (force equilibrium) at posture ``q``."""
+        acts = np.broadcast_to(np.asarray(activation, float), (len(self.muscles),))
+        out = np.zeros(len(self.muscles))
+        for i, name in enumerate(self.muscles):
+            m = self.plant.muscles[name]
+            lo, hi = Thelen(m).min_fiber_length, 3.0 * m.optimal_fiber_length
+            for _ in range(100):  # the fiber velocity falls as the fiber lengthens: bisect
+                mid = 0.5 * (lo + hi)
+                v = float(self.fiber_rate(q, acts[i], mid, i))
+                lo, hi = (mid, hi) if v > 0 else (lo, mid)
+            out[i] = 0.5 * (lo + hi)
+        return out
+
+
+def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: dict[str, Pin] | None = None) -> LoweredPlant:
+    """Build ``plant_step`` (and the fiber-rate function used to equilibrate the muscles)."""
+    pins = default_pins(plant) if pins is None else pins
+    names, muscles = list(plant.coordinates), list(plant.muscles)
+    n, nm = len(names), len(muscles)
+    q, qd = ca.SX.sym("q", n), ca.SX.sym("qdot", n)
+    ms, u = ca.SX.sym("muscles", 2 * nm), ca.SX.sym("excitation", nm)
+    kin = Kinematics(plant, q, pins)
+    lengths = ca.vertcat(*(mtu_length(kin, m) for m in muscles))
+    jac = ca.jacobian(lengths, q)
+    speeds = ca.mtimes(jac, qd)
+    nxt, forces, sensors = [], [], []
+    for i, name in enumerate(muscles):
+        th = Thelen(plant.muscles[name])
+        a, lce = muscle_step(th, ms[2 * i], ms[2 * i + 1], lengths[i], speeds[i], u[i], dt, substeps)
+        lmt_end = lengths[i] + speeds[i] * dt
+        f = th.tendon_force(lce, lmt_end)
+        nxt += [a, lce]
+        forces.append(f)
+        m = th.m
+        sensors += [th.fiber_velocity(a, lce, lmt_end) / (m.max_contraction_velocity * m.optimal_fiber_length),
+                    lce / m.optimal_fiber_length, f / m.max_isometric_force]
+    tau = -ca.mtimes(jac.T, ca.vertcat(*forces))
+    grf = {"r": ca.SX.zeros(2), "l": ca.SX.zeros(2)}
+    for hc in plant.contact_forces.values():
+        for g in hc.geometry:
+            sph = plant.contact_geometry[g]
+            if not isinstance(sph, ContactSphere):
+                continue
+            force, point, _ = sphere_force(kin, qd, sph, hc.stiffness, hc.dissipation, hc.dynamic_friction, hc.transition_velocity)
+            local = ca.mtimes(kin.frames[sph.body].R.T, point - kin.frames[sph.body].o)
+            p_sym = ca.SX.sym("p", 3)
+            jp = ca.substitute(ca.jacobian(kin.frames[sph.body].point(p_sym), q), p_sym, local)
+            tau = tau + ca.mtimes(jp.T, force)
+            side = foot_side(sph.body)
+            if side:
+                grf[side] = grf[side] + force[:2]
+    tau = tau + limit_generalized_forces(plant, kin, qd)
+    step = ca.Function("plant_step", [q, qd, ms, u],
+                       [tau, ca.vertcat(*nxt), ca.vertcat(*sensors), ca.vertcat(grf["r"], grf["l"])],
+                       ["q", "qdot", "muscles", "excitation"], ["tau", "muscles_next", "sensors", "grf"])
+    # fiber velocity of muscle i at rest (qdot = 0), for the equilibrium
+    a_s, l_s, i_s = ca.SX.sym("a"), ca.SX.sym("lce"), ca.SX.sym("i")
+    rates = ca.vertcat(*(Thelen(plant.muscles[m]).fiber_velocity(a_s, l_s, lengths[k]) for k, m in enumerate(muscles)))
+    pick = ca.SX(0)
+    for k in range(nm):
+        pick = ca.if_else(i_s == k, rates[k], pick)
+    fiber_rate = ca.Function("fiber_rate", [q, a_s, l_s, i_s], [pick])
+    return LoweredPlant(plant, dt, pins, step, fiber_rate, tuple(names), tuple(muscles))

@@ -1,0 +1,192 @@
+"""The plant in PyBullet: a planar multibody built from a plant spec, driven by generalized forces.
+
+PyBullet integrates the skeleton (semi-implicit Euler at the control step); muscles, contact and
+joint limits are computed in the compiled plant step (:mod:`compiler.plant_step`) and applied as
+joint forces, so one control step costs three PyBullet calls: ``getJointStates``,
+``setJointMotorControlArray`` (torques) and ``stepSimulation``. PyBullet's own collisions,
+motors and damping are off. The knee is a pin at the least-squares axis of the model's
+translating knee (``compiler.geometry.fit_pin``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pybullet as pb
+
+from compiler.geometry import Pin
+from netspec.plant import PlantSpec
+
+
+class BulletPlant:
+    """A PyBullet multibody (DIRECT mode) of a planar plant spec.
+
+    ``q`` and ``qdot`` are in the plant spec's coordinate order; locked coordinates are welded
+    at their default value and stay at it.
+    """
+
+    def __init__(self, plant: PlantSpec, dt: float = 0.001, pins: dict[str, Pin] | None = None) -> None:
+        self.plant = plant
+        self.dt = dt
+        self.pins = pins or {}
+        self.names = list(plant.coordinates)
+        self.client = pb.connect(pb.DIRECT)
+        c = self.client
+        pb.setGravity(*plant.gravity, physicsClientId=c)
+        pb.setTimeStep(dt, physicsClientId=c)
+        pb.setPhysicsEngineParameter(numSubSteps=0, physicsClientId=c)
+        self._build()
+
+    # ---------------------------------------------------------------- construction
+    def _build(self) -> None:
+        plant, c = self.plant, self.client
+        masses, inertial_pos, parents, positions, orientations, types, axes = [], [], [], [], [], [], []
+        link_of: dict[str, int] = {}
+        offset: dict[str, np.ndarray] = {}  # body origin in its link frame
+        self.joint_of: dict[str, int] = {}  # coordinate -> PyBullet joint index
+        inertias = []
+
+        def add(mass: float, com: list[float], inertia: list[float], parent: int, pos: np.ndarray, orn: list[float], jtype: int, axis: list[float]) -> int:
+            masses.append(mass)
+            inertial_pos.append(list(com))
+            inertias.append(inertia)
+            parents.append(parent)
+            positions.append(list(map(float, pos)))
+            orientations.append(orn)
+            types.append(jtype)
+            axes.append(axis)
+            return len(masses) - 1
+
+        ident = [0.0, 0.0, 0.0, 1.0]
+        pelvis_joint = next(j for j in plant.joints.values() if j.type == "planar")
+        rz, tx, ty = pelvis_joint.coordinates
+        i_tx = add(0.0, [0, 0, 0], [0, 0, 0], 0, np.zeros(3), ident, pb.JOINT_PRISMATIC, [1, 0, 0])
+        i_ty = add(0.0, [0, 0, 0], [0, 0, 0], i_tx + 1, np.zeros(3), ident, pb.JOINT_PRISMATIC, [0, 1, 0])
+        root = pelvis_joint.child
+        b = plant.bodies[root]
+        link_of[root] = add(b.mass, b.com, b.inertia[:3], i_ty + 1, np.zeros(3), ident, pb.JOINT_REVOLUTE, [0, 0, 1])
+        offset[root] = np.zeros(3)
+        self.joint_of.update({tx: i_tx, ty: i_ty, rz: link_of[root]})
+        children: dict[str, list[str]] = {}
+        for ch, j in plant.joints.items():
+            if j.type != "planar":
+                children.setdefault(j.parent, []).append(ch)
+
+        def visit(parent: str) -> None:
+            # depth first: PyBullet orders links depth first, so indices then match ours
+            for child in children.get(parent, []):
+                j = plant.joints[child]
+                body = plant.bodies[child]
+                if body.mass == 0.0 and not children.get(child):
+                    continue  # a massless leaf (the head) changes nothing
+                parent_link = link_of[j.parent] + 1
+                base = np.asarray(j.location_in_parent) + offset[j.parent] - np.asarray(j.location)
+                orn = ident
+                if j.type == "custom" and child in self.pins:
+                    pin = self.pins[child]
+                    pos, origin = np.asarray(pin.centre) + offset[j.parent], np.asarray(pin.offset)
+                    jt = pb.JOINT_REVOLUTE
+                elif j.type in ("pin", "custom") and not plant.coordinates[j.coordinates[0]].locked:
+                    pos, origin, jt = base, np.zeros(3), pb.JOINT_REVOLUTE
+                else:  # weld, or a locked coordinate welded at its value
+                    pos, origin, jt = base, np.zeros(3), pb.JOINT_FIXED
+                    if j.coordinates:
+                        orn = list(pb.getQuaternionFromEuler([0, 0, plant.coordinates[j.coordinates[0]].default]))
+                idx = add(body.mass, list(np.asarray(body.com) + origin), body.inertia[:3], parent_link, pos, orn, jt, [0, 0, 1])
+                link_of[child], offset[child] = idx, origin
+                if jt == pb.JOINT_REVOLUTE:
+                    self.joint_of[j.coordinates[0]] = idx
+                visit(child)
+
+        visit(root)
+        self.links = link_of
+        n = len(masses)
+        self.body = pb.createMultiBody(
+            baseMass=0.0, baseCollisionShapeIndex=-1, baseVisualShapeIndex=-1, basePosition=[0, 0, 0],
+            linkMasses=masses, linkCollisionShapeIndices=[-1] * n, linkVisualShapeIndices=[-1] * n,
+            linkPositions=positions, linkOrientations=orientations, linkInertialFramePositions=inertial_pos,
+            linkInertialFrameOrientations=[ident] * n, linkParentIndices=parents, linkJointTypes=types,
+            linkJointAxis=axes, useMaximalCoordinates=False, physicsClientId=c)
+        for i in range(n):
+            pb.changeDynamics(self.body, i, linearDamping=0.0, angularDamping=0.0, jointDamping=0.0,
+                              localInertiaDiagonal=inertias[i], physicsClientId=c)
+        self.free = [k for k in self.names if k in self.joint_of]
+        self.indices = [self.joint_of[k] for k in self.free]
+        self.map = np.array([self.names.index(k) for k in self.free])
+        pb.setJointMotorControlArray(self.body, self.indices, pb.VELOCITY_CONTROL, forces=[0.0] * len(self.indices),
+                                     physicsClientId=c)
+        self.q = np.array([self.plant.coordinates[k].default for k in self.names], float)
+        self.qdot = np.zeros(len(self.names))
+
+    # ---------------------------------------------------------------- state
+    def set_state(self, q: np.ndarray, qdot: np.ndarray) -> None:
+        for k, j in zip(self.free, self.indices, strict=True):
+            i = self.names.index(k)
+            pb.resetJointState(self.body, j, float(q[i]), float(qdot[i]), physicsClientId=self.client)
+        self.read()
+
+    def read(self) -> tuple[np.ndarray, np.ndarray]:
+        """Call 1 of 3: joint positions and speeds into :attr:`q` and :attr:`qdot`."""
+        states = pb.getJointStates(self.body, self.indices, physicsClientId=self.client)
+        self.q[self.map] = [s[0] for s in states]
+        self.qdot[self.map] = [s[1] for s in states]
+        return self.q, self.qdot
+
+    def apply(self, tau: np.ndarray) -> None:
+        """Calls 2 and 3: the generalized forces for this step, then one step."""
+        pb.setJointMotorControlArray(self.body, self.indices, pb.TORQUE_CONTROL, forces=list(tau[self.map]),
+                                     physicsClientId=self.client)
+        pb.stepSimulation(physicsClientId=self.client)
+
+    def close(self) -> None:
+        if pb.isConnected(self.client):
+            pb.disconnect(self.client)
+
+    def total_mass(self) -> float:
+        return float(sum(pb.getDynamicsInfo(self.body, i, physicsClientId=self.client)[0] for i in range(pb.getNumJoints(self.body, physicsClientId=self.client))))
+
+    def link_position(self, body: str) -> np.ndarray:
+        """World position of a body's link frame (for checks)."""
+        s = pb.getLinkState(self.body, self.links[body], computeForwardKinematics=True, physicsClientId=self.client)
+        return np.array(s[4])
+
+
+class PlantSimulator:
+    """The compiled plant step and the PyBullet skeleton, stepped together at ``dt``."""
+
+    def __init__(self, plant: PlantSpec, dt: float = 0.001, substeps: int = 1, cache: Path | None = None) -> None:
+        from compiler.build import compile_functions
+        from compiler.plant_step import lower_plant
+
+        self.plant = plant
+        self.lowered = lower_plant(plant, dt, substeps)
+        funcs, self.build_info = compile_functions([self.lowered.step], cache=cache)
+        self.bullet = BulletPlant(plant, dt, self.lowered.pins)
+        n, nm = len(self.lowered.coordinates), len(self.lowered.muscles)
+        self.q, self.qdot = self.bullet.q, self.bullet.qdot  # PyBullet's reads land here
+        self.muscles, self.excitation = np.zeros(2 * nm), np.zeros(nm)
+        self.tau, self.muscles_next = np.zeros(n), np.zeros(2 * nm)
+        self.sensors, self.grf = np.zeros(3 * nm), np.zeros(4)
+        self._buf, self._trigger = funcs["plant_step"].buffer()  # raw pointers: arrays live with self
+        for i, a in enumerate((self.q, self.qdot, self.muscles, self.excitation)):
+            self._buf.set_arg(i, memoryview(a))
+        for i, a in enumerate((self.tau, self.muscles_next, self.sensors, self.grf)):
+            self._buf.set_res(i, memoryview(a))
+
+    def reset(self, q: np.ndarray, qdot: np.ndarray, activation: float = 0.01, fiber_lengths: np.ndarray | None = None) -> None:
+        """Set the skeleton's state and the muscles' (fibers at equilibrium unless given)."""
+        self.bullet.set_state(q, qdot)
+        lce = self.lowered.equilibrium(self.q, activation) if fiber_lengths is None else np.asarray(fiber_lengths)
+        self.muscles[0::2] = activation
+        self.muscles[1::2] = lce
+
+    def step(self) -> None:
+        """One control step with :attr:`excitation`: three PyBullet calls and one compiled call."""
+        self.bullet.read()
+        self._trigger()
+        np.copyto(self.muscles, self.muscles_next)
+        self.bullet.apply(self.tau)
+
+    def close(self) -> None:
+        self.bullet.close()

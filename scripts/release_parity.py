@@ -1,0 +1,73 @@
+"""The whole model released from the paper's initial state with minimal excitation: our plant
+(PyBullet skeleton with a pin knee, compiled muscles, contact and limits) against OpenSim 4.6's
+forward simulation of the same .osim (variable-step, accuracy 1e-6), both starting from
+OpenSim's equilibrated fiber lengths. Reports every coordinate's deviation.
+
+    python scripts/release_parity.py [--json] [--duration S]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from netspec.plant import load_plant  # noqa: E402
+from runtime.initial_state import read_sto  # noqa: E402
+from runtime.opensim_ref import run  # noqa: E402
+from runtime.plant import PlantSimulator  # noqa: E402
+
+PLANT = ROOT / "specs" / "plants" / "gait9dof18musc.yaml"
+REF = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import"
+MODEL = REF / "models" / "gait9dof18musc_Thelen_20170320.osim"
+STO = REF / "initializations" / "f0918_init_walk_20170205.sto"
+
+
+def compare(duration: float = 0.5, dt: float = 0.001) -> dict:
+    plant = load_plant(PLANT)
+    names = list(plant.coordinates)
+    q0, u0 = read_sto(STO, plant)
+    t0 = time.perf_counter()
+    ref = run({"task": "forward", "model": str(MODEL), "coordinates": names, "q0": q0.tolist(), "u0": u0.tolist(),
+               "excitation": 0.01, "activation": 0.01, "dt": dt, "duration": duration,
+               "overrides": {m: {"Flen": plant.muscles[m].Flen} for m in plant.muscles}})
+    osim_s = time.perf_counter() - t0
+    sim = PlantSimulator(plant, dt)
+    sim.reset(q0, u0, 0.01, ref["fiber_lengths"])
+    sim.excitation[:] = 0.01
+    traj = [sim.q.copy()]
+    t0 = time.perf_counter()
+    for _ in range(int(round(duration / dt))):
+        sim.step()
+        traj.append(sim.bullet.read()[0].copy())
+    ours_s = time.perf_counter() - t0
+    sim.close()
+    ours = np.array(traj)
+    dev = np.abs(ours - ref["q"])
+    out = {"duration_s": duration, "opensim_wall_s": round(osim_s, 3), "ours_wall_s": round(ours_s, 3),
+           "max_deviation": {}, "deviation_at_end": {}}
+    for j, n in enumerate(names):
+        unit, scale = ("deg", 180 / np.pi) if plant.coordinates[n].motion == "rotational" else ("mm", 1000.0)
+        out["max_deviation"][n] = f"{dev[:, j].max() * scale:.2f} {unit}"
+        out["deviation_at_end"][n] = f"{dev[-1, j] * scale:.2f} {unit}"
+    return out
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--duration", type=float, default=0.5)
+    args = ap.parse_args()
+    print(json.dumps(compare(args.duration), indent=None if args.json else 2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
