@@ -57,33 +57,35 @@ def apply_offsets(plant: PlantSpec, q: np.ndarray, u: np.ndarray, offsets: dict[
 
 
 def vertical_load_function(plant: PlantSpec, pins: dict | None = None) -> ca.Function:
-    """Total vertical ground force at a posture (speeds zero)."""
+    """Total vertical ground force at a posture and speeds (the speeds enter through dissipation)."""
     from compiler.contact import sphere_force
     from compiler.geometry import Kinematics
 
     q = ca.SX.sym("q", len(plant.coordinates))
+    u = ca.SX.sym("u", len(plant.coordinates))
     kin = Kinematics(plant, q, pins)
     total = ca.SX(0)
-    zero = ca.SX.zeros(len(plant.coordinates))
     for hc in plant.contact_forces.values():
         for g in hc.geometry:
             sph = plant.contact_geometry[g]
             if isinstance(sph, ContactSphere):
-                f, _, _ = sphere_force(kin, zero, sph, hc.stiffness, hc.dissipation, hc.dynamic_friction, hc.transition_velocity)
+                f, _, _ = sphere_force(kin, u, sph, hc.stiffness, hc.dissipation, hc.dynamic_friction, hc.transition_velocity)
                 total = total + f[1]
-    return ca.Function("load", [q], [total])
+    return ca.Function("load", [q, u], [total])
 
 
-def set_initial_load(plant: PlantSpec, q: np.ndarray, load: float = 0.5, pins: dict | None = None,
-                     height: str = "pelvis_ty") -> np.ndarray:
-    """The posture with the pelvis moved vertically until the feet carry ``load`` body weights."""
+def set_initial_load(plant: PlantSpec, q: np.ndarray, u: np.ndarray | None = None, load: float = 0.5,
+                     pins: dict | None = None, height: str = "pelvis_ty") -> np.ndarray:
+    """The posture with the pelvis moved vertically until the feet carry ``load`` body weights
+    (vertical ground force at the state's speeds)."""
     f = vertical_load_function(plant, pins)
+    u = np.zeros(len(q)) if u is None else u
     weight = load * sum(b.mass for b in plant.bodies.values()) * abs(plant.gravity[1])
     j = list(plant.coordinates).index(height)
     lo, hi = q[j] - 0.2, q[j] + 0.2  # the load falls as the pelvis rises
     q = q.copy()
     for _ in range(100):
         q[j] = 0.5 * (lo + hi)
-        lo, hi = (lo, q[j]) if float(f(q)) < weight else (q[j], hi)
+        lo, hi = (lo, q[j]) if float(f(q, u)) < weight else (q[j], hi)
     q[j] = 0.5 * (lo + hi)
     return q
