@@ -111,3 +111,43 @@ def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: di
         pick = ca.if_else(i_s == k, rates[k], pick)
     fiber_rate = ca.Function("fiber_rate", [q, a_s, l_s, i_s], [pick])
     return LoweredPlant(plant, dt, pins, step, fiber_rate, tuple(names), tuple(muscles))
+
+
+def sense_function(plant: PlantSpec, pins: dict[str, Pin]) -> ca.Function:
+    """``plant_sense(q, qdot, muscles) -> (sensors, grf, com, com_velocity)`` at the current state.
+
+    ``sensors`` as in ``plant_step`` (normalized fiber velocity, length, tendon force per
+    muscle), ``grf`` per side (x, y) in N, the whole body's centre of mass and its velocity.
+    """
+    names, muscles = list(plant.coordinates), list(plant.muscles)
+    q, qd = ca.SX.sym("q", len(names)), ca.SX.sym("qdot", len(names))
+    ms = ca.SX.sym("muscles", 2 * len(muscles))
+    kin = Kinematics(plant, q, pins)
+    lengths = ca.vertcat(*(mtu_length(kin, m) for m in muscles))
+    sensors = []
+    for i, name in enumerate(muscles):
+        th = Thelen(plant.muscles[name])
+        m = th.m
+        a, lce = ms[2 * i], ms[2 * i + 1]
+        sensors += [th.fiber_velocity(a, lce, lengths[i]) / (m.max_contraction_velocity * m.optimal_fiber_length),
+                    lce / m.optimal_fiber_length, th.tendon_force(lce, lengths[i]) / m.max_isometric_force]
+    grf = {"r": ca.SX.zeros(2), "l": ca.SX.zeros(2)}
+    for hc in plant.contact_forces.values():
+        for g in hc.geometry:
+            sph = plant.contact_geometry[g]
+            if isinstance(sph, ContactSphere) and foot_side(sph.body):
+                force, _, _ = sphere_force(kin, qd, sph, hc.stiffness, hc.dissipation, hc.dynamic_friction, hc.transition_velocity)
+                grf[foot_side(sph.body)] = grf[foot_side(sph.body)] + force[:2]
+    mass = sum(b.mass for b in plant.bodies.values())
+    com = sum((b.mass * kin.frames[n].point(list(b.com)) for n, b in plant.bodies.items() if b.mass > 0), ca.SX.zeros(3)) / mass
+    com_v = ca.mtimes(ca.jacobian(com, q), qd)
+    return ca.Function("plant_sense", [q, qd, ms], [ca.vertcat(*sensors), ca.vertcat(grf["r"], grf["l"]), com[:2], com_v[:2]],
+                       ["q", "qdot", "muscles"], ["sensors", "grf", "com", "com_velocity"])
+
+
+def point_force_function(plant: PlantSpec, pins: dict[str, Pin], body: str) -> ca.Function:
+    """Generalized forces of a force (x, y, in ground) applied at a body's centre of mass."""
+    q, f = ca.SX.sym("q", len(plant.coordinates)), ca.SX.sym("f", 2)
+    kin = Kinematics(plant, q, pins)
+    point = kin.frames[body].point(list(plant.bodies[body].com))
+    return ca.Function("point_force", [q, f], [ca.mtimes(ca.jacobian(point[:2], q).T, f)])

@@ -1,0 +1,237 @@
+"""The closed loop: network, muscles, geometry, contact and limits in one compiled step, with the
+PyBullet skeleton; three PyBullet calls per control step.
+
+Per step: the plant's sensors at the current state (fiber velocities, lengths and tendon forces,
+the pelvis tilt, the ground forces) become the network's sensor channels and gait events (a leg
+is in stance while its vertical ground force exceeds ``stance_threshold`` body weights; a heel
+strike is the step it enters stance); the network gives the excitations; the muscles are
+advanced with them; the generalized forces (muscles, contact, limits, perturbations) drive one
+PyBullet step. A fall (COM below ``fall_height`` of its start) or a non-finite state ends the run
+as a failed evaluation with its reason; it never raises.
+
+Gait states: EarlyStance is set while in stance, Swing otherwise; LateStance, Liftoff and
+Landing are not yet detected (the paper's circuit gates only on EarlyStance or LateStance).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from compiler import compile_spec
+from compiler.build import compile_functions
+from compiler.expand import Circuit
+from compiler.lower import lower
+from compiler.params import Parameter, ParameterTable
+from compiler.plant_step import lower_plant, point_force_function, sense_function
+from netspec.plant import load_plant
+from netspec.priors import Prior
+from netspec.scenario import ScenarioSpec, load_scenario
+from runtime.initial_state import apply_offsets, read_sto, set_initial_load
+from runtime.plant import BulletPlant
+
+
+@dataclass
+class RunResult:
+    """What one simulation produced (arrays sampled every control step)."""
+
+    time: np.ndarray
+    q: np.ndarray
+    qdot: np.ndarray
+    grf: np.ndarray
+    com: np.ndarray
+    com_velocity: np.ndarray
+    excitation: np.ndarray
+    probes: np.ndarray
+    fell: bool = False
+    fall_time: float | None = None
+    failed: str | None = None
+    wall_time: float = 0.0
+    info: dict = field(default_factory=dict)
+
+
+class ClosedLoop:
+    """A scenario made runnable: build once, then :meth:`run` with any parameter vector."""
+
+    def __init__(self, scenario: str | Path, cache: Path | None = None) -> None:
+        self.spec, base = load_scenario(scenario)
+        spec: ScenarioSpec = self.spec
+        self.plant = load_plant(base / spec.plant)
+        self.circuit: Circuit = compile_spec(base / spec.network)
+        self.state_file = base / spec.initial_state.file
+        self.names = list(self.plant.coordinates)
+        self.table = self._parameter_table()
+        net = lower(self.circuit, spec.dt)
+        lp = lower_plant(self.plant, spec.dt, spec.muscle_substeps)
+        self.lowered_plant, self.layout = lp, net.layout
+        sense = sense_function(self.plant, lp.pins)
+        push = point_force_function(self.plant, lp.pins, "pelvis")
+        lay = net.layout
+        n, nm = len(self.names), len(lp.muscles)
+        q, qd = ca.SX.sym("q", n), ca.SX.sym("qdot", n)
+        xn, ms = ca.SX.sym("x", lay.n_x), ca.SX.sym("muscles", 2 * nm)
+        prev = ca.SX.sym("stance_prev", len(self.circuit.spec.sides.names))
+        p = ca.SX.sym("p", len(lay.parameters))
+        force, noise = ca.SX.sym("perturbation", 2), ca.SX.sym("noise", len(lay.sensors))
+        psens, grf, com, com_v = sense(q, qd, ms)
+        weight = sum(b.mass for b in self.plant.bodies.values()) * abs(self.plant.gravity[1])
+        sides = list(self.circuit.spec.sides.names)
+        foot = {s: (0 if self.circuit.spec.sides.names[s].suffix.endswith("r") else 1) for s in sides}
+        stance = {s: ca.if_else(grf[2 * foot[s] + 1] > spec.stance_threshold * weight, 1.0, 0.0) for s in sides}
+        chan = []
+        kinds = {"fiber_velocity_norm": 0, "fiber_length_norm": 1, "tendon_force_norm": 2}
+        for name in lay.sensors:
+            head, _, signal = name.rpartition(".")
+            if signal in kinds and head in lp.muscles:
+                chan.append(psens[3 * lp.muscles.index(head) + kinds[signal]])
+            elif name == "pelvis_tilt.angle":
+                chan.append(q[self.names.index("pelvis_tilt")])
+            elif name == "pelvis_tilt.rate":
+                chan.append(qd[self.names.index("pelvis_tilt")])
+            elif signal == "foot_contact_force_norm":
+                chan.append(grf[2 * foot[head] + 1] / weight)
+            else:
+                raise ValueError(f"the plant has no signal for network sensor channel {name}")
+        sensors = ca.vertcat(*chan) * (1.0 + noise)
+        ev = [ca.SX(0)] * len(lay.events)
+        for i, s in enumerate(sides):
+            ev[lay.event_index(s, "heel_strike")] = stance[s] * (1.0 - prev[i])
+            ev[lay.event_index(s, "toe_off")] = (1.0 - stance[s]) * prev[i]
+            ev[lay.event_index(s, "EarlyStance")] = stance[s]
+            ev[lay.event_index(s, "Swing")] = 1.0 - stance[s]
+        xn_next, exc, probes = net.step(xn, sensors, ca.vertcat(*ev), p)
+        tau, ms_next, _, _ = lp.step(q, qd, ms, exc)
+        tau = tau + push(q, force)
+        step = ca.Function(
+            "closed_loop_step", [q, qd, xn, ms, prev, p, force, noise],
+            [tau, xn_next, ms_next, ca.vertcat(*[stance[s] for s in sides]), exc, probes, grf, com, com_v],
+            ["q", "qdot", "x", "muscles", "stance_prev", "p", "perturbation", "noise"],
+            ["tau", "x_next", "muscles_next", "stance", "excitation", "probes", "grf", "com", "com_velocity"])
+        t0 = time.perf_counter()
+        funcs, self.build_info = compile_functions([step, net.init], cache=cache)
+        self.build_seconds = time.perf_counter() - t0
+        self.step_fn, self.init_fn = funcs["closed_loop_step"], funcs["network_init"]
+        self.sense = sense
+        self.bullet = BulletPlant(self.plant, spec.dt, lp.pins)
+        self._arrays()
+
+    # ------------------------------------------------------------------ parameters
+    def _parameter_table(self) -> ParameterTable:
+        """The network's parameters plus the initial-state offsets (group ``scenario``)."""
+        spec = self.spec.initial_state
+        rows = list(self.circuit.parameters)
+        if spec.offsets is not None:
+            prior: Prior = spec.offsets
+            for name, c in self.plant.coordinates.items():
+                if c.locked:
+                    continue
+                if name not in spec.exclude:
+                    rows.append(Parameter(f"{name}.offset", "scenario", "state_offset", prior, prior.mean, prior.is_constant, (), "initial_state"))
+            for name, c in self.plant.coordinates.items():
+                if not c.locked:
+                    rows.append(Parameter(f"{name}_u.offset", "scenario", "state_offset", prior, prior.mean, prior.is_constant, (), "initial_state"))
+        return ParameterTable(rows)
+
+    # ------------------------------------------------------------------ buffers
+    def _arrays(self) -> None:
+        lay, n, nm = self.layout, len(self.names), len(self.lowered_plant.muscles)
+        sides = len(self.circuit.spec.sides.names)
+        self.q, self.qdot = self.bullet.q, self.bullet.qdot
+        a = self.a = {
+            "x": np.zeros(lay.n_x), "muscles": np.zeros(2 * nm), "prev": np.zeros(sides), "p": np.zeros(len(lay.parameters)),
+            "force": np.zeros(2), "noise": np.zeros(len(lay.sensors)), "tau": np.zeros(n), "x_next": np.zeros(lay.n_x),
+            "muscles_next": np.zeros(2 * nm), "stance": np.zeros(sides), "exc": np.zeros(nm), "probes": np.zeros(3 * len(lay.motors)),
+            "grf": np.zeros(4), "com": np.zeros(2), "com_v": np.zeros(2), "sensors0": np.zeros(len(lay.sensors)),
+        }
+        self._buf, self._trigger = self.step_fn.buffer()  # raw pointers into self.a: keep them alive
+        for i, arr in enumerate((self.q, self.qdot, a["x"], a["muscles"], a["prev"], a["p"], a["force"], a["noise"])):
+            self._buf.set_arg(i, memoryview(arr))
+        for i, k in enumerate(("tau", "x_next", "muscles_next", "stance", "exc", "probes", "grf", "com", "com_v")):
+            self._buf.set_res(i, memoryview(a[k]))
+
+    # ------------------------------------------------------------------ running
+    def initial_state(self, values: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
+        q, u = read_sto(self.state_file, self.plant)
+        q, u = apply_offsets(self.plant, q, u, {k: v for k, v in values.items() if k.endswith(".offset") and self.table[k].group == "scenario"})
+        if self.spec.initial_state.load is not None:
+            q = set_initial_load(self.plant, q, u, self.spec.initial_state.load, self.lowered_plant.pins)
+        return q, u
+
+    def run(self, table: ParameterTable | None = None, duration: float | None = None) -> RunResult:
+        """Simulate; a fall or a non-finite state ends the run early, with its reason."""
+        spec, lay = self.spec, self.layout
+        table = table or self.table
+        values = dict(zip(table.names, table.values(), strict=True))
+        a = self.a
+        a["p"][:] = [values[n] for n in lay.parameters]
+        q0, u0 = self.initial_state(values)
+        self.bullet.set_state(q0, u0)
+        act = 0.01
+        a["muscles"][0::2] = act
+        a["muscles"][1::2] = self.lowered_plant.equilibrium(self.q, act)
+        psens, grf, com, _ = (np.array(v).ravel() for v in self.sense(self.q, self.qdot, a["muscles"]))
+        # the network's delay lines start filled with the initial sensor values
+        kinds = {"fiber_velocity_norm": 0, "fiber_length_norm": 1, "tendon_force_norm": 2}
+        for i, name in enumerate(lay.sensors):
+            head, _, signal = name.rpartition(".")
+            if signal in kinds:
+                a["sensors0"][i] = psens[3 * self.lowered_plant.muscles.index(head) + kinds[signal]]
+            elif name == "pelvis_tilt.angle":
+                a["sensors0"][i] = self.q[self.names.index("pelvis_tilt")]
+            elif name == "pelvis_tilt.rate":
+                a["sensors0"][i] = self.qdot[self.names.index("pelvis_tilt")]
+        a["x"][:] = np.array(self.init_fn(a["p"], a["sensors0"])).ravel()
+        weight = sum(b.mass for b in self.plant.bodies.values()) * abs(self.plant.gravity[1])
+        a["prev"][:] = [grf[1] > spec.stance_threshold * weight, grf[3] > spec.stance_threshold * weight]
+        com_start = com[1]
+        steps = int(round((duration or spec.duration) / spec.dt))
+        n = len(self.names)
+        rec = {k: np.zeros((steps, w)) for k, w in (("q", n), ("qdot", n), ("grf", 4), ("com", 2), ("com_v", 2),
+                                                   ("exc", len(a["exc"])), ("probes", len(a["probes"])))}
+        rng = np.random.default_rng(spec.seed)
+        pushes = spec.perturbations
+        fell, fall_time, failed, k = False, None, None, 0
+        t0 = time.perf_counter()
+        for k in range(steps):
+            t = k * spec.dt
+            self.bullet.read()
+            if pushes:
+                a["force"][:] = 0.0
+                for pz in pushes:
+                    phase = t - pz.start
+                    if phase >= 0 and (phase % pz.interval if pz.interval else phase) < pz.duration:
+                        a["force"] += pz.force[:2]
+            if spec.sensor_noise:
+                a["noise"][:] = rng.normal(0.0, spec.sensor_noise, len(a["noise"]))
+            self._trigger()
+            # a NaN can hide in the network (the excitation clamp swallows it): check the sums
+            if not (np.isfinite(a["tau"].sum()) and np.isfinite(a["muscles_next"].sum()) and np.isfinite(a["x_next"].sum())):
+                failed = f"non-finite state at t = {t:.3f} s"
+                break
+            np.copyto(a["x"], a["x_next"])
+            np.copyto(a["muscles"], a["muscles_next"])
+            np.copyto(a["prev"], a["stance"])
+            for key, src in (("q", self.q), ("qdot", self.qdot), ("grf", a["grf"]), ("com", a["com"]), ("com_v", a["com_v"]),
+                             ("exc", a["exc"]), ("probes", a["probes"])):
+                rec[key][k] = src
+            if a["com"][1] < spec.fall_height * com_start:
+                fell, fall_time = True, t
+                break
+            self.bullet.apply(a["tau"])
+        else:
+            k = steps
+        wall = time.perf_counter() - t0
+        m = k + 1 if (fell or failed) and k < steps else k
+        m = min(m, steps)
+        return RunResult(time=np.arange(m) * spec.dt, q=rec["q"][:m], qdot=rec["qdot"][:m], grf=rec["grf"][:m],
+                         com=rec["com"][:m], com_velocity=rec["com_v"][:m], excitation=rec["exc"][:m], probes=rec["probes"][:m],
+                         fell=fell, fall_time=fall_time, failed=failed, wall_time=wall,
+                         info={"build_seconds": self.build_seconds, "backend": self.build_info.backend,
+                               "initial_com_height": float(com_start), "q0": q0.tolist()})
+
+    def close(self) -> None:
+        self.bullet.close()

@@ -1,0 +1,46 @@
+"""The closed loop: parameters of the scenario, a replay that ends cleanly, failure handling."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import INIT, ROOT, reference_file
+
+from compiler.scone_par import apply, match, read_par
+from runtime.closed_loop import ClosedLoop
+
+SCENARIO = ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"
+
+
+@pytest.fixture(scope="module")
+def loop(tmp_path_factory):
+    reference_file(INIT / "f0918_init_walk_20170205.sto")
+    cl = ClosedLoop(SCENARIO, cache=tmp_path_factory.mktemp("cache"))
+    yield cl
+    cl.close()
+
+
+def test_scenario_parameters_are_the_256_rows_of_spinal_par(loop):
+    pf = read_par(reference_file(INIT / "spinal.par"))
+    m = match(pf, loop.table)
+    assert len(loop.table) == 256
+    assert m.summary() == {"matched": 256, "scenario": 0, "removed": 0, "unmatched": 0, "missing": 0}
+    assert loop.table.counts()["scenario"] == 16
+
+
+def test_replay_runs_and_ends_on_a_fall_or_the_duration(loop):
+    table = apply(loop.table, read_par(INIT / "spinal.par"))
+    r = loop.run(table, duration=2.0)
+    assert r.failed is None
+    assert len(r.time) > 100 and np.all(np.isfinite(r.q))
+    if r.fell:
+        assert r.fall_time is not None and r.com[-1, 1] < 0.85 * r.info["initial_com_height"]
+    assert np.all(r.excitation >= 0.01) and np.all(r.excitation <= 1.0)
+    assert r.grf[0, 1] > 0  # the right foot carries the initial load
+    assert r.grf[0, 1] == pytest.approx(0.5 * 75.1646 * 9.80665, rel=0.05)
+
+
+def test_non_finite_state_is_a_failed_evaluation(loop):
+    table = loop.table.with_values({"vasti.L5.SN_Ia->vasti.L5.MN.w": float("nan")})
+    r = loop.run(table, duration=0.5)
+    assert r.failed is not None and "non-finite" in r.failed
