@@ -167,6 +167,59 @@ def cmd_import_osim(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_simulate(args: argparse.Namespace) -> int:
+    import io
+
+    import numpy as np
+
+    from compiler.scone_par import apply, read_params
+    from netspec.fileio import atomic_write_bytes, atomic_write_text
+    from runtime.closed_loop import ClosedLoop
+    from runtime.gait import analyse
+
+    loop = ClosedLoop(args.scenario)
+    try:
+        table = loop.table
+        if args.params:
+            table = apply(table, read_params(args.params), strict=True, removed=loop.circuit.removed)
+        duration = args.duration or loop.spec.duration
+        show = sys.stderr.isatty()
+
+        def progress(t: float) -> None:
+            if show:
+                done = int(30 * t / duration)
+                print(f"\r[{'#' * done}{'.' * (30 - done)}] {t:5.1f}/{duration:g} s", end="", file=sys.stderr, flush=True)
+
+        r = loop.run(table, duration, progress)
+        if show:
+            print("\r" + " " * 60 + "\r", end="", file=sys.stderr)
+        weight = sum(b.mass for b in loop.plant.bodies.values()) * abs(loop.plant.gravity[1])
+        g = analyse(r.time, r.grf, r.com[:, 0], r.com_velocity[:, 0], weight, loop.spec.stance_threshold)
+        simulated = float(r.time[-1] + loop.spec.dt) if len(r.time) else 0.0
+        summary = {
+            "scenario": str(args.scenario), "params": args.params, "fell": r.fell, "fall_time": r.fall_time,
+            "failed": r.failed, "duration": simulated, "requested_duration": duration, "speed": g.speed,
+            "step_length": g.step_length, "step_duration": g.step_duration, "stride_length": g.stride_length,
+            "stride_duration": g.stride_duration, "stance_fraction": g.stance_fraction, "cycles": g.cycles,
+            "heel_strikes": g.heel_strikes, "wall_time": r.wall_time,
+            "realtime_factor": simulated / r.wall_time if r.wall_time else None,
+            "build_seconds": r.info["build_seconds"], "backend": r.info["backend"],
+        }
+        out = Path(args.out)
+        buf = io.BytesIO()
+        np.savez_compressed(buf, time=r.time, q=r.q, qdot=r.qdot, grf=r.grf, com=r.com, com_velocity=r.com_velocity,
+                            excitation=r.excitation, probes=r.probes, coordinates=np.array(loop.names),
+                            muscles=np.array(loop.layout.muscles), probe_names=np.array(loop.layout.probes))
+        atomic_write_bytes(out / "trajectories.npz", buf.getvalue())
+        atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+    finally:
+        loop.close()
+    state = "fell at %.2f s" % r.fall_time if r.fell else (r.failed or "did not fall")
+    print(f"wrote {out}/summary.json: {state}, {simulated:.2f} s simulated, speed {g.speed:.2f} m/s, "
+          f"{g.cycles} cycles, {summary['realtime_factor']:.0f}x real time")
+    return 0
+
+
 def cmd_schema(args: argparse.Namespace) -> int:
     from netspec.docgen import json_schema
 
@@ -236,6 +289,13 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--spec", help="check names against this spec, or export its priors")
     q.add_argument("-o", "--output", required=True, help="output .par (or .yaml)")
     q.set_defaults(func=cmd_params_export)
+
+    p = sub.add_parser("simulate", help="run a scenario (closed loop) and write its summary and trajectories")
+    p.add_argument("scenario", help="scenario spec (.yaml)")
+    p.add_argument("--params", help="parameter file (.par or .yaml; default: the priors' means)")
+    p.add_argument("--out", required=True, help="output folder (summary.json, trajectories.npz)")
+    p.add_argument("--duration", type=float, help="override the scenario's duration (s)")
+    p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("import-osim", help="import an OpenSim 3 model (.osim) into a plant spec")
     p.add_argument("model", help="the .osim file")

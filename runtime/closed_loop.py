@@ -16,6 +16,7 @@ Landing are not yet detected (the paper's circuit gates only on EarlyStance or L
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -161,7 +162,8 @@ class ClosedLoop:
             q = set_initial_load(self.plant, q, u, self.spec.initial_state.load, self.lowered_plant.pins)
         return q, u
 
-    def run(self, table: ParameterTable | None = None, duration: float | None = None) -> RunResult:
+    def run(self, table: ParameterTable | None = None, duration: float | None = None,
+            progress: Callable[[float], None] | None = None, stop_on_fall: bool = True) -> RunResult:
         """Simulate; a fall or a non-finite state ends the run early, with its reason."""
         spec, lay = self.spec, self.layout
         table = table or self.table
@@ -192,12 +194,16 @@ class ClosedLoop:
         n = len(self.names)
         rec = {k: np.zeros((steps, w)) for k, w in (("q", n), ("qdot", n), ("grf", 4), ("com", 2), ("com_v", 2),
                                                    ("exc", len(a["exc"])), ("probes", len(a["probes"])))}
+        record = [(rec["q"], self.q), (rec["qdot"], self.qdot), (rec["grf"], a["grf"]), (rec["com"], a["com"]),
+                  (rec["com_v"], a["com_v"]), (rec["exc"], a["exc"]), (rec["probes"], a["probes"])]
         rng = np.random.default_rng(spec.seed)
         pushes = spec.perturbations
         fell, fall_time, failed, k = False, None, None, 0
         t0 = time.perf_counter()
         for k in range(steps):
             t = k * spec.dt
+            if progress is not None and k % 1000 == 0:
+                progress(t)
             self.bullet.read()
             if pushes:
                 a["force"][:] = 0.0
@@ -208,24 +214,28 @@ class ClosedLoop:
             if spec.sensor_noise:
                 a["noise"][:] = rng.normal(0.0, spec.sensor_noise, len(a["noise"]))
             self._trigger()
-            # a NaN can hide in the network (the excitation clamp swallows it): check the sums
-            if not (np.isfinite(a["tau"].sum()) and np.isfinite(a["muscles_next"].sum()) and np.isfinite(a["x_next"].sum())):
+            # a NaN can hide in the network (the excitation clamp swallows it): check the sums,
+            # every 10 steps (a check costs a few us)
+            if k % 10 == 0 and not (np.isfinite(a["tau"].sum()) and np.isfinite(a["muscles_next"].sum())
+                                    and np.isfinite(a["x_next"].sum())):
                 failed = f"non-finite state at t = {t:.3f} s"
                 break
             np.copyto(a["x"], a["x_next"])
             np.copyto(a["muscles"], a["muscles_next"])
             np.copyto(a["prev"], a["stance"])
-            for key, src in (("q", self.q), ("qdot", self.qdot), ("grf", a["grf"]), ("com", a["com"]), ("com_v", a["com_v"]),
-                             ("exc", a["exc"]), ("probes", a["probes"])):
-                rec[key][k] = src
-            if a["com"][1] < spec.fall_height * com_start:
+            for dst, src in record:
+                dst[k] = src
+            if not fell and a["com"][1] < spec.fall_height * com_start:
                 fell, fall_time = True, t
-                break
+                if stop_on_fall:
+                    break
             self.bullet.apply(a["tau"])
         else:
             k = steps
         wall = time.perf_counter() - t0
-        m = k + 1 if (fell or failed) and k < steps else k
+        if failed is None and not np.isfinite(a["x"].sum()):
+            failed = "non-finite network state at the end of the run"
+        m = k + 1 if (failed or (fell and stop_on_fall)) and k < steps else k
         m = min(m, steps)
         return RunResult(time=np.arange(m) * spec.dt, q=rec["q"][:m], qdot=rec["qdot"][:m], grf=rec["grf"][:m],
                          com=rec["com"][:m], com_velocity=rec["com_v"][:m], excitation=rec["exc"][:m], probes=rec["probes"][:m],

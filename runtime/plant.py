@@ -128,14 +128,14 @@ class BulletPlant:
 
     def read(self) -> tuple[np.ndarray, np.ndarray]:
         """Call 1 of 3: joint positions and speeds into :attr:`q` and :attr:`qdot`."""
-        states = pb.getJointStates(self.body, self.indices, physicsClientId=self.client)
-        self.q[self.map] = [s[0] for s in states]
-        self.qdot[self.map] = [s[1] for s in states]
+        pos, vel, _, _ = zip(*pb.getJointStates(self.body, self.indices, physicsClientId=self.client), strict=True)
+        self.q[self.map] = pos
+        self.qdot[self.map] = vel
         return self.q, self.qdot
 
     def apply(self, tau: np.ndarray) -> None:
         """Calls 2 and 3: the generalized forces for this step, then one step."""
-        pb.setJointMotorControlArray(self.body, self.indices, pb.TORQUE_CONTROL, forces=list(tau[self.map]),
+        pb.setJointMotorControlArray(self.body, self.indices, pb.TORQUE_CONTROL, forces=tau[self.map].tolist(),
                                      physicsClientId=self.client)
         pb.stepSimulation(physicsClientId=self.client)
 

@@ -44,3 +44,25 @@ def test_non_finite_state_is_a_failed_evaluation(loop):
     table = loop.table.with_values({"vasti.L5.SN_Ia->vasti.L5.MN.w": float("nan")})
     r = loop.run(table, duration=0.5)
     assert r.failed is not None and "non-finite" in r.failed
+
+
+def test_simulate_command_writes_summary_and_trajectories(tmp_path, capsys):
+    import json
+
+    from netspec.cli import main
+
+    out = tmp_path / "run"
+    par = reference_file(INIT / "spinal.par")
+    assert main(["simulate", str(SCENARIO), "--params", str(par), "--out", str(out), "--duration", "0.3"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    for key in ("fell", "fall_time", "duration", "speed", "step_length", "step_duration", "stance_fraction", "cycles",
+                "wall_time", "realtime_factor"):
+        assert key in s
+    assert s["duration"] == pytest.approx(0.3) and not s["fell"]
+    data = np.load(out / "trajectories.npz")
+    assert data["q"].shape == (300, 10) and data["excitation"].shape == (300, 18)
+    bad = tmp_path / "bad.par"
+    bad.write_text("no_such.L5.SN_Ia->x.L5.MN.w\t1\t1\t0.1\t\n")
+    assert main(["simulate", str(SCENARIO), "--params", str(bad), "--out", str(tmp_path / "bad")]) == 2
+    assert not (tmp_path / "bad").exists()
+    assert "error[unmatched-parameter]" in capsys.readouterr().err
