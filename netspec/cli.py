@@ -214,7 +214,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
     finally:
         loop.close()
-    state = "fell at %.2f s" % r.fall_time if r.fell else (r.failed or "did not fall")
+    state = f"fell at {r.fall_time:.2f} s" if r.fell else (r.failed or "did not fall")
     print(f"wrote {out}/summary.json: {state}, {simulated:.2f} s simulated, speed {g.speed:.2f} m/s, "
           f"{g.cycles} cycles, {summary['realtime_factor']:.0f}x real time")
     return 0
