@@ -6,8 +6,9 @@
 - ``muscles``: per muscle its activation then its fiber length (``2 n``);
 - ``tau``: generalized forces of the muscles (``-J^T F`` with ``J = dL/dq``), the foot contacts
   and the coordinate limits, to be applied for the next control step;
-- ``sensors``: per muscle the normalized fiber velocity (OpenSim's ``dlce / (vmax lopt)``),
-  the normalized fiber length and the normalized tendon force;
+- ``sensors``: per muscle the normalized fiber velocity (SCONE's: ``dlce / lopt``, in optimal
+  fiber lengths per second, not OpenSim's ``dlce / (vmax lopt)``), the normalized fiber length
+  and the normalized tendon force;
 - ``grf``: per side, the ground force on its foot (x, y) in newtons.
 
 The kinematics are those of the simulated skeleton (a pin knee, see
@@ -82,7 +83,7 @@ def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: di
         nxt += [a, lce]
         forces.append(f)
         m = th.m
-        sensors += [th.fiber_velocity(a, lce, lmt_end) / (m.max_contraction_velocity * m.optimal_fiber_length),
+        sensors += [th.fiber_velocity(a, lce, lmt_end) / m.optimal_fiber_length,
                     lce / m.optimal_fiber_length, f / m.max_isometric_force]
     tau = -ca.mtimes(jac.T, ca.vertcat(*forces))
     grf = {"r": ca.SX.zeros(2), "l": ca.SX.zeros(2)}
@@ -129,7 +130,7 @@ def sense_function(plant: PlantSpec, pins: dict[str, Pin]) -> ca.Function:
         th = Thelen(plant.muscles[name])
         m = th.m
         a, lce = ms[2 * i], ms[2 * i + 1]
-        sensors += [th.fiber_velocity(a, lce, lengths[i]) / (m.max_contraction_velocity * m.optimal_fiber_length),
+        sensors += [th.fiber_velocity(a, lce, lengths[i]) / m.optimal_fiber_length,
                     lce / m.optimal_fiber_length, th.tendon_force(lce, lengths[i]) / m.max_isometric_force]
     grf = {"r": ca.SX.zeros(2), "l": ca.SX.zeros(2)}
     for hc in plant.contact_forces.values():

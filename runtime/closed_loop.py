@@ -105,7 +105,12 @@ class ClosedLoop:
             ev[lay.event_index(s, "EarlyStance")] = stance[s]
             ev[lay.event_index(s, "Swing")] = 1.0 - stance[s]
         xn_next, exc, probes = net.step(xn, sensors, ca.vertcat(*ev), p)
-        tau, ms_next, _, _ = lp.step(q, qd, ms, exc)
+        missing = [m for m in lp.muscles if m not in lay.muscles]
+        if missing:
+            raise ValueError(f"the network drives no motoneuron for plant muscles {missing}")
+        # the network's excitations are in its own order (side, then muscle); the plant's in the model's
+        to_plant = ca.vertcat(*[exc[lay.muscles.index(m)] for m in lp.muscles])
+        tau, ms_next, _, _ = lp.step(q, qd, ms, to_plant)
         tau = tau + push(q, force)
         step = ca.Function(
             "closed_loop_step", [q, qd, xn, ms, prev, p, force, noise],

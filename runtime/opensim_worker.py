@@ -200,9 +200,17 @@ def forward(req: dict) -> dict[str, np.ndarray]:
             getattr(m, f"set_{k}")(float(v))
     ctrl = osim.PrescribedController()
     muscles = model.getMuscles()
+    table = req.get("excitation_table")  # {"times": [...], "values": {muscle: [...]}}: linear between samples
     for i in range(muscles.getSize()):
         ctrl.addActuator(muscles.get(i))
-        ctrl.prescribeControlForActuator(muscles.get(i).getName(), osim.Constant(float(req["excitation"])))
+        name = muscles.get(i).getName()
+        if table is not None:
+            fn = osim.PiecewiseLinearFunction()
+            for t, v in zip(table["times"], table["values"][name], strict=True):
+                fn.addPoint(float(t), float(v))
+        else:
+            fn = osim.Constant(float(req["excitation"]))
+        ctrl.prescribeControlForActuator(name, fn)
     model.addController(ctrl)
     state = model.initSystem()
     cs = model.getCoordinateSet()

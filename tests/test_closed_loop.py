@@ -66,3 +66,15 @@ def test_simulate_command_writes_summary_and_trajectories(tmp_path, capsys):
     assert main(["simulate", str(SCENARIO), "--params", str(bad), "--out", str(tmp_path / "bad")]) == 2
     assert not (tmp_path / "bad").exists()
     assert "error[unmatched-parameter]" in capsys.readouterr().err
+
+
+def test_excitations_reach_the_muscles_by_name(loop):
+    """The network orders muscles by side then muscle, the plant as the model file does: the
+    excitation of each motoneuron must drive the muscle of the same name."""
+    assert list(loop.layout.muscles) != list(loop.lowered_plant.muscles)  # the orders do differ
+    table = apply(loop.table, read_par(INIT / "spinal.par"))
+    r = loop.run(table, duration=0.15)
+    act = loop.a["muscles"][0::2]  # plant order
+    exc = r.excitation[-40:].mean(axis=0)  # network order
+    by_name = np.array([exc[list(loop.layout.muscles).index(m)] for m in loop.lowered_plant.muscles])
+    assert np.corrcoef(by_name, act)[0, 1] > 0.9

@@ -6,7 +6,7 @@ name: dirusso2023_walk
 plant: ../plants/gait9dof18musc.yaml
 network: ../networks/dirusso2023.yaml
 initial_state:
-  file: ../../../shared/reference/dirusso2023/import/initializations/f0918_init_walk_20170205.sto
+  file: ../initial_states/f0918_init_walk_20170205.sto   # the paper's initial state (docs/sources.md)
   offsets: 0~0.01<-0.5,0.5>        # SCONE initial_state_offset
   exclude: [pelvis_tx, pelvis_ty]  # SCONE initial_state_offset_exclude = "*_tx;*_ty;lumbar*"
   load: 0.5                        # SCONE initial_load
