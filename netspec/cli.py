@@ -206,16 +206,25 @@ def cmd_simulate(args: argparse.Namespace) -> int:
             "build_seconds": r.info["build_seconds"], "backend": r.info["backend"],
         }
         out = Path(args.out)
+        data = {"time": r.time, "q": r.q, "qdot": r.qdot, "grf": r.grf, "com": r.com, "com_velocity": r.com_velocity,
+                "excitation": r.excitation, "probes": r.probes, "activation": r.activation,
+                "coordinates": np.array(loop.names), "muscles": np.array(loop.layout.muscles),
+                "plant_muscles": np.array(loop.lowered_plant.muscles), "probe_names": np.array(loop.layout.probes)}
         buf = io.BytesIO()
-        np.savez_compressed(buf, time=r.time, q=r.q, qdot=r.qdot, grf=r.grf, com=r.com, com_velocity=r.com_velocity,
-                            excitation=r.excitation, probes=r.probes, coordinates=np.array(loop.names),
-                            muscles=np.array(loop.layout.muscles), probe_names=np.array(loop.layout.probes))
+        np.savez_compressed(buf, **data)
+        report = None
+        if not args.no_report:
+            from runtime.report import make_report
+
+            report = make_report(summary, data, loop.plant)
         atomic_write_bytes(out / "trajectories.npz", buf.getvalue())
         atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+        if report is not None:
+            atomic_write_text(out / "report.html", report)
     finally:
         loop.close()
     state = f"fell at {r.fall_time:.2f} s" if r.fell else (r.failed or "did not fall")
-    print(f"wrote {out}/summary.json: {state}, {simulated:.2f} s simulated, speed {g.speed:.2f} m/s, "
+    print(f"wrote {out}/summary.json{'' if args.no_report else ', report.html'}: {state}, {simulated:.2f} s simulated, speed {g.speed:.2f} m/s, "
           f"{g.cycles} cycles, {summary['realtime_factor']:.0f}x real time")
     return 0
 
@@ -295,6 +304,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--params", help="parameter file (.par or .yaml; default: the priors' means)")
     p.add_argument("--out", required=True, help="output folder (summary.json, trajectories.npz)")
     p.add_argument("--duration", type=float, help="override the scenario's duration (s)")
+    p.add_argument("--no-report", action="store_true", help="skip report.html")
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("import-osim", help="import an OpenSim 3 model (.osim) into a plant spec")

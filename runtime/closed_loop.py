@@ -48,6 +48,7 @@ class RunResult:
     com_velocity: np.ndarray
     excitation: np.ndarray
     probes: np.ndarray
+    activation: np.ndarray
     fell: bool = False
     fall_time: float | None = None
     failed: str | None = None
@@ -198,9 +199,11 @@ class ClosedLoop:
         steps = int(round((duration or spec.duration) / spec.dt))
         n = len(self.names)
         rec = {k: np.zeros((steps, w)) for k, w in (("q", n), ("qdot", n), ("grf", 4), ("com", 2), ("com_v", 2),
-                                                   ("exc", len(a["exc"])), ("probes", len(a["probes"])))}
+                                                   ("exc", len(a["exc"])), ("probes", len(a["probes"])),
+                                                   ("act", len(a["exc"])))}
         record = [(rec["q"], self.q), (rec["qdot"], self.qdot), (rec["grf"], a["grf"]), (rec["com"], a["com"]),
-                  (rec["com_v"], a["com_v"]), (rec["exc"], a["exc"]), (rec["probes"], a["probes"])]
+                  (rec["com_v"], a["com_v"]), (rec["exc"], a["exc"]), (rec["probes"], a["probes"]),
+                  (rec["act"], a["muscles"][0::2])]
         rng = np.random.default_rng(spec.seed)
         pushes = spec.perturbations
         fell, fall_time, failed, k = False, None, None, 0
@@ -244,6 +247,7 @@ class ClosedLoop:
         m = min(m, steps)
         return RunResult(time=np.arange(m) * spec.dt, q=rec["q"][:m], qdot=rec["qdot"][:m], grf=rec["grf"][:m],
                          com=rec["com"][:m], com_velocity=rec["com_v"][:m], excitation=rec["exc"][:m], probes=rec["probes"][:m],
+                         activation=rec["act"][:m],
                          fell=fell, fall_time=fall_time, failed=failed, wall_time=wall,
                          info={"build_seconds": self.build_seconds, "backend": self.build_info.backend,
                                "initial_com_height": float(com_start), "q0": q0.tolist()})

@@ -78,3 +78,16 @@ def test_excitations_reach_the_muscles_by_name(loop):
     exc = r.excitation[-40:].mean(axis=0)  # network order
     by_name = np.array([exc[list(loop.layout.muscles).index(m)] for m in loop.lowered_plant.muscles])
     assert np.corrcoef(by_name, act)[0, 1] > 0.9
+
+
+def test_report_is_self_contained(tmp_path):
+    from netspec.cli import main
+
+    out = tmp_path / "run"
+    assert main(["simulate", str(SCENARIO), "--params", str(reference_file(INIT / "spinal.par")), "--out", str(out),
+                 "--duration", "0.2"]) == 0
+    text = (out / "report.html").read_text()
+    assert text.count("data:image/png;base64,") == 4 and "data:image/gif;base64," in text
+    assert "http" not in text.replace("http-equiv", "")  # nothing fetched from outside
+    for heading in ("Joint angles", "Vertical ground reaction force", "Muscle activations", "figure 8", "Stick figure"):
+        assert heading in text

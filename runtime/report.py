@@ -1,0 +1,188 @@
+"""A self-contained HTML report of one simulation (images embedded).
+
+Joint angles and pelvis tilt against the Schwartz 2008 normative bands (free speed), vertical
+ground force in body weights, muscle activations against the EMG on-windows used by the paper's
+repository (Ong 2019 style, after Perry), the CPG, reflex and balance inputs of every
+motoneuron (the paper's figure 8), and a stick-figure animation. Averages are per % gait cycle
+(right leg, first cycle dropped) when the run has full cycles, and over time otherwise.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import json
+from pathlib import Path
+
+import numpy as np
+
+NORMS = Path(__file__).resolve().parent.parent / "specs" / "norms"
+#: OpenSim coordinate -> (Schwartz 2008 key, sign into the norms' convention: the pelvis is already in SCONE's sign)
+ANGLES = {"pelvis_tilt": ("pelvis_tilt", 1.0), "hip_flexion_r": ("hip_flexion", 1.0),
+          "knee_angle_r": ("knee_angle", -1.0), "ankle_angle_r": ("ankle_angle", 1.0)}
+EMG = {"glut_max": "glut_max", "iliopsoas": "psoas", "hamstrings": "hamstrings", "bifemsh": "bifemsh", "vasti": "vast",
+       "rect_fem": "rect_fem", "tib_ant": "tib_ant", "gastroc": "gas", "soleus": "sol"}
+
+
+def _png(fig) -> str:  # noqa: ANN001 - a matplotlib figure
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=90, bbox_inches="tight")
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode()
+
+
+def cycle_average(t: np.ndarray, y: np.ndarray, strikes: list[float], n: int = 51) -> np.ndarray | None:
+    """Mean of ``y`` over gait cycles (first dropped), resampled to ``n`` points of 0..100 %."""
+    cycles = list(zip(strikes[1:-1], strikes[2:], strict=False))
+    if not cycles:
+        return None
+    grid = np.linspace(0, 1, n)
+    rows = []
+    for a, b in cycles:
+        mask = (t >= a) & (t <= b)
+        rows.append(np.array([np.interp(a + g * (b - a), t[mask], col) for g in grid for col in [y[mask]]]).reshape(n, -1)[:, 0]
+                    if y.ndim == 1 else np.stack([np.interp(a + grid * (b - a), t[mask], y[mask, j]) for j in range(y.shape[1])], 1))
+    return np.mean(rows, axis=0)
+
+
+def make_report(summary: dict, data: dict, plant, frames: int = 120) -> str:  # noqa: ANN001 - a PlantSpec
+    """The report's HTML text."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    t, q, grf = data["time"], data["q"], data["grf"]
+    names = list(data["coordinates"])
+    weight = sum(b.mass for b in plant.bodies.values()) * abs(plant.gravity[1])
+    strikes = summary.get("heel_strikes", {}).get("right", [])
+    per_cycle = len(strikes) >= 3
+    norms = json.loads((NORMS / "schwartz2008_normative_gait.json").read_text())["schwartz2008_free_speed"]
+    emg = json.loads((NORMS / "emg_on_off_ong2019.json").read_text())["emg_on"]
+    x_label = "% gait cycle (right)" if per_cycle else "time (s)"
+    grid = np.linspace(0, 100, 51)
+    images: list[tuple[str, str]] = []
+
+    # joint angles
+    fig, axes = plt.subplots(1, 4, figsize=(16, 3.4))
+    for ax, (coord, (key, sign)) in zip(axes, ANGLES.items(), strict=True):
+        y = sign * np.degrees(q[:, names.index(coord)])
+        if per_cycle:
+            band = norms[key]
+            ax.fill_between(grid, band["norm_min"], band["norm_max"], color="#bbbbbb", alpha=0.6, label="Schwartz 2008")
+            ax.plot(grid, cycle_average(t, y, strikes), color="#B23A48", lw=2, label="simulation")
+        else:
+            ax.plot(t, y, color="#B23A48", lw=1.5, label="simulation")
+        ax.set_title(f"{key.replace('_', ' ')} (deg)")
+        ax.set_xlabel(x_label)
+    axes[0].legend(fontsize=8)
+    images.append(("Joint angles and pelvis tilt" + ("" if per_cycle else " (no full gait cycle: over time, without norms)"), _png(fig)))
+
+    # ground forces
+    fig, ax = plt.subplots(figsize=(8, 3.2))
+    if per_cycle:
+        band = norms["grf_norm_y"]
+        ax.fill_between(grid, band["norm_min"], band["norm_max"], color="#bbbbbb", alpha=0.6, label="Schwartz 2008")
+        ax.plot(grid, cycle_average(t, grf[:, 1] / weight, strikes), color="#B23A48", lw=2, label="right")
+    else:
+        ax.plot(t, grf[:, 1] / weight, label="right", color="#B23A48")
+        ax.plot(t, grf[:, 3] / weight, label="left", color="#4C9BE8")
+    ax.axhline(0.1, color="k", ls=":", lw=0.8, label="stance threshold")
+    ax.set_ylabel("vertical GRF (BW)")
+    ax.set_xlabel(x_label)
+    ax.legend(fontsize=8)
+    images.append(("Vertical ground reaction force", _png(fig)))
+
+    # activations
+    plant_muscles = list(data["plant_muscles"])
+    act = data["activation"]
+    fig, axes = plt.subplots(1, 9, figsize=(20, 2.8), sharey=True)
+    for ax, (m, key) in zip(axes, EMG.items(), strict=True):
+        y = act[:, plant_muscles.index(f"{m}_r")]
+        if per_cycle:
+            for a, b in emg.get(key, []):
+                ax.axvspan(100 * a, 100 * b, color="#5DAE6B", alpha=0.25)
+            ax.plot(grid, cycle_average(t, y, strikes), color="#B23A48", lw=2)
+        else:
+            ax.plot(t, y, color="#B23A48")
+        ax.set_title(m, fontsize=9)
+        ax.set_ylim(0, 1)
+    axes[0].set_ylabel("activation (right)")
+    images.append(("Muscle activations (shaded: EMG on, Ong 2019 / Perry)" if per_cycle else "Muscle activations", _png(fig)))
+
+    # CPG, reflex and balance inputs (figure 8)
+    probes, pnames = data["probes"], list(data["probe_names"])
+    fig, axes = plt.subplots(1, 9, figsize=(20, 2.8), sharey=True)
+    for ax, m in zip(axes, EMG, strict=True):
+        for kind, color in (("cpg", "#5DAE6B"), ("reflex", "#C0392B"), ("balance", "#7D6BA8")):
+            y = probes[:, pnames.index(f"{m}_r.MN.{kind}")]
+            if per_cycle:
+                ax.plot(grid, cycle_average(t, y, strikes), color=color, label=kind)
+            else:
+                ax.plot(t, y, color=color, label=kind)
+        ax.set_title(m, fontsize=9)
+        ax.axhline(0, color="k", lw=0.5)
+    axes[0].legend(fontsize=7)
+    images.append(("Inputs to the right motoneurons: CPG, reflexes, balance (the paper's figure 8)", _png(fig)))
+
+    # stick figure
+    anim = _stick_figure(plant, q, t, frames, plt, FuncAnimation, PillowWriter)
+    rows = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(_fmt(v))}</td></tr>" for k, v in summary.items()
+                   if k not in ("heel_strikes",))
+    body = "".join(f"<h2>{html.escape(title)}</h2><img alt='{html.escape(title)}' src='{src}'>" for title, src in images)
+    return f"""<!doctype html><html><head><meta charset="utf-8"><title>netspec run</title>
+<style>body{{font-family:Helvetica,Arial,sans-serif;margin:24px;max-width:1400px}} img{{max-width:100%}}
+table{{border-collapse:collapse}} th,td{{border-bottom:1px solid #ddd;padding:3px 10px;text-align:left;font-size:14px}}</style>
+</head><body><h1>Simulation report</h1><table>{rows}</table>{body}
+<h2>Stick figure (sagittal plane)</h2><img alt="stick figure animation" src="{anim}"></body></html>
+"""
+
+
+def _fmt(v: object) -> str:
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return str(v)
+
+
+def _stick_figure(plant, q, t, frames, plt, FuncAnimation, PillowWriter) -> str:  # noqa: ANN001
+    import casadi as ca
+
+    from compiler.geometry import Kinematics
+    from compiler.plant_step import default_pins
+
+    qs = ca.SX.sym("q", len(plant.coordinates))
+    kin = Kinematics(plant, qs, default_pins(plant))
+    chains = [["torso", "pelvis", "femur_r", "tibia_r", "talus_r", "calcn_r", "toes_r"],
+              ["pelvis", "femur_l", "tibia_l", "talus_l", "calcn_l", "toes_l"]]
+    bodies = sorted({b for c in chains for b in c if b in kin.frames})
+    f = ca.Function("o", [qs], [ca.horzcat(*[kin.frames[b].o for b in bodies]).T])
+    idx = np.linspace(0, len(t) - 1, min(frames, len(t))).astype(int)
+    pts = [np.array(f(q[i])) for i in idx]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    lines = [ax.plot([], [], "-o", color=c, lw=2, ms=3)[0] for c in ("#B23A48", "#4C9BE8")]
+    label = ax.text(0.02, 0.95, "", transform=ax.transAxes)
+    ax.axhline(0, color="#777777", lw=1)
+    ax.set_aspect("equal")
+    ax.set_ylim(-0.1, 1.6)
+
+    def draw(k: int) -> list:
+        p = pts[k]
+        for line, chain in zip(lines, chains, strict=True):
+            ch = [b for b in chain if b in bodies]
+            line.set_data([p[bodies.index(b), 0] for b in ch], [p[bodies.index(b), 1] for b in ch])
+        x = p[bodies.index("pelvis"), 0]
+        ax.set_xlim(x - 1.0, x + 1.0)
+        label.set_text(f"t = {t[idx[k]]:.2f} s")
+        return [*lines, label]
+
+    anim = FuncAnimation(fig, draw, frames=len(pts), blit=False)
+    buf = Path(__import__("tempfile").mkstemp(suffix=".gif")[1])
+    anim.save(buf, writer=PillowWriter(fps=20))
+    plt.close(fig)
+    data = buf.read_bytes()
+    buf.unlink()
+    return "data:image/gif;base64," + base64.b64encode(data).decode()
