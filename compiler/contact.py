@@ -15,11 +15,12 @@ simulator only has to apply one vector of joint forces.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 
 import casadi as ca
 
 from compiler.geometry import Kinematics
-from netspec.plant import ContactSphere, PlantSpec
+from netspec.plant import ContactSphere, HuntCrossley, PlantSpec
 
 
 def step_up(x: ca.SX) -> ca.SX:
@@ -59,27 +60,39 @@ def sphere_force(kin: Kinematics, qdot: ca.SX, sphere: ContactSphere, k: float, 
     return ca.if_else(depth > 0.0, force, ca.DM.zeros(3)), point, depth
 
 
+def spheres(plant: PlantSpec) -> Iterator[tuple[str, ContactSphere, HuntCrossley]]:
+    """Every contact sphere with the Hunt-Crossley parameters that act on it."""
+    for hc in plant.contact_forces.values():
+        for gname in hc.geometry:
+            g = plant.contact_geometry[gname]
+            if isinstance(g, ContactSphere):
+                yield gname, g, hc
+
+
+def sphere_force_of(kin: Kinematics, qdot: ca.SX, sphere: ContactSphere, hc: HuntCrossley) -> tuple[ca.SX, ca.SX, ca.SX]:
+    """:func:`sphere_force` with a Hunt-Crossley force's parameters."""
+    return sphere_force(kin, qdot, sphere, hc.stiffness, hc.dissipation, hc.dynamic_friction, hc.transition_velocity)
+
+
 def contact_generalized_forces(plant: PlantSpec, kin: Kinematics, qdot: ca.SX) -> tuple[ca.SX, dict[str, ca.SX]]:
     """Generalized forces of every Hunt-Crossley contact, and the force on each sphere."""
     q = kin.q
     tau = ca.SX.zeros(q.shape[0])
     forces: dict[str, ca.SX] = {}
-    for hc in plant.contact_forces.values():
+    for gname, g, hc in spheres(plant):
         if abs(hc.static_friction - hc.dynamic_friction) > 1e-12 or hc.viscous_friction != 0.0:
             raise NotImplementedError("only equal static and dynamic friction without viscous friction")
-        for gname in hc.geometry:
-            g = plant.contact_geometry[gname]
-            if not isinstance(g, ContactSphere):
-                continue  # the half space
-            f, point, _ = sphere_force(kin, qdot, g, hc.stiffness, hc.dissipation, hc.dynamic_friction, hc.transition_velocity)
-            # the force acts on the sphere's body at the contact point: J(point fixed in the body)^T f
-            local = ca.mtimes(kin.frames[g.body].R.T, point - kin.frames[g.body].o)
-            p_sym = ca.SX.sym("p", 3)
-            material = kin.frames[g.body].point(p_sym)
-            jac = ca.substitute(ca.jacobian(material, q), p_sym, local)
-            tau = tau + ca.mtimes(jac.T, f)
-            forces[gname] = f
+        f, point, _ = sphere_force_of(kin, qdot, g, hc)
+        tau = tau + ca.mtimes(point_jacobian(kin, g.body, point).T, f)
+        forces[gname] = f
     return tau, forces
+
+
+def point_jacobian(kin: Kinematics, body: str, point: ca.SX) -> ca.SX:
+    """Jacobian of the material point of ``body`` that is at ``point`` now (force -> J^T f)."""
+    local = ca.mtimes(kin.frames[body].R.T, point - kin.frames[body].o)
+    p_sym = ca.SX.sym("p", 3)
+    return ca.substitute(ca.jacobian(kin.frames[body].point(p_sym), kin.q), p_sym, local)
 
 
 def limit_generalized_forces(plant: PlantSpec, kin: Kinematics, qdot: ca.SX) -> ca.SX:

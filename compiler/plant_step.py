@@ -23,10 +23,10 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from compiler.contact import limit_generalized_forces, sphere_force
+from compiler.contact import limit_generalized_forces, point_jacobian, sphere_force_of, spheres
 from compiler.geometry import Kinematics, Pin, fit_pin, mtu_length
 from compiler.muscle import Thelen, muscle_step
-from netspec.plant import ContactSphere, PlantSpec
+from netspec.plant import PlantSpec
 
 
 def default_pins(plant: PlantSpec) -> dict[str, Pin]:
@@ -87,19 +87,12 @@ def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: di
                     lce / m.optimal_fiber_length, f / m.max_isometric_force]
     tau = -ca.mtimes(jac.T, ca.vertcat(*forces))
     grf = {"r": ca.SX.zeros(2), "l": ca.SX.zeros(2)}
-    for hc in plant.contact_forces.values():
-        for g in hc.geometry:
-            sph = plant.contact_geometry[g]
-            if not isinstance(sph, ContactSphere):
-                continue
-            force, point, _ = sphere_force(kin, qd, sph, hc.stiffness, hc.dissipation, hc.dynamic_friction, hc.transition_velocity)
-            local = ca.mtimes(kin.frames[sph.body].R.T, point - kin.frames[sph.body].o)
-            p_sym = ca.SX.sym("p", 3)
-            jp = ca.substitute(ca.jacobian(kin.frames[sph.body].point(p_sym), q), p_sym, local)
-            tau = tau + ca.mtimes(jp.T, force)
-            side = foot_side(sph.body)
-            if side:
-                grf[side] = grf[side] + force[:2]
+    for _, sph, hc in spheres(plant):
+        force, point, _ = sphere_force_of(kin, qd, sph, hc)
+        tau = tau + ca.mtimes(point_jacobian(kin, sph.body, point).T, force)
+        side = foot_side(sph.body)
+        if side:
+            grf[side] = grf[side] + force[:2]
     tau = tau + limit_generalized_forces(plant, kin, qd)
     step = ca.Function("plant_step", [q, qd, ms, u],
                        [tau, ca.vertcat(*nxt), ca.vertcat(*sensors), ca.vertcat(grf["r"], grf["l"])],
@@ -133,12 +126,10 @@ def sense_function(plant: PlantSpec, pins: dict[str, Pin]) -> ca.Function:
         sensors += [th.fiber_velocity(a, lce, lengths[i]) / m.optimal_fiber_length,
                     lce / m.optimal_fiber_length, th.tendon_force(lce, lengths[i]) / m.max_isometric_force]
     grf = {"r": ca.SX.zeros(2), "l": ca.SX.zeros(2)}
-    for hc in plant.contact_forces.values():
-        for g in hc.geometry:
-            sph = plant.contact_geometry[g]
-            if isinstance(sph, ContactSphere) and foot_side(sph.body):
-                force, _, _ = sphere_force(kin, qd, sph, hc.stiffness, hc.dissipation, hc.dynamic_friction, hc.transition_velocity)
-                grf[foot_side(sph.body)] = grf[foot_side(sph.body)] + force[:2]
+    for _, sph, hc in spheres(plant):
+        if foot_side(sph.body):
+            force, _, _ = sphere_force_of(kin, qd, sph, hc)
+            grf[foot_side(sph.body)] = grf[foot_side(sph.body)] + force[:2]
     mass = sum(b.mass for b in plant.bodies.values())
     com = sum((b.mass * kin.frames[n].point(list(b.com)) for n, b in plant.bodies.items() if b.mass > 0), ca.SX.zeros(3)) / mass
     com_v = ca.mtimes(ca.jacobian(com, q), qd)

@@ -20,15 +20,13 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Literal
 
-import pydantic
 from pydantic import BaseModel, ConfigDict, Field
 
 from compiler.params import ParameterTable
 from netspec.errors import Diagnostic, Location, SpecError
 from netspec.fileio import atomic_write_text
-from netspec.loader import pydantic_diagnostics
+from netspec.loader import load_model
 from netspec.priors import fmt_number
-from netspec.yamlpos import load_yaml
 
 #: Initial-state offsets of a SCONE scenario (``<coordinate>.offset``, ``<coordinate>_u.offset``).
 STATE_OFFSET = re.compile(r"^[A-Za-z][A-Za-z0-9_]*\.offset$")
@@ -184,13 +182,7 @@ class ParameterFileModel(BaseModel):
 
 def read_yaml_params(path: str | Path) -> ParFile:
     """Read a YAML parameter file written by :func:`format_yaml_params` (or by hand)."""
-    data, pos, diags = load_yaml(path)
-    if diags:
-        raise SpecError(diags)
-    try:
-        model = ParameterFileModel.model_validate(data)
-    except pydantic.ValidationError as exc:
-        raise SpecError(pydantic_diagnostics(exc, pos, ParameterFileModel, str(path))) from None
+    model, pos = load_model(path, ParameterFileModel)
     rows = []
     for name, e in model.parameters.items():
         loc = pos.lookup(("parameters", name), prefer_key=True)

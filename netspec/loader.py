@@ -324,6 +324,23 @@ def _placeholder(section: str, value: Any) -> dict[str, Any]:
     return out
 
 
+def load_model(path: str | Path, model: type[BaseModel]) -> tuple[Any, Positions]:
+    """Load one YAML file (no ``extends:``) into ``model``, with the usual diagnostics.
+
+    Raises
+    ------
+    SpecError
+        YAML, schema and type errors with their locations.
+    """
+    data, pos, diags = load_yaml(path)
+    if diags or data is None:
+        raise SpecError(diags)
+    try:
+        return model.model_validate(data), pos
+    except pydantic.ValidationError as exc:
+        raise SpecError(pydantic_diagnostics(exc, pos, model, str(path))) from None
+
+
 def _partial_reference_checks(data: dict[str, Any], pos: Positions, files: tuple[str, ...]) -> list[Diagnostic]:
     """Reference checks over the parts of an invalid spec that are valid on their own.
 

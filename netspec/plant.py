@@ -177,19 +177,10 @@ def load_plant(path: str | Path) -> PlantSpec:
     SpecError
         With every schema and reference error, each with its location.
     """
-    import pydantic
-
     from netspec.errors import Diagnostic, SpecError, allowed_list
-    from netspec.loader import pydantic_diagnostics
-    from netspec.yamlpos import load_yaml
+    from netspec.loader import load_model
 
-    data, pos, diags = load_yaml(path)
-    if diags or data is None:
-        raise SpecError(diags)
-    try:
-        spec = PlantSpec.model_validate(data)
-    except pydantic.ValidationError as exc:
-        raise SpecError(pydantic_diagnostics(exc, pos, PlantSpec, str(path))) from None
+    spec, pos = load_model(path, PlantSpec)
     errs: list[Diagnostic] = []
     bodies = set(spec.bodies)
     for child, j in spec.joints.items():

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import pydantic
 from pydantic import Field
 
 from netspec.models import Strict
@@ -60,15 +59,7 @@ class ScenarioSpec(Strict):
 
 def load_scenario(path: str | Path) -> tuple[ScenarioSpec, Path]:
     """Load and validate a scenario spec; returns it and its folder (for relative paths)."""
-    from netspec.errors import SpecError
-    from netspec.loader import pydantic_diagnostics
-    from netspec.yamlpos import load_yaml
+    from netspec.loader import load_model
 
-    data, pos, diags = load_yaml(path)
-    if diags or data is None:
-        raise SpecError(diags)
-    try:
-        spec = ScenarioSpec.model_validate(data)
-    except pydantic.ValidationError as exc:
-        raise SpecError(pydantic_diagnostics(exc, pos, ScenarioSpec, str(path))) from None
+    spec, _ = load_model(path, ScenarioSpec)
     return spec, Path(path).resolve().parent

@@ -13,7 +13,7 @@ import casadi as ca
 import numpy as np
 
 from netspec.errors import Diagnostic, Location, SpecError
-from netspec.plant import ContactSphere, PlantSpec
+from netspec.plant import PlantSpec
 
 
 def read_sto(path: str | Path, plant: PlantSpec, row: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -58,19 +58,16 @@ def apply_offsets(plant: PlantSpec, q: np.ndarray, u: np.ndarray, offsets: dict[
 
 def vertical_load_function(plant: PlantSpec, pins: dict | None = None) -> ca.Function:
     """Total vertical ground force at a posture and speeds (the speeds enter through dissipation)."""
-    from compiler.contact import sphere_force
+    from compiler.contact import sphere_force_of, spheres
     from compiler.geometry import Kinematics
 
     q = ca.SX.sym("q", len(plant.coordinates))
     u = ca.SX.sym("u", len(plant.coordinates))
     kin = Kinematics(plant, q, pins)
     total = ca.SX(0)
-    for hc in plant.contact_forces.values():
-        for g in hc.geometry:
-            sph = plant.contact_geometry[g]
-            if isinstance(sph, ContactSphere):
-                f, _, _ = sphere_force(kin, u, sph, hc.stiffness, hc.dissipation, hc.dynamic_friction, hc.transition_velocity)
-                total = total + f[1]
+    for _, sph, hc in spheres(plant):
+        f, _, _ = sphere_force_of(kin, u, sph, hc)
+        total = total + f[1]
     return ca.Function("load", [q, u], [total])
 
 

@@ -18,6 +18,18 @@ import sys
 import numpy as np
 
 
+def _load(req: dict):  # noqa: ANN202 - an opensim.Model
+    """The model, with per-muscle property ``overrides`` applied (e.g. OpenSim 3.3's Flen)."""
+    import opensim as osim
+
+    model = osim.Model(req["model"])
+    for name, props in req.get("overrides", {}).items():
+        m = osim.Thelen2003Muscle.safeDownCast(model.getMuscles().get(name))
+        for k, v in props.items():
+            getattr(m, f"set_{k}")(float(v))
+    return model
+
+
 def geometry(req: dict) -> dict[str, np.ndarray]:
     import opensim as osim
 
@@ -63,11 +75,7 @@ def muscle_states(req: dict) -> dict[str, np.ndarray]:
     """
     import opensim as osim
 
-    model = osim.Model(req["model"])
-    for name, props in req.get("overrides", {}).items():
-        m = osim.Thelen2003Muscle.safeDownCast(model.getMuscles().get(name))
-        for k, v in props.items():
-            getattr(m, f"set_{k}")(float(v))
+    model = _load(req)
     state = model.initSystem()
     cs = model.getCoordinateSet()
     coords = [cs.get(n) for n in req["coordinates"]]
@@ -193,11 +201,7 @@ def forward(req: dict) -> dict[str, np.ndarray]:
     """
     import opensim as osim
 
-    model = osim.Model(req["model"])
-    for name, props in req.get("overrides", {}).items():
-        m = osim.Thelen2003Muscle.safeDownCast(model.getMuscles().get(name))
-        for k, v in props.items():
-            getattr(m, f"set_{k}")(float(v))
+    model = _load(req)
     ctrl = osim.PrescribedController()
     muscles = model.getMuscles()
     table = req.get("excitation_table")  # {"times": [...], "values": {muscle: [...]}}: linear between samples

@@ -21,7 +21,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from compiler.contact import limit_generalized_forces, sphere_force  # noqa: E402
+from compiler.contact import limit_generalized_forces, sphere_force_of, spheres  # noqa: E402
 from compiler.geometry import Kinematics  # noqa: E402
 from netspec.plant import ContactSphere, PlantSpec, load_plant  # noqa: E402
 from runtime.opensim_ref import run  # noqa: E402
@@ -35,15 +35,11 @@ def body_wrenches(plant: PlantSpec) -> ca.Function:
     q, u = ca.SX.sym("q", len(names)), ca.SX.sym("u", len(names))
     kin = Kinematics(plant, q)
     per_body: dict[str, ca.SX] = {}
-    for hc in plant.contact_forces.values():
-        for g in hc.geometry:
-            sph = plant.contact_geometry[g]
-            if not isinstance(sph, ContactSphere):
-                continue
-            f, point, _ = sphere_force(kin, u, sph, hc.stiffness, hc.dissipation, hc.dynamic_friction, hc.transition_velocity)
-            r = point - kin.frames[sph.body].o
-            w = ca.vertcat(f[0], f[1], r[0] * f[1] - r[1] * f[0])
-            per_body[sph.body] = per_body.get(sph.body, ca.SX.zeros(3)) + w
+    for _, sph, hc in spheres(plant):
+        f, point, _ = sphere_force_of(kin, u, sph, hc)
+        r = point - kin.frames[sph.body].o
+        w = ca.vertcat(f[0], f[1], r[0] * f[1] - r[1] * f[0])
+        per_body[sph.body] = per_body.get(sph.body, ca.SX.zeros(3)) + w
     return ca.Function("w", [q, u], [ca.horzcat(*per_body.values()).T, limit_generalized_forces(plant, kin, u)]), list(per_body)
 
 

@@ -15,10 +15,9 @@ from runtime.opensim_ref import opensim_available
 
 PLANT = ROOT / "specs" / "plants" / "gait9dof18musc.yaml"
 MODEL = REFERENCE / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
-needs_opensim = [
-    pytest.mark.skipif(not opensim_available(), reason="opensim (OpenSim 4.6) is not installed: pip install -e .[test]"),
-    pytest.mark.skipif(not MODEL.exists(), reason="reference model not available"),
-]
+def needs_opensim(test):
+    test = pytest.mark.skipif(not opensim_available(), reason="opensim (OpenSim 4.6) is not installed: pip install -e .[test]")(test)
+    return pytest.mark.skipif(not MODEL.exists(), reason="reference model not available")(test)
 
 
 @pytest.fixture(scope="module")
@@ -70,11 +69,8 @@ def test_explicit_euler_diverges_but_our_step_is_stable(plant):
         assert np.isfinite(implicit) and abs(float(rate(implicit, length))) < 1e-6, name  # at rest
 
 
-@pytest.mark.parametrize("_", [0], ids=["opensim"])
-def test_instantaneous_parity_with_opensim(plant, _):
-    for mark in needs_opensim:
-        if mark.args[0]:
-            pytest.skip(mark.kwargs["reason"])
+@needs_opensim
+def test_instantaneous_parity_with_opensim(plant):
     sys.path.insert(0, str(ROOT / "scripts"))
     from muscle_parity import state_parity
 
@@ -83,11 +79,8 @@ def test_instantaneous_parity_with_opensim(plant, _):
     assert out["fiber_velocity_max_error_pct_vmax"] <= 0.5
 
 
-@pytest.mark.parametrize("_", [0], ids=["opensim"])
-def test_pulse_train_parity_with_opensim(plant, _):
-    for mark in needs_opensim:
-        if mark.args[0]:
-            pytest.skip(mark.kwargs["reason"])
+@needs_opensim
+def test_pulse_train_parity_with_opensim(plant):
     sys.path.insert(0, str(ROOT / "scripts"))
     from muscle_parity import pulse_parity
 
