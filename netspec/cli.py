@@ -38,13 +38,43 @@ def _spec_arg(p: argparse.ArgumentParser, many: bool = False) -> None:
 # ---------------------------------------------------------------- commands
 
 
+def _kind_of(path: str) -> str:
+    """The ``kind:`` a spec file declares (network when absent or unreadable)."""
+    import re
+
+    try:
+        head = Path(path).read_text(encoding="utf-8", errors="replace")[:4000]
+    except OSError:
+        return "network"
+    m = re.search(r"^kind:\s*(\w+)", head, flags=re.M)
+    return m.group(1) if m else "network"
+
+
 def cmd_check(args: argparse.Namespace) -> int:
     from compiler.expand import expand
     from netspec.loader import load_spec
 
     failed = False
     for path in args.specs:
+        kind = _kind_of(path)
         try:
+            if kind == "plant":
+                from netspec.plant import load_plant
+
+                plant = load_plant(path)
+                print(f"{path}: ok (plant: {len(plant.bodies)} bodies, {len(plant.coordinates)} coordinates, "
+                      f"{len(plant.muscles)} muscles)")
+                continue
+            if kind == "scenario":
+                from netspec.scenario import load_scenario
+
+                scenario, base = load_scenario(path)
+                from netspec.plant import load_plant
+
+                load_plant(base / scenario.plant)
+                expand(load_spec(base / scenario.network))
+                print(f"{path}: ok (scenario: {scenario.duration:g} s at {scenario.dt * 1e3:g} ms)")
+                continue
             circuit = expand(load_spec(path))
         except SpecError as exc:
             _print_diags(exc.diagnostics)
@@ -261,7 +291,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version="netspec 0.1.0")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    p = sub.add_parser("check", help="validate specs; every error, one per line; exit 2 if any")
+    p = sub.add_parser("check", help="validate specs (network, plant or scenario); every error, one per line; exit 2 if any")
     _spec_arg(p, many=True)
     p.set_defaults(func=cmd_check)
 

@@ -142,3 +142,14 @@ def test_import_into_an_extended_spec_writes_every_parameter(tmp_path):
 def test_compile_text_shows_the_pathology():
     r = run("compile", str(SPECS / "pathologies" / "hyperreflexia.yaml"))
     assert r.returncode == 0 and "78 connections scaled" in r.stdout
+
+
+def test_check_dispatches_on_kind(tmp_path):
+    r = run("check", str(SPECS / "plants" / "gait9dof18musc.yaml"), str(SPECS / "scenarios" / "dirusso2023_walk.yaml"))
+    assert r.returncode == 0, r.stderr
+    assert "plant: 14 bodies" in r.stdout and "scenario: 10 s" in r.stdout
+    bad = tmp_path / "s.yaml"
+    bad.write_text((SPECS / "scenarios" / "dirusso2023_walk.yaml").read_text().replace("duration: 10", "duraton: 10")
+                   .replace("../plants/", str(SPECS / "plants") + "/").replace("../networks/", str(SPECS / "networks") + "/"))
+    r = run("check", str(bad))
+    assert r.returncode == 2 and "error[unknown-key]" in r.stderr and "did you mean 'duration'" in r.stderr
