@@ -2,7 +2,8 @@
 
 Runs the paper's scenario with its published parameters (spinal.par) for 10 s of simulated
 time without stopping at a fall (the cost per step is what is measured; whether it walks is
-reported alongside). Goal (issue 5): at least 20x real time on one core (10 s in 0.5 s).
+reported alongside), with the scenario's plant substeps (2: contact at 0.5 ms). Goal (issue 5):
+at least 20x real time on one core (10 s in 0.5 s).
 
     python benchmarks/closed_loop.py [--json] [--duration S]
 """
@@ -37,7 +38,8 @@ def main() -> int:
     out = {"simulated_s": round(steps * loop.spec.dt, 3), "wall_s": round(r.wall_time, 3),
            "step_us": round(r.wall_time / steps * 1e6, 1), "realtime_factor": round(steps * loop.spec.dt / r.wall_time, 1),
            "goal_realtime_factor": 20.0, "meets_goal": bool(steps * loop.spec.dt / r.wall_time >= 20.0),
-           "setup_s (build or cache)": round(setup, 2), "fell": r.fell, "fall_time": r.fall_time}
+           "setup_s (build or cache)": round(setup, 2), "plant_substeps": loop.spec.plant_substeps,
+           "fell": r.fell, "fall_time": r.fall_time}
     print(json.dumps(out) if args.json else json.dumps(out, indent=2))
     return 0
 

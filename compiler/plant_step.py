@@ -86,6 +86,7 @@ def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: di
         sensors += [th.fiber_velocity(a, lce, lmt_end) / m.optimal_fiber_length,
                     lce / m.optimal_fiber_length, f / m.max_isometric_force]
     tau = -ca.mtimes(jac.T, ca.vertcat(*forces))
+    tau_muscles = tau
     grf = {"r": ca.SX.zeros(2), "l": ca.SX.zeros(2)}
     for _, sph, hc in spheres(plant):
         force, point, _ = sphere_force_of(kin, qd, sph, hc)
@@ -95,8 +96,8 @@ def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: di
             grf[side] = grf[side] + force[:2]
     tau = tau + limit_generalized_forces(plant, kin, qd)
     step = ca.Function("plant_step", [q, qd, ms, u],
-                       [tau, ca.vertcat(*nxt), ca.vertcat(*sensors), ca.vertcat(grf["r"], grf["l"])],
-                       ["q", "qdot", "muscles", "excitation"], ["tau", "muscles_next", "sensors", "grf"])
+                       [tau, ca.vertcat(*nxt), ca.vertcat(*sensors), ca.vertcat(grf["r"], grf["l"]), tau_muscles],
+                       ["q", "qdot", "muscles", "excitation"], ["tau", "muscles_next", "sensors", "grf", "tau_muscles"])
     # fiber velocity of muscle i at rest (qdot = 0), for the equilibrium
     a_s, l_s, i_s = ca.SX.sym("a"), ca.SX.sym("lce"), ca.SX.sym("i")
     rates = ca.vertcat(*(Thelen(plant.muscles[m]).fiber_velocity(a_s, l_s, lengths[k]) for k, m in enumerate(muscles)))

@@ -49,6 +49,8 @@ class ScenarioSpec(Strict):
     duration: float = Field(10.0, gt=0, description="s")
     dt: float = Field(0.001, gt=0, description="control step, s")
     muscle_substeps: int = Field(1, ge=1)
+    plant_substeps: int = Field(1, ge=1, description="skeleton and contact steps per control step (contact "
+                                "forces recomputed each; muscles and network once per control step)")
     fall_height: float = Field(0.85, gt=0, lt=1, description="a fall: COM height below this fraction of its start")
     stance_threshold: float = Field(0.1, gt=0, description="vertical GRF in body weights that makes a leg a stance leg")
     sensor_noise: float = Field(0.0, ge=0, description="proportional noise on every sensor channel (std)")

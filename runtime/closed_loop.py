@@ -56,6 +56,19 @@ class RunResult:
     info: dict = field(default_factory=dict)
 
 
+def _pinned_forces(plant, pins):  # noqa: ANN001, ANN202
+    """``plant_forces(q, qdot)`` with the skeleton's pinned kinematics."""
+    from compiler.contact import contact_generalized_forces, limit_generalized_forces
+    from compiler.geometry import Kinematics
+
+    q = ca.SX.sym("q", len(plant.coordinates))
+    qd = ca.SX.sym("qdot", len(plant.coordinates))
+    kin = Kinematics(plant, q, pins)
+    tau_c, forces = contact_generalized_forces(plant, kin, qd)
+    return ca.Function("plant_forces", [q, qd], [tau_c, limit_generalized_forces(plant, kin, qd), ca.horzcat(*forces.values())],
+                       ["q", "qdot"], ["tau_contact", "tau_limits", "sphere_forces"])
+
+
 class ClosedLoop:
     """A scenario made runnable: build once, then :meth:`run` with any parameter vector."""
 
@@ -111,19 +124,25 @@ class ClosedLoop:
             raise ValueError(f"the network drives no motoneuron for plant muscles {missing}")
         # the network's excitations are in its own order (side, then muscle); the plant's in the model's
         to_plant = ca.vertcat(*[exc[lay.muscles.index(m)] for m in lp.muscles])
-        tau, ms_next, _, _ = lp.step(q, qd, ms, to_plant)
+        tau, ms_next, _, _, tau_mus = lp.step(q, qd, ms, to_plant)
         tau = tau + push(q, force)
         step = ca.Function(
             "closed_loop_step", [q, qd, xn, ms, prev, p, force, noise],
-            [tau, xn_next, ms_next, ca.vertcat(*[stance[s] for s in sides]), exc, probes, grf, com, com_v],
+            [tau, xn_next, ms_next, ca.vertcat(*[stance[s] for s in sides]), exc, probes, grf, com, com_v,
+             tau_mus + push(q, force)],
             ["q", "qdot", "x", "muscles", "stance_prev", "p", "perturbation", "noise"],
-            ["tau", "x_next", "muscles_next", "stance", "excitation", "probes", "grf", "com", "com_velocity"])
+            ["tau", "x_next", "muscles_next", "stance", "excitation", "probes", "grf", "com", "com_velocity", "tau_held"])
+        # for plant substeps: contact and limits again at each substep, muscle forces held
+        from compiler.contact import forces_function
+
+        pf = forces_function(self.plant) if not lp.pins else _pinned_forces(self.plant, lp.pins)
         t0 = time.perf_counter()
-        funcs, self.build_info = compile_functions([step, net.init], cache=cache)
+        funcs, self.build_info = compile_functions([step, net.init, pf], cache=cache)
+        self.forces_fn = funcs["plant_forces"]
         self.build_seconds = time.perf_counter() - t0
         self.step_fn, self.init_fn = funcs["closed_loop_step"], funcs["network_init"]
         self.sense = sense
-        self.bullet = BulletPlant(self.plant, spec.dt, lp.pins)
+        self.bullet = BulletPlant(self.plant, spec.dt / spec.plant_substeps, lp.pins)
         self._arrays()
 
     # ------------------------------------------------------------------ parameters
@@ -153,12 +172,19 @@ class ClosedLoop:
             "force": np.zeros(2), "noise": np.zeros(len(lay.sensors)), "tau": np.zeros(n), "x_next": np.zeros(lay.n_x),
             "muscles_next": np.zeros(2 * nm), "stance": np.zeros(sides), "exc": np.zeros(nm), "probes": np.zeros(3 * len(lay.motors)),
             "grf": np.zeros(4), "com": np.zeros(2), "com_v": np.zeros(2), "sensors0": np.zeros(len(lay.sensors)),
+            "tau_held": np.zeros(n), "tau_c": np.zeros(n), "tau_l": np.zeros(n), "spheres": np.zeros((3, 6)),
         }
         self._buf, self._trigger = self.step_fn.buffer()  # raw pointers into self.a: keep them alive
         for i, arr in enumerate((self.q, self.qdot, a["x"], a["muscles"], a["prev"], a["p"], a["force"], a["noise"])):
             self._buf.set_arg(i, memoryview(arr))
-        for i, k in enumerate(("tau", "x_next", "muscles_next", "stance", "exc", "probes", "grf", "com", "com_v")):
+        for i, k in enumerate(("tau", "x_next", "muscles_next", "stance", "exc", "probes", "grf", "com", "com_v", "tau_held")):
             self._buf.set_res(i, memoryview(a[k]))
+        self._fbuf, self._ftrigger = self.forces_fn.buffer()
+        self._fbuf.set_arg(0, memoryview(self.q))
+        self._fbuf.set_arg(1, memoryview(self.qdot))
+        a["spheres"] = np.zeros(self.forces_fn.size_out(2), order="F")
+        for i, k in enumerate(("tau_c", "tau_l", "spheres")):
+            self._fbuf.set_res(i, memoryview(a[k].reshape(-1, order="F")) if k == "spheres" else memoryview(a[k]))
 
     # ------------------------------------------------------------------ running
     def initial_state(self, values: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
@@ -238,6 +264,10 @@ class ClosedLoop:
                 if stop_on_fall:
                     break
             self.bullet.apply(a["tau"])
+            for _ in range(spec.plant_substeps - 1):  # contact and limits again, muscle forces held
+                self.bullet.read()
+                self._ftrigger()
+                self.bullet.apply(a["tau_held"] + a["tau_c"] + a["tau_l"])
         else:
             k = steps
         wall = time.perf_counter() - t0

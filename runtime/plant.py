@@ -167,11 +167,11 @@ class PlantSimulator:
         self.q, self.qdot = self.bullet.q, self.bullet.qdot  # PyBullet's reads land here
         self.muscles, self.excitation = np.zeros(2 * nm), np.zeros(nm)
         self.tau, self.muscles_next = np.zeros(n), np.zeros(2 * nm)
-        self.sensors, self.grf = np.zeros(3 * nm), np.zeros(4)
+        self.sensors, self.grf, self.tau_muscles = np.zeros(3 * nm), np.zeros(4), np.zeros(n)
         self._buf, self._trigger = funcs["plant_step"].buffer()  # raw pointers: arrays live with self
         for i, a in enumerate((self.q, self.qdot, self.muscles, self.excitation)):
             self._buf.set_arg(i, memoryview(a))
-        for i, a in enumerate((self.tau, self.muscles_next, self.sensors, self.grf)):
+        for i, a in enumerate((self.tau, self.muscles_next, self.sensors, self.grf, self.tau_muscles)):
             self._buf.set_res(i, memoryview(a))
 
     def reset(self, q: np.ndarray, qdot: np.ndarray, activation: float = 0.01, fiber_lengths: np.ndarray | None = None) -> None:

@@ -12,5 +12,6 @@ initial_state:
   load: 0.5                        # SCONE initial_load
 duration: 10
 dt: 0.001
+plant_substeps: 2    # skeleton and contact at 0.5 ms: at 1 ms the contact chatters (docs/fidelity.md)
 fall_height: 0.85
 stance_threshold: 0.1
