@@ -144,3 +144,16 @@ def point_force_function(plant: PlantSpec, pins: dict[str, Pin], body: str) -> c
     kin = Kinematics(plant, q, pins)
     point = kin.frames[body].point(list(plant.bodies[body].com))
     return ca.Function("point_force", [q, f], [ca.mtimes(ca.jacobian(point[:2], q).T, f)])
+
+
+def pinned_forces_function(plant: PlantSpec, pins: dict[str, Pin]) -> ca.Function:
+    """``plant_forces(q, qdot) -> (tau_contact, tau_limits, sphere_forces)`` with the skeleton's
+    (pinned) kinematics, for substeps within a control step."""
+    from compiler.contact import contact_generalized_forces
+
+    q = ca.SX.sym("q", len(plant.coordinates))
+    qd = ca.SX.sym("qdot", len(plant.coordinates))
+    kin = Kinematics(plant, q, pins)
+    tau_c, forces = contact_generalized_forces(plant, kin, qd)
+    return ca.Function("plant_forces", [q, qd], [tau_c, limit_generalized_forces(plant, kin, qd), ca.horzcat(*forces.values())],
+                       ["q", "qdot"], ["tau_contact", "tau_limits", "sphere_forces"])

@@ -28,7 +28,12 @@ from compiler.build import compile_functions
 from compiler.expand import Circuit
 from compiler.lower import lower
 from compiler.params import Parameter, ParameterTable
-from compiler.plant_step import lower_plant, point_force_function, sense_function
+from compiler.plant_step import (
+    lower_plant,
+    pinned_forces_function,
+    point_force_function,
+    sense_function,
+)
 from netspec.plant import load_plant
 from netspec.priors import Prior
 from netspec.scenario import ScenarioSpec, load_scenario
@@ -54,19 +59,6 @@ class RunResult:
     failed: str | None = None
     wall_time: float = 0.0
     info: dict = field(default_factory=dict)
-
-
-def _pinned_forces(plant, pins):  # noqa: ANN001, ANN202
-    """``plant_forces(q, qdot)`` with the skeleton's pinned kinematics."""
-    from compiler.contact import contact_generalized_forces, limit_generalized_forces
-    from compiler.geometry import Kinematics
-
-    q = ca.SX.sym("q", len(plant.coordinates))
-    qd = ca.SX.sym("qdot", len(plant.coordinates))
-    kin = Kinematics(plant, q, pins)
-    tau_c, forces = contact_generalized_forces(plant, kin, qd)
-    return ca.Function("plant_forces", [q, qd], [tau_c, limit_generalized_forces(plant, kin, qd), ca.horzcat(*forces.values())],
-                       ["q", "qdot"], ["tau_contact", "tau_limits", "sphere_forces"])
 
 
 class ClosedLoop:
@@ -133,9 +125,7 @@ class ClosedLoop:
             ["q", "qdot", "x", "muscles", "stance_prev", "p", "perturbation", "noise"],
             ["tau", "x_next", "muscles_next", "stance", "excitation", "probes", "grf", "com", "com_velocity", "tau_held"])
         # for plant substeps: contact and limits again at each substep, muscle forces held
-        from compiler.contact import forces_function
-
-        pf = forces_function(self.plant) if not lp.pins else _pinned_forces(self.plant, lp.pins)
+        pf = pinned_forces_function(self.plant, lp.pins)
         t0 = time.perf_counter()
         funcs, self.build_info = compile_functions([step, net.init, pf], cache=cache)
         self.forces_fn = funcs["plant_forces"]

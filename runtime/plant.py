@@ -153,26 +153,40 @@ class BulletPlant:
 
 
 class PlantSimulator:
-    """The compiled plant step and the PyBullet skeleton, stepped together at ``dt``."""
+    """The compiled plant step and the PyBullet skeleton, stepped together at ``dt``.
 
-    def __init__(self, plant: PlantSpec, dt: float = 0.001, substeps: int = 1, cache: Path | None = None) -> None:
+    ``plant_substeps`` > 1 steps the skeleton at ``dt / plant_substeps`` with the contact and
+    limit forces recomputed each substep and the muscle forces held (the muscles advance once
+    per ``dt``): at 1 ms the explicit contact chatters, at 0.5 ms it does not (docs/fidelity.md).
+    """
+
+    def __init__(self, plant: PlantSpec, dt: float = 0.001, substeps: int = 1, cache: Path | None = None,
+                 plant_substeps: int = 1) -> None:
         from compiler.build import compile_functions
-        from compiler.plant_step import lower_plant
+        from compiler.plant_step import lower_plant, pinned_forces_function
 
         self.plant = plant
+        self.plant_substeps = plant_substeps
         self.lowered = lower_plant(plant, dt, substeps)
-        funcs, self.build_info = compile_functions([self.lowered.step], cache=cache)
-        self.bullet = BulletPlant(plant, dt, self.lowered.pins)
+        funcs, self.build_info = compile_functions([self.lowered.step, pinned_forces_function(plant, self.lowered.pins)], cache=cache)
+        self.bullet = BulletPlant(plant, dt / plant_substeps, self.lowered.pins)
         n, nm = len(self.lowered.coordinates), len(self.lowered.muscles)
         self.q, self.qdot = self.bullet.q, self.bullet.qdot  # PyBullet's reads land here
         self.muscles, self.excitation = np.zeros(2 * nm), np.zeros(nm)
         self.tau, self.muscles_next = np.zeros(n), np.zeros(2 * nm)
         self.sensors, self.grf, self.tau_muscles = np.zeros(3 * nm), np.zeros(4), np.zeros(n)
+        self.tau_contact, self.tau_limits = np.zeros(n), np.zeros(n)
+        self._spheres = np.zeros(funcs["plant_forces"].size_out(2), order="F")
         self._buf, self._trigger = funcs["plant_step"].buffer()  # raw pointers: arrays live with self
         for i, a in enumerate((self.q, self.qdot, self.muscles, self.excitation)):
             self._buf.set_arg(i, memoryview(a))
         for i, a in enumerate((self.tau, self.muscles_next, self.sensors, self.grf, self.tau_muscles)):
             self._buf.set_res(i, memoryview(a))
+        self._fbuf, self._ftrigger = funcs["plant_forces"].buffer()
+        self._fbuf.set_arg(0, memoryview(self.q))
+        self._fbuf.set_arg(1, memoryview(self.qdot))
+        for i, a in enumerate((self.tau_contact, self.tau_limits, self._spheres.reshape(-1, order="F"))):
+            self._fbuf.set_res(i, memoryview(a))
 
     def reset(self, q: np.ndarray, qdot: np.ndarray, activation: float = 0.01, fiber_lengths: np.ndarray | None = None) -> None:
         """Set the skeleton's state and the muscles' (fibers at equilibrium unless given)."""
@@ -182,11 +196,15 @@ class PlantSimulator:
         self.muscles[1::2] = lce
 
     def step(self) -> None:
-        """One control step with :attr:`excitation`: three PyBullet calls and one compiled call."""
+        """One control step with :attr:`excitation`: three PyBullet calls per (sub)step."""
         self.bullet.read()
         self._trigger()
         np.copyto(self.muscles, self.muscles_next)
         self.bullet.apply(self.tau)
+        for _ in range(self.plant_substeps - 1):
+            self.bullet.read()
+            self._ftrigger()
+            self.bullet.apply(self.tau_muscles + self.tau_contact + self.tau_limits)
 
     def close(self) -> None:
         self.bullet.close()

@@ -30,7 +30,7 @@ MODEL = REF / "models" / "gait9dof18musc_Thelen_20170320.osim"
 STO = REF / "initializations" / "f0918_init_walk_20170205.sto"
 
 
-def compare(duration: float = 0.5, dt: float = 0.001) -> dict:
+def compare(duration: float = 0.5, dt: float = 0.001, plant_substeps: int = 2) -> dict:
     plant = load_plant(PLANT)
     names = list(plant.coordinates)
     q0, u0 = read_sto(STO, plant)
@@ -39,7 +39,7 @@ def compare(duration: float = 0.5, dt: float = 0.001) -> dict:
                "excitation": 0.01, "activation": 0.01, "dt": dt, "duration": duration,
                "overrides": {m: {"Flen": plant.muscles[m].Flen} for m in plant.muscles}})
     osim_s = time.perf_counter() - t0
-    sim = PlantSimulator(plant, dt)
+    sim = PlantSimulator(plant, dt, plant_substeps=plant_substeps)
     sim.reset(q0, u0, 0.01, ref["fiber_lengths"])
     sim.excitation[:] = 0.01
     traj = [sim.q.copy()]
@@ -51,7 +51,7 @@ def compare(duration: float = 0.5, dt: float = 0.001) -> dict:
     sim.close()
     ours = np.array(traj)
     dev = np.abs(ours - ref["q"])
-    out = {"duration_s": duration, "opensim_wall_s": round(osim_s, 3), "ours_wall_s": round(ours_s, 3),
+    out = {"duration_s": duration, "plant_substeps": plant_substeps, "opensim_wall_s": round(osim_s, 3), "ours_wall_s": round(ours_s, 3),
            "max_deviation": {}, "deviation_at_end": {}}
     for j, n in enumerate(names):
         unit, scale = ("deg", 180 / np.pi) if plant.coordinates[n].motion == "rotational" else ("mm", 1000.0)
@@ -64,8 +64,9 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--duration", type=float, default=0.5)
+    ap.add_argument("--plant-substeps", type=int, default=2)
     args = ap.parse_args()
-    print(json.dumps(compare(args.duration), indent=None if args.json else 2))
+    print(json.dumps(compare(args.duration, plant_substeps=args.plant_substeps), indent=None if args.json else 2))
     return 0
 
 
