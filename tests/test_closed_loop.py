@@ -91,3 +91,11 @@ def test_report_is_self_contained(tmp_path):
     assert "http" not in text.replace("http-equiv", "")  # nothing fetched from outside
     for heading in ("Joint angles", "Vertical ground reaction force", "Muscle activations", "figure 8", "Stick figure"):
         assert heading in text
+
+
+def test_replay_of_the_papers_solution_does_not_regress(loop):
+    """Where the replay stands (docs/fidelity.md): it falls at about 1.4 s. A change that makes
+    it fall earlier is a regression; one that makes it walk longer should update this bound."""
+    r = loop.run(apply(loop.table, read_par(INIT / "spinal.par")), duration=3.0)
+    assert r.failed is None
+    assert not r.fell or r.fall_time > 1.3
