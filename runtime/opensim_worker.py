@@ -245,6 +245,10 @@ TASKS = {"geometry": geometry, "forward": forward, "muscle_states": muscle_state
 
 
 def main(argv: list[str]) -> int:
+    import opensim as osim
+
+    osim.Logger.removeFileSink()  # no opensim.log in the working directory
+    osim.Logger.setLevelString("error")
     if len(argv) != 3:
         print("usage: python -m runtime.opensim_worker REQUEST.json OUT.npz", file=sys.stderr)
         return 2
