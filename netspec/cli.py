@@ -71,8 +71,11 @@ def cmd_check(args: argparse.Namespace) -> int:
                 scenario, base = load_scenario(path)
                 from netspec.plant import load_plant
 
-                load_plant(base / scenario.plant)
+                plant = load_plant(base / scenario.plant)
                 expand(load_spec(base / scenario.network))
+                from runtime.initial_state import read_sto
+
+                read_sto(base / scenario.initial_state.file, plant)
                 print(f"{path}: ok (scenario: {scenario.duration:g} s at {scenario.dt * 1e3:g} ms)")
                 continue
             circuit = expand(load_spec(path))

@@ -18,6 +18,11 @@ class InitialState(Strict):
     exclude: list[str] = Field(default_factory=lambda: ["pelvis_tx", "pelvis_ty"],
                                description="coordinates without a position offset (their speeds keep one)")
     load: float | None = Field(0.5, ge=0, description="move the pelvis until the feet carry this many body weights")
+    load_tolerance: float = Field(0.1, ge=0, description="SCONE's search stops within this fraction (0: solve exactly)")
+    load_force: str = Field("magnitude", pattern="^(magnitude|vertical)$",
+                            description="what carries the load: SCONE sums contact-force magnitudes")
+    activation: float = Field(0.05, gt=0, le=1, description="muscle activation while the fibers are first equilibrated "
+                              "(SCONE: 0.05; then activations are set to the controller's first output)")
 
 
 class Perturbation(Strict):

@@ -89,6 +89,7 @@ class ClosedLoop:
         weight = sum(b.mass for b in self.plant.bodies.values()) * abs(self.plant.gravity[1])
         sides = list(self.circuit.spec.sides.names)
         foot = {s: (0 if self.circuit.spec.sides.names[s].suffix.endswith("r") else 1) for s in sides}
+        self.foot = foot  # side -> index of its foot in the (right, left) ground-force vector
         stance = {s: ca.if_else(grf[2 * foot[s] + 1] > spec.stance_threshold * weight, 1.0, 0.0) for s in sides}
         chan = []
         kinds = {"fiber_velocity_norm": 0, "fiber_length_norm": 1, "tendon_force_norm": 2}
@@ -181,8 +182,10 @@ class ClosedLoop:
     def initial_state(self, values: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
         q, u = read_sto(self.state_file, self.plant)
         q, u = apply_offsets(self.plant, q, u, {k: v for k, v in values.items() if k.endswith(".offset") and self.table[k].group == "scenario"})
-        if self.spec.initial_state.load is not None:
-            q = set_initial_load(self.plant, q, u, self.spec.initial_state.load, self.lowered_plant.pins)
+        init = self.spec.initial_state
+        if init.load is not None:
+            q = set_initial_load(self.plant, q, u, init.load, self.lowered_plant.pins, tolerance=init.load_tolerance,
+                                 magnitude=init.load_force == "magnitude")
         return q, u
 
     def run(self, table: ParameterTable | None = None, duration: float | None = None,
@@ -195,7 +198,7 @@ class ClosedLoop:
         a["p"][:] = [values[n] for n in lay.parameters]
         q0, u0 = self.initial_state(values)
         self.bullet.set_state(q0, u0)
-        act = 0.01
+        act = spec.initial_state.activation  # SCONE's start: equilibrate at 0.05, ...
         a["muscles"][0::2] = act
         a["muscles"][1::2] = self.lowered_plant.equilibrium(self.q, act)
         psens, grf, com, _ = (np.array(v).ravel() for v in self.sense(self.q, self.qdot, a["muscles"]))
@@ -210,8 +213,14 @@ class ClosedLoop:
             elif name == "pelvis_tilt.rate":
                 a["sensors0"][i] = self.qdot[self.names.index("pelvis_tilt")]
         a["x"][:] = np.array(self.init_fn(a["p"], a["sensors0"])).ravel()
+        # ... then set each activation to the controller's first output and equilibrate again
+        a["force"][:] = 0.0
+        self._trigger()
+        first = np.array([a["exc"][list(lay.muscles).index(m)] for m in self.lowered_plant.muscles])
+        a["muscles"][0::2] = first
+        a["muscles"][1::2] = self.lowered_plant.equilibrium(self.q, first)
         weight = sum(b.mass for b in self.plant.bodies.values()) * abs(self.plant.gravity[1])
-        a["prev"][:] = [grf[1] > spec.stance_threshold * weight, grf[3] > spec.stance_threshold * weight]
+        a["prev"][:] = [grf[2 * self.foot[s] + 1] > spec.stance_threshold * weight for s in self.circuit.spec.sides.names]
         com_start = com[1]
         steps = int(round((duration or spec.duration) / spec.dt))
         n = len(self.names)
@@ -245,11 +254,11 @@ class ClosedLoop:
                                     and np.isfinite(a["x_next"].sum())):
                 failed = f"non-finite state at t = {t:.3f} s"
                 break
+            for dst, src in record:  # every row at time k: states before this step's update
+                dst[k] = src
             np.copyto(a["x"], a["x_next"])
             np.copyto(a["muscles"], a["muscles_next"])
             np.copyto(a["prev"], a["stance"])
-            for dst, src in record:
-                dst[k] = src
             if not fell and a["com"][1] < spec.fall_height * com_start:
                 fell, fall_time = True, t
                 if stop_on_fall:
@@ -264,7 +273,7 @@ class ClosedLoop:
         wall = time.perf_counter() - t0
         if failed is None and not np.isfinite(a["x"].sum()):
             failed = "non-finite network state at the end of the run"
-        m = k + 1 if (failed or (fell and stop_on_fall)) and k < steps else k
+        m = k + 1 if (fell and stop_on_fall and not failed) and k < steps else k  # a failed row is incomplete
         m = min(m, steps)
         return RunResult(time=np.arange(m) * spec.dt, q=rec["q"][:m], qdot=rec["qdot"][:m], grf=rec["grf"][:m],
                          com=rec["com"][:m], com_velocity=rec["com_v"][:m], excitation=rec["exc"][:m], probes=rec["probes"][:m],

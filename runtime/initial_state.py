@@ -21,14 +21,26 @@ def read_sto(path: str | Path, plant: PlantSpec, row: int = 0) -> tuple[np.ndarr
 
     Coordinates the file lacks keep their default (locked ones always do).
     """
-    lines = Path(path).read_text().splitlines()
+    file = str(path)
+    try:
+        lines = Path(path).read_text().splitlines()
+    except OSError as exc:
+        raise SpecError([Diagnostic("io-error", f"cannot read the state file: {exc.strerror}", Location(file))]) from None
     try:
         end = next(i for i, line in enumerate(lines) if line.strip().lower() == "endheader")
     except StopIteration:
-        raise SpecError([Diagnostic("bad-model", "no 'endheader' line", Location(str(path), 1, 1))]) from None
+        raise SpecError([Diagnostic("bad-model", "no 'endheader' line", Location(file, 1, 1), "an OpenSim .sto file")]) from None
+    if len(lines) < end + 3 + row:
+        raise SpecError([Diagnostic("bad-model", f"no data row {row} after the column labels", Location(file, end + 2, 1))])
     header = lines[end + 1].split()
-    values = [float(v) for v in lines[end + 2 + row].split()]
-    table = dict(zip(header, values, strict=False))
+    cells = lines[end + 2 + row].split()
+    if len(cells) != len(header):
+        raise SpecError([Diagnostic("bad-model", f"{len(cells)} values for {len(header)} column labels", Location(file, end + 3 + row, 1))])
+    try:
+        values = [float(v) for v in cells]
+    except ValueError as exc:
+        raise SpecError([Diagnostic("bad-model", f"not a number: {exc}", Location(file, end + 3 + row, 1))]) from None
+    table = dict(zip(header, values, strict=True))
     in_degrees = any(line.strip().lower() == "indegrees=yes" for line in lines[:end])
     q = np.array([c.default for c in plant.coordinates.values()], float)
     u = np.zeros(len(plant.coordinates))
@@ -56,8 +68,9 @@ def apply_offsets(plant: PlantSpec, q: np.ndarray, u: np.ndarray, offsets: dict[
     return q, u
 
 
-def vertical_load_function(plant: PlantSpec, pins: dict | None = None) -> ca.Function:
-    """Total vertical ground force at a posture and speeds (the speeds enter through dissipation)."""
+def vertical_load_function(plant: PlantSpec, pins: dict | None = None, magnitude: bool = False) -> ca.Function:
+    """Total vertical ground force (or, with ``magnitude``, the sum of the contact forces'
+    magnitudes, as SCONE sums them) at a posture and speeds (speeds enter through dissipation)."""
     from compiler.contact import sphere_force_of, spheres
     from compiler.geometry import Kinematics
 
@@ -67,22 +80,50 @@ def vertical_load_function(plant: PlantSpec, pins: dict | None = None) -> ca.Fun
     total = ca.SX(0)
     for _, sph, hc in spheres(plant):
         f, _, _ = sphere_force_of(kin, u, sph, hc)
-        total = total + f[1]
+        total = total + (ca.norm_2(f) if magnitude else f[1])
     return ca.Function("load", [q, u], [total])
 
 
 def set_initial_load(plant: PlantSpec, q: np.ndarray, u: np.ndarray | None = None, load: float = 0.5,
-                     pins: dict | None = None, height: str = "pelvis_ty") -> np.ndarray:
-    """The posture with the pelvis moved vertically until the feet carry ``load`` body weights
-    (vertical ground force at the state's speeds)."""
-    f = vertical_load_function(plant, pins)
+                     pins: dict | None = None, height: str = "pelvis_ty", tolerance: float = 0.0,
+                     magnitude: bool = False) -> np.ndarray:
+    """The posture with the pelvis moved vertically until the feet carry ``load`` body weights.
+
+    With ``tolerance`` 0 the load is solved exactly (vertical force at the state's speeds).
+    SCONE's routine (``tolerance=0.1, magnitude=True``) steps the pelvis by 0.1 m until the
+    load is past the target, then bisects and stops at the first height within 10 % of it,
+    summing the magnitudes of the contact forces.
+    """
+    f = vertical_load_function(plant, pins, magnitude)
     u = np.zeros(len(q)) if u is None else u
-    weight = load * sum(b.mass for b in plant.bodies.values()) * abs(plant.gravity[1])
+    target = load * sum(b.mass for b in plant.bodies.values()) * abs(plant.gravity[1])
     j = list(plant.coordinates).index(height)
-    lo, hi = q[j] - 0.2, q[j] + 0.2  # the load falls as the pelvis rises
     q = q.copy()
-    for _ in range(100):
+
+    def force(y: float) -> float:
+        q[j] = y
+        return float(f(q, u))
+
+    y = q[j]
+    if tolerance <= 0.0:
+        lo, hi = y - 0.2, y + 0.2  # the load falls as the pelvis rises
+        for _ in range(100):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (lo, mid) if force(mid) < target else (mid, hi)
         q[j] = 0.5 * (lo + hi)
-        lo, hi = (lo, q[j]) if float(f(q, u)) < weight else (q[j], hi)
-    q[j] = 0.5 * (lo + hi)
+        return q
+    lo = hi = y
+    if force(y) > target:
+        while force(hi) > target:
+            hi += 0.1
+    else:
+        while force(lo) < target:
+            lo -= 0.1
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        value = force(mid)
+        if abs(value - target) <= tolerance * target:
+            break
+        lo, hi = (mid, hi) if value > target else (lo, mid)
+    q[j] = mid
     return q

@@ -37,13 +37,22 @@ def test_replay_runs_and_ends_on_a_fall_or_the_duration(loop):
         assert r.fall_time is not None and r.com[-1, 1] < 0.85 * r.info["initial_com_height"]
     assert np.all(r.excitation >= 0.01) and np.all(r.excitation <= 1.0)
     assert r.grf[0, 1] > 0  # the right foot carries the initial load
-    assert r.grf[0, 1] == pytest.approx(0.5 * 75.1646 * 9.80665, rel=0.05)
+    # SCONE's initial load: the contact forces' magnitudes sum to 0.5 BW within 10 %
+    from runtime.initial_state import read_sto, vertical_load_function
+
+    q0 = np.array(r.info["q0"])
+    _, u0 = read_sto(loop.state_file, loop.plant)
+    u0 = u0 + [table[f"{n}_u.offset"].value if f"{n}_u.offset" in table else 0.0 for n in loop.names]
+    load = float(vertical_load_function(loop.plant, loop.lowered_plant.pins, magnitude=True)(q0, u0))
+    assert load == pytest.approx(0.5 * 75.1646 * 9.80665, rel=0.1)
+    assert 0.900 < q0[loop.names.index("pelvis_ty")] < 0.915  # DESIGN.md: SCONE lands "near 0.907 m" (no offsets)
 
 
 def test_non_finite_state_is_a_failed_evaluation(loop):
     table = loop.table.with_values({"vasti.L5.SN_Ia->vasti.L5.MN.w": float("nan")})
     r = loop.run(table, duration=0.5)
     assert r.failed is not None and "non-finite" in r.failed
+    assert len(r.time) == 0 or np.abs(r.com[-1]).max() > 0  # no half-filled row at the end
 
 
 def test_simulate_command_writes_summary_and_trajectories(tmp_path, capsys):

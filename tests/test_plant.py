@@ -126,3 +126,36 @@ def test_fiber_equilibrium_matches_opensim(plant):
                "overrides": {m: {"Flen": plant.muscles[m].Flen} for m in plant.muscles}})
     ours = lower_plant(plant, pins={}).equilibrium(q0, 0.05)  # exact (spline-knee) geometry
     assert np.abs(ours - ref["fiber_lengths"]).max() < 1e-6  # m
+
+
+def test_bullet_mass_matrix_matches_the_lagrangian(plant, pins):
+    """M(q) = sum over bodies of m Jv^T Jv + Jw^T I Jw (COM Jacobians, inertia about the COM)
+    from the CasADi kinematics, against PyBullet's, at random postures."""
+    import pybullet as pb
+
+    names = list(plant.coordinates)
+    q = ca.SX.sym("q", len(names))
+    kin = Kinematics(plant, q, pins)
+    M = ca.SX.zeros(len(names), len(names))
+    for name, b in plant.bodies.items():
+        if b.mass == 0 or name not in kin.frames:
+            continue
+        jv = ca.jacobian(kin.frames[name].point(list(b.com)), q)
+        R = kin.frames[name].R
+        jw = ca.jacobian(ca.atan2(R[1, 0], R[0, 0]), q)  # planar: rotation about z
+        M = M + b.mass * ca.mtimes(jv.T, jv) + b.inertia[2] * ca.mtimes(jw.T, jw)
+    f = ca.Function("M", [q], [M])
+    bp = BulletPlant(plant, 0.001, pins)
+    try:
+        rng = np.random.default_rng(3)
+        free = [names.index(k) for k in bp.free]
+        for _ in range(5):
+            qq = np.array([c.default if c.locked else rng.uniform(*c.range) for c in plant.coordinates.values()])
+            bp.set_state(qq, np.zeros(len(names)))
+            positions = [float(qq[names.index(k)]) for k in bp.free]
+            order = np.argsort(bp.indices)  # PyBullet's matrix is in joint-index order
+            mb = np.array(pb.calculateMassMatrix(bp.body, [positions[i] for i in order], physicsClientId=bp.client))
+            ours = np.array(f(qq))[np.ix_(free, free)][np.ix_(order, order)]
+            assert np.abs(mb - ours).max() < 1e-9
+    finally:
+        bp.close()
