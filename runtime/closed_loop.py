@@ -34,6 +34,7 @@ from compiler.plant_step import (
     point_force_function,
     sense_function,
 )
+from netspec.errors import Diagnostic, Location, SpecError
 from netspec.plant import load_plant
 from netspec.priors import Prior
 from netspec.scenario import ScenarioSpec, load_scenario
@@ -104,7 +105,8 @@ class ClosedLoop:
             elif signal == "foot_contact_force_norm":
                 chan.append(grf[2 * foot[head] + 1] / weight)
             else:
-                raise ValueError(f"the plant has no signal for network sensor channel {name}")
+                raise SpecError([Diagnostic("bad-value", f"the plant has no signal for the network's sensor channel {name}",
+                                            Location(str(scenario)), "muscle signals of the plant's muscles, pelvis_tilt, foot contact")])
         sensors = ca.vertcat(*chan) * (1.0 + noise)
         ev = [ca.SX(0)] * len(lay.events)
         for i, s in enumerate(sides):
@@ -115,7 +117,8 @@ class ClosedLoop:
         xn_next, exc, probes = net.step(xn, sensors, ca.vertcat(*ev), p)
         missing = [m for m in lp.muscles if m not in lay.muscles]
         if missing:
-            raise ValueError(f"the network drives no motoneuron for plant muscles {missing}")
+            raise SpecError([Diagnostic("unknown-muscle", f"the network drives no motoneuron for the plant's muscles {missing}",
+                                        Location(str(scenario)), "a network whose muscles and sides cover the plant's")])
         # the network's excitations are in its own order (side, then muscle); the plant's in the model's
         to_plant = ca.vertcat(*[exc[lay.muscles.index(m)] for m in lp.muscles])
         tau, ms_next, _, _, tau_mus = lp.step(q, qd, ms, to_plant)

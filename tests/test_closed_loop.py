@@ -108,3 +108,17 @@ def test_replay_of_the_papers_solution_does_not_regress(loop):
     r = loop.run(apply(loop.table, read_par(INIT / "spinal.par")), duration=3.0)
     assert r.failed is None
     assert not r.fell or r.fall_time > 1.3
+
+
+def test_a_network_that_misses_plant_muscles_is_a_clean_error(tmp_path, capsys):
+    from netspec.cli import main
+
+    net = tmp_path / "net.yaml"
+    net.write_text(f"extends: {ROOT / 'specs' / 'networks' / 'dirusso2023.yaml'}\nname: no_ta\nmuscles:\n  tib_ant: null\n"
+                   "  gastroc: {antagonists: [soleus]}\n  soleus: {antagonists: [gastroc]}\n")
+    text = SCENARIO.read_text().replace("../networks/dirusso2023.yaml", str(net)).replace(
+        "../plants/", str(ROOT / "specs" / "plants") + "/").replace("../initial_states/", str(ROOT / "specs" / "initial_states") + "/")
+    scen = tmp_path / "s.yaml"
+    scen.write_text(text)
+    assert main(["simulate", str(scen), "--out", str(tmp_path / "out")]) == 2
+    assert "error[unknown-muscle]" in capsys.readouterr().err and not (tmp_path / "out").exists()
