@@ -29,6 +29,15 @@ from compiler.muscle import Thelen, muscle_step
 from netspec.plant import PlantSpec
 
 
+def muscle_sensors(th: Thelen, a: ca.SX, lce: ca.SX, lmt: ca.SX, force: ca.SX | None = None) -> list[ca.SX]:
+    """Normalized fiber velocity (SCONE's ``dlce / lopt``), fiber length and tendon force
+    (``force`` when the caller has it already)."""
+    m = th.m
+    f = th.tendon_force(lce, lmt) if force is None else force
+    return [th.fiber_velocity(a, lce, lmt) / m.optimal_fiber_length, lce / m.optimal_fiber_length,
+            f / m.max_isometric_force]
+
+
 def default_pins(plant: PlantSpec) -> dict[str, Pin]:
     """A least-squares pin for every custom joint (the knees)."""
     return {c: fit_pin(plant, c)[0] for c, j in plant.joints.items() if j.type == "custom"}
@@ -82,9 +91,7 @@ def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: di
         f = th.tendon_force(lce, lmt_end)
         nxt += [a, lce]
         forces.append(f)
-        m = th.m
-        sensors += [th.fiber_velocity(a, lce, lmt_end) / m.optimal_fiber_length,
-                    lce / m.optimal_fiber_length, f / m.max_isometric_force]
+        sensors += muscle_sensors(th, a, lce, lmt_end, f)
     tau = -ca.mtimes(jac.T, ca.vertcat(*forces))
     tau_muscles = tau
     grf = {"r": ca.SX.zeros(2), "l": ca.SX.zeros(2)}
@@ -121,11 +128,7 @@ def sense_function(plant: PlantSpec, pins: dict[str, Pin]) -> ca.Function:
     lengths = ca.vertcat(*(mtu_length(kin, m) for m in muscles))
     sensors = []
     for i, name in enumerate(muscles):
-        th = Thelen(plant.muscles[name])
-        m = th.m
-        a, lce = ms[2 * i], ms[2 * i + 1]
-        sensors += [th.fiber_velocity(a, lce, lengths[i]) / m.optimal_fiber_length,
-                    lce / m.optimal_fiber_length, th.tendon_force(lce, lengths[i]) / m.max_isometric_force]
+        sensors += muscle_sensors(Thelen(plant.muscles[name]), ms[2 * i], ms[2 * i + 1], lengths[i])
     grf = {"r": ca.SX.zeros(2), "l": ca.SX.zeros(2)}
     for _, sph, hc in spheres(plant):
         if foot_side(sph.body):

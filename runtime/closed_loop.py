@@ -107,6 +107,8 @@ class ClosedLoop:
             else:
                 raise SpecError([Diagnostic("bad-value", f"the plant has no signal for the network's sensor channel {name}",
                                             Location(str(scenario)), "muscle signals of the plant's muscles, pelvis_tilt, foot contact")])
+        # the same channels, noise-free, fill the network's delay lines at the start of a run
+        self.channels = ca.Function("sensor_channels", [q, qd, ms], [ca.vertcat(*chan)])
         sensors = ca.vertcat(*chan) * (1.0 + noise)
         ev = [ca.SX(0)] * len(lay.events)
         for i, s in enumerate(sides):
@@ -204,17 +206,9 @@ class ClosedLoop:
         act = spec.initial_state.activation  # SCONE's start: equilibrate at 0.05, ...
         a["muscles"][0::2] = act
         a["muscles"][1::2] = self.lowered_plant.equilibrium(self.q, act)
-        psens, grf, com, _ = (np.array(v).ravel() for v in self.sense(self.q, self.qdot, a["muscles"]))
+        _, grf, com, _ = (np.array(v).ravel() for v in self.sense(self.q, self.qdot, a["muscles"]))
         # the network's delay lines start filled with the initial sensor values
-        kinds = {"fiber_velocity_norm": 0, "fiber_length_norm": 1, "tendon_force_norm": 2}
-        for i, name in enumerate(lay.sensors):
-            head, _, signal = name.rpartition(".")
-            if signal in kinds:
-                a["sensors0"][i] = psens[3 * self.lowered_plant.muscles.index(head) + kinds[signal]]
-            elif name == "pelvis_tilt.angle":
-                a["sensors0"][i] = self.q[self.names.index("pelvis_tilt")]
-            elif name == "pelvis_tilt.rate":
-                a["sensors0"][i] = self.qdot[self.names.index("pelvis_tilt")]
+        a["sensors0"][:] = np.array(self.channels(self.q, self.qdot, a["muscles"])).ravel()
         a["x"][:] = np.array(self.init_fn(a["p"], a["sensors0"])).ravel()
         # ... then set each activation to the controller's first output and equilibrate again
         a["force"][:] = 0.0

@@ -40,12 +40,13 @@ def cycle_average(t: np.ndarray, y: np.ndarray, strikes: list[float], n: int = 5
     if not cycles:
         return None
     grid = np.linspace(0, 1, n)
+    cols = y.reshape(len(t), -1)
     rows = []
     for a, b in cycles:
         mask = (t >= a) & (t <= b)
-        rows.append(np.array([np.interp(a + g * (b - a), t[mask], col) for g in grid for col in [y[mask]]]).reshape(n, -1)[:, 0]
-                    if y.ndim == 1 else np.stack([np.interp(a + grid * (b - a), t[mask], y[mask, j]) for j in range(y.shape[1])], 1))
-    return np.mean(rows, axis=0)
+        rows.append(np.stack([np.interp(a + grid * (b - a), t[mask], c[mask]) for c in cols.T], 1))
+    mean = np.mean(rows, axis=0)
+    return mean[:, 0] if y.ndim == 1 else mean
 
 
 def make_report(summary: dict, data: dict, plant, frames: int = 120) -> str:  # noqa: ANN001 - a PlantSpec
