@@ -240,7 +240,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         }
         out = Path(args.out)
         data = {"time": r.time, "q": r.q, "qdot": r.qdot, "grf": r.grf, "com": r.com, "com_velocity": r.com_velocity,
-                "excitation": r.excitation, "probes": r.probes, "activation": r.activation,
+                "excitation": r.excitation, "probes": r.probes, "activation": r.activation, "fiber_length": r.fiber_length,
                 "neurons": r.neurons, "neuron_names": np.array(loop.layout.neurons),
                 "coordinates": np.array(loop.names), "muscles": np.array(loop.layout.muscles),
                 "plant_muscles": np.array(loop.lowered_plant.muscles), "probe_names": np.array(loop.layout.probes)}

@@ -56,6 +56,7 @@ class RunResult:
     probes: np.ndarray
     activation: np.ndarray
     neurons: np.ndarray
+    fiber_length: np.ndarray  # m, in the plant's muscle order (as activation); excitation is in the network's
     fell: bool = False
     fall_time: float | None = None
     failed: str | None = None
@@ -223,10 +224,10 @@ class ClosedLoop:
         n = len(self.names)
         rec = {k: np.zeros((steps, w)) for k, w in (("q", n), ("qdot", n), ("grf", 4), ("com", 2), ("com_v", 2),
                                                    ("exc", len(a["exc"])), ("probes", len(a["probes"])),
-                                                   ("act", len(a["exc"])), ("y", len(lay.neurons)))}
+                                                   ("act", len(a["exc"])), ("lce", len(a["exc"])), ("y", len(lay.neurons)))}
         record = [(rec["q"], self.q), (rec["qdot"], self.qdot), (rec["grf"], a["grf"]), (rec["com"], a["com"]),
                   (rec["com_v"], a["com_v"]), (rec["exc"], a["exc"]), (rec["probes"], a["probes"]),
-                  (rec["act"], a["muscles"][0::2]), (rec["y"], a["x"][: len(lay.neurons)])]
+                  (rec["act"], a["muscles"][0::2]), (rec["lce"], a["muscles"][1::2]), (rec["y"], a["x"][: len(lay.neurons)])]
         rng = np.random.default_rng(spec.seed)
         pushes = spec.perturbations
         fell, fall_time, failed, k = False, None, None, 0
@@ -274,7 +275,7 @@ class ClosedLoop:
         m = min(m, steps)
         return RunResult(time=np.arange(m) * spec.dt, q=rec["q"][:m], qdot=rec["qdot"][:m], grf=rec["grf"][:m],
                          com=rec["com"][:m], com_velocity=rec["com_v"][:m], excitation=rec["exc"][:m], probes=rec["probes"][:m],
-                         activation=rec["act"][:m], neurons=rec["y"][:m],
+                         activation=rec["act"][:m], neurons=rec["y"][:m], fiber_length=rec["lce"][:m],
                          fell=fell, fall_time=fall_time, failed=failed, wall_time=wall,
                          info={"build_seconds": self.build_seconds, "backend": self.build_info.backend,
                                "initial_com_height": float(com_start), "q0": q0.tolist()})
