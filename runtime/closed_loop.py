@@ -16,7 +16,7 @@ Landing are not yet detected (the paper's circuit gates only on EarlyStance or L
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -26,6 +26,7 @@ import numpy as np
 from compiler import compile_spec
 from compiler.build import compile_functions
 from compiler.expand import Circuit
+from compiler.layout import NetworkLayout
 from compiler.lower import lower
 from compiler.params import Parameter, ParameterTable
 from compiler.plant_step import (
@@ -35,7 +36,8 @@ from compiler.plant_step import (
     sense_function,
 )
 from netspec.errors import Diagnostic, Location, SpecError
-from netspec.plant import load_plant
+from netspec.models import Side
+from netspec.plant import PlantSpec, load_plant
 from netspec.priors import Prior
 from netspec.scenario import ScenarioSpec, load_scenario
 from runtime.initial_state import apply_offsets, read_sto, set_initial_load
@@ -64,6 +66,63 @@ class RunResult:
     info: dict = field(default_factory=dict)
 
 
+@dataclass(frozen=True)
+class PlantSignals:
+    """What the network reads at one plant state: expressions of ``(q, qdot, muscles, stance_prev)``.
+
+    ``sensors`` are the network's sensor channels (``layout.sensors`` order, noise-free);
+    ``events`` its event and gait-state flags (``layout.events`` order); ``stance`` one flag per
+    side (sides order), which is the next step's ``stance_prev``; ``grf`` per foot (right, left;
+    x, y), ``com`` and ``com_velocity`` as the sense function gives them; ``foot`` maps a side to
+    its foot's index in ``grf``.
+    """
+
+    sensors: ca.SX
+    events: ca.SX
+    stance: ca.SX
+    grf: ca.SX
+    com: ca.SX
+    com_velocity: ca.SX
+    foot: dict[str, int]
+
+
+def plant_signals(plant: PlantSpec, sense: ca.Function, lay: NetworkLayout, sides: Mapping[str, Side],
+                  stance_threshold: float, q: ca.SX, qd: ca.SX, ms: ca.SX, prev: ca.SX, where: str) -> PlantSignals:
+    """The network's sensor channels and gait events from the plant state (the closed loop's, and the
+    imitation stage's from a recorded trajectory).
+
+    A leg is in stance while its foot's vertical ground force exceeds ``stance_threshold`` body
+    weights; a heel strike is a step in stance after one out of it (``prev``), a toe-off the reverse.
+    """
+    psens, grf, com, com_v = sense(q, qd, ms)
+    muscles, names = list(plant.muscles), list(plant.coordinates)
+    weight = sum(b.mass for b in plant.bodies.values()) * abs(plant.gravity[1])
+    foot = {s: (0 if side.suffix.endswith("r") else 1) for s, side in sides.items()}
+    stance = {s: ca.if_else(grf[2 * foot[s] + 1] > stance_threshold * weight, 1.0, 0.0) for s in sides}
+    chan = []
+    kinds = {"fiber_velocity_norm": 0, "fiber_length_norm": 1, "tendon_force_norm": 2}
+    for name in lay.sensors:
+        head, _, signal = name.rpartition(".")
+        if signal in kinds and head in muscles:
+            chan.append(psens[3 * muscles.index(head) + kinds[signal]])
+        elif name == "pelvis_tilt.angle":
+            chan.append(q[names.index("pelvis_tilt")])
+        elif name == "pelvis_tilt.rate":
+            chan.append(qd[names.index("pelvis_tilt")])
+        elif signal == "foot_contact_force_norm":
+            chan.append(grf[2 * foot[head] + 1] / weight)
+        else:
+            raise SpecError([Diagnostic("bad-value", f"the plant has no signal for the network's sensor channel {name}",
+                                        Location(where), "muscle signals of the plant's muscles, pelvis_tilt, foot contact")])
+    ev = [ca.SX(0)] * len(lay.events)
+    for i, s in enumerate(sides):
+        ev[lay.event_index(s, "heel_strike")] = stance[s] * (1.0 - prev[i])
+        ev[lay.event_index(s, "toe_off")] = (1.0 - stance[s]) * prev[i]
+        ev[lay.event_index(s, "EarlyStance")] = stance[s]
+        ev[lay.event_index(s, "Swing")] = 1.0 - stance[s]
+    return PlantSignals(ca.vertcat(*chan), ca.vertcat(*ev), ca.vertcat(*[stance[s] for s in sides]), grf, com, com_v, foot)
+
+
 class ClosedLoop:
     """A scenario made runnable: build once, then :meth:`run` with any parameter vector."""
 
@@ -87,37 +146,14 @@ class ClosedLoop:
         prev = ca.SX.sym("stance_prev", len(self.circuit.spec.sides.names))
         p = ca.SX.sym("p", len(lay.parameters))
         force, noise = ca.SX.sym("perturbation", 2), ca.SX.sym("noise", len(lay.sensors))
-        psens, grf, com, com_v = sense(q, qd, ms)
-        weight = sum(b.mass for b in self.plant.bodies.values()) * abs(self.plant.gravity[1])
-        sides = list(self.circuit.spec.sides.names)
-        foot = {s: (0 if self.circuit.spec.sides.names[s].suffix.endswith("r") else 1) for s in sides}
-        self.foot = foot  # side -> index of its foot in the (right, left) ground-force vector
-        stance = {s: ca.if_else(grf[2 * foot[s] + 1] > spec.stance_threshold * weight, 1.0, 0.0) for s in sides}
-        chan = []
-        kinds = {"fiber_velocity_norm": 0, "fiber_length_norm": 1, "tendon_force_norm": 2}
-        for name in lay.sensors:
-            head, _, signal = name.rpartition(".")
-            if signal in kinds and head in lp.muscles:
-                chan.append(psens[3 * lp.muscles.index(head) + kinds[signal]])
-            elif name == "pelvis_tilt.angle":
-                chan.append(q[self.names.index("pelvis_tilt")])
-            elif name == "pelvis_tilt.rate":
-                chan.append(qd[self.names.index("pelvis_tilt")])
-            elif signal == "foot_contact_force_norm":
-                chan.append(grf[2 * foot[head] + 1] / weight)
-            else:
-                raise SpecError([Diagnostic("bad-value", f"the plant has no signal for the network's sensor channel {name}",
-                                            Location(str(scenario)), "muscle signals of the plant's muscles, pelvis_tilt, foot contact")])
+        sig = plant_signals(self.plant, sense, lay, self.circuit.spec.sides.names, spec.stance_threshold, q, qd, ms, prev,
+                            str(scenario))
+        grf, com, com_v = sig.grf, sig.com, sig.com_velocity
+        self.foot = sig.foot  # side -> index of its foot in the (right, left) ground-force vector
         # the same channels, noise-free, fill the network's delay lines at the start of a run
-        self.channels = ca.Function("sensor_channels", [q, qd, ms], [ca.vertcat(*chan)])
-        sensors = ca.vertcat(*chan) * (1.0 + noise)
-        ev = [ca.SX(0)] * len(lay.events)
-        for i, s in enumerate(sides):
-            ev[lay.event_index(s, "heel_strike")] = stance[s] * (1.0 - prev[i])
-            ev[lay.event_index(s, "toe_off")] = (1.0 - stance[s]) * prev[i]
-            ev[lay.event_index(s, "EarlyStance")] = stance[s]
-            ev[lay.event_index(s, "Swing")] = 1.0 - stance[s]
-        xn_next, exc, probes = net.step(xn, sensors, ca.vertcat(*ev), p)
+        self.channels = ca.Function("sensor_channels", [q, qd, ms], [sig.sensors])
+        sensors = sig.sensors * (1.0 + noise)
+        xn_next, exc, probes = net.step(xn, sensors, sig.events, p)
         missing = [m for m in lp.muscles if m not in lay.muscles]
         if missing:
             raise SpecError([Diagnostic("unknown-muscle", f"the network drives no motoneuron for the plant's muscles {missing}",
@@ -128,7 +164,7 @@ class ClosedLoop:
         tau = tau + push(q, force)
         step = ca.Function(
             "closed_loop_step", [q, qd, xn, ms, prev, p, force, noise],
-            [tau, xn_next, ms_next, ca.vertcat(*[stance[s] for s in sides]), exc, probes, grf, com, com_v,
+            [tau, xn_next, ms_next, sig.stance, exc, probes, grf, com, com_v,
              tau_mus + push(q, force)],
             ["q", "qdot", "x", "muscles", "stance_prev", "p", "perturbation", "noise"],
             ["tau", "x_next", "muscles_next", "stance", "excitation", "probes", "grf", "com", "com_velocity", "tau_held"])
