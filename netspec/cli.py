@@ -238,6 +238,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
             "realtime_factor": simulated / r.wall_time if r.wall_time else None,
             "build_seconds": r.info["build_seconds"], "backend": r.info["backend"],
         }
+        if loop.spec.measures:
+            summary["measures"] = loop.score(r, duration).as_dict()
         out = Path(args.out)
         data = {"time": r.time, "q": r.q, "qdot": r.qdot, "grf": r.grf, "com": r.com, "com_velocity": r.com_velocity,
                 "excitation": r.excitation, "probes": r.probes, "activation": r.activation, "fiber_length": r.fiber_length,

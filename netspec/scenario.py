@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Annotated, Literal
 
-from pydantic import Field
+from pydantic import Field, PrivateAttr
 
 from netspec.models import Strict
 from netspec.priors import PriorField
@@ -36,11 +37,107 @@ class Perturbation(Strict):
 
 
 class Measure(Strict):
-    """A weighted term of the objective (defined by a later stage)."""
+    """A weighted term of the objective, with SCONE's Measure semantics: the term is
+    ``weight * (result + offset)``, or 0 when ``threshold`` is not 0 and ``result + offset`` is
+    below it."""
 
-    kind: str
+    name: str | None = Field(None, description="label in reports (default: the kind)")
     weight: float = 1.0
-    settings: dict[str, float | str | list[float]] = Field(default_factory=dict)
+    threshold: float = Field(0.0, description="a result below this counts as 0 (0: no threshold)")
+    offset: float = 0.0
+
+
+class Band(Strict):
+    """A range penalty (SCONE RangePenalty): outside [min, max] a sample costs
+    ``abs_penalty |v| + squared_penalty v^2`` of its violation ``v``; the result is the time
+    average."""
+
+    min: float = 0.0
+    max: float = 0.0
+    abs_penalty: float = Field(0.0, ge=0)
+    squared_penalty: float = Field(0.0, ge=0)
+
+
+class GaitMeasure(Measure):
+    """SCONE's GaitMeasure: the time-weighted share of steps slower than ``min_velocity`` (or
+    faster than ``max_velocity``), with the time left after a fall counted as standing still.
+
+    A step ends where either leg's load (contact-force magnitude in body weights) rises through
+    ``load_threshold``, at least ``min_step_duration`` after the previous one. The distance
+    walked is the mean of the two rearmost of the COM and the ``base_bodies``. The fall height
+    is the scenario's ``fall_height``."""
+
+    kind: Literal["gait"]
+    min_velocity: float = Field(0.0, ge=0, description="m/s")
+    max_velocity: float = Field(299792458.0, description="m/s (SCONE: a value below min_velocity penalizes every speed)")
+    load_threshold: float = Field(0.1, gt=0)
+    min_step_duration: float = Field(0.1, ge=0, description="s")
+    initiation_steps: int = Field(2, ge=0, description="steps not scored at the start")
+    base_bodies: list[str] = Field(default_factory=lambda: ["toes_l", "toes_r"], min_length=2, max_length=2)
+
+
+class EffortMeasure(Measure):
+    """Muscle effort per time or, with ``use_cost_of_transport``, per kg and metre walked."""
+
+    kind: Literal["effort"]
+    measure_type: Literal["uchida2016", "squared_activation", "cubed_activation"] = Field(
+        description="uchida2016: Umberger's metabolic model with Uchida 2016's updates (W); "
+        "squared_activation / cubed_activation: sum over muscles")
+    use_cost_of_transport: bool = False
+    specific_tension: float = Field(0.25e6, gt=0, description="Pa, for muscle mass")
+    muscle_density: float = Field(1059.7, gt=0, description="kg/m^3")
+    default_slow_twitch_ratio: float = Field(0.5, ge=0, le=1)
+    slow_twitch_ratios: dict[str, Annotated[float, Field(ge=0, le=1)]] = Field(
+        default_factory=dict, description="muscle name pattern (glob) -> slow-twitch fibre ratio")
+    min_distance: float = Field(1.0, gt=0, description="m: the least distance cost of transport divides by")
+
+
+class DofLimitMeasure(Measure):
+    """Penalties on coordinates: their limit-force torques and, optionally, a range in
+    degrees; per coordinate a time average, summed over ``dofs``."""
+
+    kind: Literal["dof_limit"]
+    dofs: list[str] = Field(min_length=1)
+    squared_force_penalty: float = Field(0.0, ge=0)
+    abs_force_penalty: float = Field(0.0, ge=0)
+    min_deg: float = 0.0
+    max_deg: float = 0.0
+    squared_range_penalty: float = Field(0.0, ge=0)
+    abs_range_penalty: float = Field(0.0, ge=0)
+
+
+class BodyMeasure(Measure):
+    """Range penalties on a body point's position, velocity or acceleration along ``direction``."""
+
+    kind: Literal["body"]
+    body: str
+    point: list[float] = Field(default_factory=lambda: [0.0, 0.0, 0.0], min_length=3, max_length=3,
+                               description="in the body's frame, m")
+    direction: list[float] = Field(min_length=3, max_length=3, description="ground axes weights")
+    position: Band | None = None
+    velocity: Band | None = None
+    acceleration: Band | None = None
+
+
+class MimicMeasure(Measure):
+    """Mean squared difference between the run's states and a reference trajectory (SCONE's
+    MimicMeasure), averaged over time; a run that stops early pays ``peak_error_limit`` per
+    second missing, and the measure ends the scoring once the running average exceeds
+    ``average_error_limit`` or one sample exceeds ``peak_error_limit``.
+
+    Channels are named as SCONE names states: ``<coordinate>``, ``<coordinate>_u``,
+    ``<muscle>.activation``, ``<muscle>.fiber_length``, and ``<muscle>.excitation``."""
+
+    kind: Literal["mimic"]
+    file: str = Field(description="reference: a trajectories.npz of `netspec simulate` or an OpenSim .sto")
+    include: list[str] = Field(default_factory=lambda: ["*"], description="glob patterns of channels")
+    exclude: list[str] = Field(default_factory=list)
+    average_error_limit: float = Field(1.0, gt=0)
+    peak_error_limit: float = Field(1.0, gt=0)
+
+
+AnyMeasure = Annotated[GaitMeasure | EffortMeasure | DofLimitMeasure | BodyMeasure | MimicMeasure,
+                       Field(discriminator="kind")]
 
 
 class ScenarioSpec(Strict):
@@ -61,12 +158,15 @@ class ScenarioSpec(Strict):
     sensor_noise: float = Field(0.0, ge=0, description="proportional noise on every sensor channel (std)")
     seed: int = 0
     perturbations: list[Perturbation] = Field(default_factory=list)
-    measures: list[Measure] = Field(default_factory=list)
+    _positions: object = PrivateAttr(None)  # where each value was written (for located errors)
+    _source: str = PrivateAttr("<scenario>")
+    measures: list[AnyMeasure] = Field(default_factory=list, description="the objective: a sum of weighted terms")
 
 
 def load_scenario(path: str | Path) -> tuple[ScenarioSpec, Path]:
     """Load and validate a scenario spec; returns it and its folder (for relative paths)."""
     from netspec.loader import load_model
 
-    spec, _ = load_model(path, ScenarioSpec)
+    spec, pos = load_model(path, ScenarioSpec)
+    spec._positions, spec._source = pos, str(path)
     return spec, Path(path).resolve().parent

@@ -41,6 +41,7 @@ from netspec.plant import PlantSpec, load_plant
 from netspec.priors import Prior
 from netspec.scenario import ScenarioSpec, load_scenario
 from runtime.initial_state import apply_offsets, read_sto, set_initial_load
+from runtime.measures import Evaluation, Evaluator, trajectory_of
 from runtime.plant import BulletPlant
 
 
@@ -128,6 +129,7 @@ class ClosedLoop:
 
     def __init__(self, scenario: str | Path, cache: Path | None = None) -> None:
         self.spec, base = load_scenario(scenario)
+        self.base = base
         spec: ScenarioSpec = self.spec
         self.plant = load_plant(base / spec.plant)
         self.circuit: Circuit = compile_spec(base / spec.network)
@@ -315,6 +317,19 @@ class ClosedLoop:
                          fell=fell, fall_time=fall_time, failed=failed, wall_time=wall,
                          info={"build_seconds": self.build_seconds, "backend": self.build_info.backend,
                                "initial_com_height": float(com_start), "q0": q0.tolist()})
+
+    # ------------------------------------------------------------------ scoring
+    def evaluator(self) -> Evaluator:
+        """The scenario's measures over this plant (built once, on first use)."""
+        if getattr(self, "_evaluator", None) is None:
+            self._evaluator = Evaluator(self.spec.measures, self.plant, self.lowered_plant.pins, self.base,
+                                        self.spec._positions, self.spec._source)
+        return self._evaluator
+
+    def score(self, run: RunResult, duration: float | None = None) -> Evaluation:
+        """The objective of a run: the sum of the scenario's weighted measures."""
+        tr = trajectory_of(run, self.layout.muscles, self.lowered_plant.muscles, duration or self.spec.duration)
+        return self.evaluator().evaluate(tr)
 
     def close(self) -> None:
         self.bullet.close()
