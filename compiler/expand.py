@@ -8,12 +8,18 @@ Graph conventions (``networkx.MultiDiGraph``):
 
 - nodes ``<muscle><suffix>.<population>`` (``gastroc_r.SN_Ia``), pattern neurons
   ``<pattern><suffix>.<population>`` (``P0_r.PF``), rhythm generators ``cpg<suffix>.RG`` and
-  balance controllers ``balance<suffix>.PD``; attributes ``kind``, ``population``, ``muscle``,
+  balance controllers ``balance<suffix>.PD``, direct reflexes' source ``reflex<suffix>.RX``; attributes ``kind``, ``population``, ``muscle``,
   ``side``, ``activation``, ``receptor``, ``tau``, ``delay``, ``layer`` ...
-- edges with ``rule``, ``action`` (excite, inhibit, pattern, balance, phase, coupling), ``sign``
+- edges with ``rule``, ``action`` (excite, inhibit, pattern, balance, reflex, phase, coupling), ``sign``
   (+1, -1, or 0 when the parameter carries the sign), ``parameter`` (its name, or several joined
   by commas for the balance PD), ``parameters`` (a tuple), ``gain`` (a fixed multiplier set by
-  patches, 1 by default) and ``states`` (gait states that gate it; empty: always on).
+  patches, 1 by default) and ``states`` (gait states that gate it; empty: always on). A direct
+  reflex's edge also carries ``terms`` (per term: sensor channel, gain parameter, offset parameter
+  or constant, allow_negative, +1 for ``signal - offset`` or -1 for ``offset - signal``),
+  ``constant`` (its C0 parameter or ""), ``delay``, ``clamp`` (min, max) and ``reflex_kind``
+  (muscle, dof or feedforward);
+- graph attribute ``gait``: the gait machine (``machine``, and per threshold a parameter name or
+  a constant), or None.
 """
 
 from __future__ import annotations
@@ -28,7 +34,7 @@ from typing import Any
 import networkx as nx
 
 from compiler.params import Parameter, ParameterTable
-from netspec.checks import inhibit_default, sign_problem
+from netspec.checks import REFLEX_CHANNELS, inhibit_default, reflex_states, sign_problem
 from netspec.errors import Diagnostic, Location, SpecError, allowed_list
 from netspec.loader import LoadedSpec, load_spec
 from netspec.models import (
@@ -42,11 +48,22 @@ from netspec.models import (
     SetPatch,
 )
 from netspec.priors import Prior
-from netspec.registry import RECEPTORS, state_mask
+from netspec.registry import BALANCE_SIGNALS, RECEPTORS, state_mask
 
 SIGN = {"excite": 1, "inhibit": -1}
-LAYER = {"rhythm": 0, "pattern": 1, "sensory": 2, "inter": 3, "motor": 4, "balance": 1}
-_REMOVABLE_KINDS = {"weight", "offset", "pattern_weight", "balance_gain"}
+LAYER = {"rhythm": 0, "pattern": 1, "sensory": 2, "inter": 3, "motor": 4, "balance": 1, "reflex": 1}
+#: SCONE's defaults of a gait machine's thresholds (GaitStateController), when a spec leaves one out.
+GAIT_DEFAULTS = {"stance_load_threshold": 0.1, "swing_load_threshold": None, "landing_threshold": 0.0,
+                 "late_stance_threshold": 0.0}
+#: Per direct-reflex channel: (gain suffix, offset suffix, SCONE's default offset, default allow_negative).
+REFLEX_TERMS = {
+    ("muscle", "length"): ("KL", "L0", 1.0, True, "fiber_length_norm"),
+    ("muscle", "velocity"): ("KV", "V0", 0.0, False, "fiber_velocity_norm"),
+    ("muscle", "force"): ("KF", "F0", 0.0, True, "tendon_force_norm"),
+    ("dof", "position"): ("KP", "P0", 0.0, True, "angle"),
+    ("dof", "velocity"): ("KV", "V0", 0.0, True, "rate"),
+}
+_REMOVABLE_KINDS = {"weight", "offset", "pattern_weight", "balance_gain", "reflex_gain", "reflex_offset", "reflex_constant"}
 
 
 @dataclass(frozen=True)
@@ -541,10 +558,113 @@ class _Builder:
                 self.where(*path, key=True), severity="warning",
             ))
 
+    # -- gait machine and direct reflexes --------------------------------------------
+    def expand_gait(self) -> list[str]:
+        """The gait machine's thresholds: a parameter each one the spec gives, SCONE's default otherwise."""
+        gm = self.spec.gait
+        if gm is None:
+            self.g.graph["gait"] = None
+            return []
+        info: dict[str, Any] = {"machine": gm.machine, "liftoff_threshold": gm.liftoff_threshold, "load": gm.load,
+                                "leg_length": gm.leg_length, "foot": gm.foot, "thigh": gm.thigh}
+        names = []
+        for th, default in GAIT_DEFAULTS.items():
+            prior = getattr(gm, th)
+            if prior is None:
+                info[th] = ("same", "stance_load_threshold") if default is None else ("const", default)
+                continue
+            name = self.spec.naming.gait.format(threshold=th)
+            names.append(self.add_param(name, ("gait", th), ("gait", th), "", prior=prior, group="gait",
+                                        kind="gait_threshold", origin=f"gait.{th}"))
+            info[th] = ("param", name)
+        if info["swing_load_threshold"] == ("same", "stance_load_threshold"):
+            info["swing_load_threshold"] = info["stance_load_threshold"]  # SCONE: swing defaults to stance
+        self.g.graph["gait"] = info
+        return names
+
+    def expand_reflexes(self) -> None:
+        """SCONE's ConditionalController(MuscleReflex, DofReflex, FeedForwardController) instances, in
+        SCONE's parameter order: entry, state instance, target muscle; both sides share each name."""
+        for name, r in self.spec.reflexes.items():
+            path = ("reflexes", name)
+            targets = [m for m in self.spec.muscles if any(fnmatch.fnmatchcase(m, g) for g in r.target)]
+            kind = "dof" if r.source in BALANCE_SIGNALS else "muscle"
+            instances = reflex_states(r.states)
+            for states in instances:
+                gate = state_mask(states) if states else ""
+                rule = name if len(instances) == 1 else f"{name}.{gate}"
+                for side, sd in self.spec.sides.names.items():
+                    node = f"reflex{sd.suffix}.RX"
+                    if node not in self.g:
+                        self.g.add_node(node, kind="reflex", population="RX", muscle="", muscle_id="", side=side,
+                                        label="RX", muscle_label="reflex", layer=LAYER["reflex"], activation="",
+                                        tau=0.0, receptor="", signal="", delay=0.0, segment="", offset_parameter="")
+                    for target in targets:
+                        source = r.source or target
+                        t_name = self.pname_muscle(target, side)
+                        s_name = self.pname_muscle(source, side) if kind == "muscle" else source
+                        reflex = t_name if source == target else f"{t_name}-{s_name}"  # SCONE's GetReflexName
+
+                        def pname(gain: str, t_name: str = t_name, s_name: str = s_name, reflex: str = reflex,
+                                  target: str = target) -> str:
+                            text = self.spec.naming.reflex.format(
+                                gate=gate, reflex=reflex, target=t_name, source=s_name, segment=self.segment(target),
+                                gain=gain, side=side)
+                            return text.lstrip(".")  # an ungated reflex has no state prefix
+
+                        owner = ("reflexes " + name, gate, target)
+                        group = "balance" if kind == "dof" else "reflex"
+                        channels = [ch for ch in REFLEX_CHANNELS[kind] if getattr(r, ch) is not None]
+                        offsets: dict[str, str | float] = {}
+                        gains: dict[str, str] = {}
+
+                        def offset_of(ch: str) -> None:
+                            c, (_, o_name, o_default, _, _) = getattr(r, ch), REFLEX_TERMS[(kind, ch)]
+                            offsets[ch] = o_default if c.offset is None else self.add_param(
+                                pname(o_name), (*owner, o_name), (*path, ch, "offset"), side, prior=c.offset,
+                                group=group, kind="reflex_offset", origin=f"reflexes.{name}.{ch}")
+
+                        def gain_of(ch: str) -> None:
+                            k_name = REFLEX_TERMS[(kind, ch)][0]
+                            gains[ch] = self.add_param(pname(k_name), (*owner, k_name), (*path, ch, "gain"), side,
+                                                       prior=getattr(r, ch).gain, group=group, kind="reflex_gain",
+                                                       origin=f"reflexes.{name}.{ch}")
+
+                        # SCONE's parameter order: MuscleReflex KL L0 KV V0 KF F0; DofReflex P0 V0 KP KV
+                        for ch in channels if kind == "dof" else []:
+                            offset_of(ch)
+                        for ch in channels:
+                            gain_of(ch)
+                            if kind == "muscle":
+                                offset_of(ch)
+                        terms, used = [], []
+                        for ch in channels:
+                            _, _, _, neg_default, signal = REFLEX_TERMS[(kind, ch)]
+                            c = getattr(r, ch)
+                            channel = (f"{self.muscle_id(source, side)}.{signal}" if kind == "muscle" else f"{source}.{signal}")
+                            neg = neg_default if c.allow_negative is None else c.allow_negative
+                            terms.append((channel, gains[ch], offsets[ch], neg, 1 if kind == "muscle" else -1))
+                            used += [gains[ch]] + ([offsets[ch]] if isinstance(offsets[ch], str) else [])
+                        constant = ""
+                        if r.constant is not None:
+                            constant = self.add_param(pname("C0"), (*owner, "C0"), (*path, "constant"), side, prior=r.constant,
+                                                      group=group, kind="reflex_constant", origin=f"reflexes.{name}.constant")
+                            used.append(constant)
+                        rkind = kind if terms else "feedforward"
+                        v = self.neuron(target, side, self.motor_population())
+                        self.add_edge(node, v, rule=rule, action="reflex", sign=0, parameters=tuple(used), states=tuple(states),
+                                      terms=tuple(terms), constant=constant, delay=r.delay, clamp=(r.min, r.max),
+                                      reflex_kind=rkind)
+
+    def motor_population(self) -> str:
+        return next(p for p, d in self.spec.populations.items() if d.kind == "motor")
+
     # -- driver ----------------------------------------------------------------------
     def run(self) -> Circuit:
+        gait_params = self.expand_gait()
         self.expand_cpg()
         self.expand_balance()
+        self.expand_reflexes()
         self.expand_rules(self.rules)
         self.expand_patterns()
         before = list(self.params)
@@ -557,6 +677,7 @@ class _Builder:
                 self.neuron(muscle, side, motor)
         used = {p for *_, d in self.g.edges(data=True) for p in d["parameters"]}
         used |= {d.get(k) for _, d in self.g.nodes(data=True) for k in ("offset_parameter", "omega_parameter", "phase_offset_parameter")}
+        used |= set(gait_params)
         params = [p for n, p in self.params.items() if n in used]
         if any(d.severity == "error" for d in self.diags):
             unique = {d.format(): d for d in self.diags}

@@ -9,8 +9,8 @@ Vectors of ``network_step(x, sensors, events, p) -> (x_next, excitation, probes)
 - ``x``: neuron states ``y`` (sensory, inter and motor neurons, in graph order), then the
   oscillator phases (one per rhythm generator), then the delay lines (slot 0 newest);
 - ``sensors``: one channel per plant signal the circuit reads: ``<muscle_id>.<signal>`` for
-  muscle receptors, ``<side>.<signal>`` for leg receptors, ``<signal>.angle`` and
-  ``<signal>.rate`` for the balance signal;
+  muscle receptors and direct reflexes, ``<side>.<signal>`` for leg receptors, ``<signal>.angle``
+  and ``<signal>.rate`` for the balance signal and DofReflexes;
 - ``events``: ``<side>.<event>`` for every registered event (``heel_strike``, ``toe_off``: 1 on
   the step of the event), then one flag per side and gait state, ``<side>.<state>`` (1 while the
   leg is in that state; a gated connection conducts when any of its states' flags is set);
@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from compiler.expand import Circuit
 from netspec.registry import EVENTS, GAIT_STATES, RECEPTORS
@@ -58,6 +58,8 @@ class NetworkLayout:
     #: the balance signal's (angle, rate) channels and their delay lines, or None
     balance_input: tuple[tuple[int, int], tuple[int, int]] | None
     parameters: tuple[str, ...]
+    #: per direct-reflex edge (its key): per term (index into sensors, delay line index or -1)
+    reflex_input: dict[str, tuple[tuple[int, int], ...]] = field(default_factory=dict)
 
     @property
     def n_x(self) -> int:
@@ -145,6 +147,11 @@ def make_layout(circuit: Circuit, dt: float) -> NetworkLayout:
         n_b = steps_of(d["delay"], dt)
         a, r = channel(f"{d['signal']}.angle"), channel(f"{d['signal']}.rate")
         balance_input = ((a, line(a, n_b)), (r, line(r, n_b)))
+    reflex_input: dict[str, tuple[tuple[int, int], ...]] = {}
+    for _, _, key, d in g.edges(keys=True, data=True):
+        if d["action"] == "reflex":
+            n_r = steps_of(d["delay"], dt)
+            reflex_input[key] = tuple((ch, line(ch, n_r)) for ch in (channel(t[0]) for t in d["terms"]))
     events = [f"{side}.{ev}" for side in spec.sides.names for ev in EVENTS]
     events += [f"{side}.{st}" for side in spec.sides.names for st in GAIT_STATES]
     start = len(neurons) + len(rhythms)
@@ -164,4 +171,5 @@ def make_layout(circuit: Circuit, dt: float) -> NetworkLayout:
         sensor_input=sensor_input,
         balance_input=balance_input,
         parameters=circuit.parameters.names,
+        reflex_input=reflex_input,
     )

@@ -18,7 +18,9 @@ Integration scheme (one step, inputs held over the step):
 
 Outputs: a motoneuron's output ``m = f(y')`` (after the step); for balance targets
 ``max(0, u_balance + m)`` (eq. 4) with SCONE's ``u_balance = KP (P0 - q) - KV dq`` on the
-delayed pelvis tilt; the excitation is clamped to [0.01, 1].
+delayed pelvis tilt; plus the direct reflexes' outputs (SCONE's MuscleReflex, DofReflex and
+feed-forward drives, gated by state and clamped each to its min and max); the excitation is
+clamped to [0.01, 1].
 """
 
 from __future__ import annotations
@@ -96,8 +98,25 @@ def lower(circuit: Circuit, dt: float = 0.001) -> LoweredNetwork:
     u_ref = {m: ca.SX(0) for m in lay.motors}
     u_bal = {m: ca.SX(0) for m in lay.motors}
     balance_targets: set[str] = set()
-    for src, dst, d in g.edges(data=True):
+    u_direct: dict[str, ca.SX] = {}  # direct reflexes, added to the motoneuron's output
+    for src, dst, key, d in g.edges(keys=True, data=True):
         action = d["action"]
+        if action == "reflex":
+            total = p[pidx[d["constant"]]] if d["constant"] else ca.SX(0)
+            for (ch, line), (_, gain, offset, allow_negative, sign) in zip(lay.reflex_input[key], d["terms"], strict=True):
+                ofs = p[pidx[offset]] if isinstance(offset, str) else offset
+                term = p[pidx[gain]] * (delayed(ch, line) - ofs) * sign  # MuscleReflex K (s - s0), DofReflex K (s0 - s)
+                total = total + (term if allow_negative else ca.fmax(term, 0.0))
+            lo, hi = d["clamp"]
+            if lo is not None:
+                total = ca.fmax(total, lo)
+            if hi is not None:
+                total = ca.fmin(total, hi)
+            term = d["gain"] * gate(g.nodes[dst]["side"], d["states"]) * total
+            u_direct[dst] = u_direct.get(dst, ca.SX(0)) + term
+            probe = u_cpg if d["reflex_kind"] == "feedforward" else u_bal if d["reflex_kind"] == "dof" else u_ref
+            probe[dst] = probe[dst] + term
+            continue
         if action in ("excite", "inhibit", "pattern"):
             w = d["gain"] * p[pidx[d["parameter"]]] * gate(g.nodes[dst]["side"], d["states"])
             term = w * out[src]
@@ -154,6 +173,8 @@ def lower(circuit: Circuit, dt: float = 0.001) -> LoweredNetwork:
         out_m = ACTIVATIONS[g.nodes[m]["activation"]].fn(y_next[m], ca)
         if m in balance_targets:
             out_m = ca.fmax(0.0, u_bal[m] + out_m)
+        if m in u_direct:  # SCONE adds every controller's output to the actuator's input
+            out_m = out_m + u_direct[m]
         excitation.append(ca.fmin(ca.fmax(out_m, MIN_EXCITATION), 1.0))
     probes = [u_cpg[m] for m in lay.motors] + [u_ref[m] for m in lay.motors] + [u_bal[m] for m in lay.motors]
 

@@ -16,8 +16,8 @@ import numpy as np
 from netspec.errors import Location
 from netspec.priors import Prior
 
-Group = Literal["reflex", "cpg", "balance", "scenario"]
-GROUPS: tuple[Group, ...] = ("reflex", "cpg", "balance", "scenario")
+Group = Literal["reflex", "cpg", "balance", "gait", "scenario"]
+GROUPS: tuple[Group, ...] = ("reflex", "cpg", "balance", "gait", "scenario")
 
 
 @dataclass(frozen=True)
@@ -29,9 +29,10 @@ class Parameter:
     name
         Unique name (SCONE's naming by default, e.g. ``gastroc.L5.SN_Ia->gastroc.L5.MN.w``).
     group
-        ``reflex``, ``cpg``, ``balance`` or ``scenario``.
+        ``reflex``, ``cpg``, ``balance``, ``gait`` or ``scenario``.
     kind
-        ``weight``, ``offset``, ``pattern_weight``, ``omega``, ``phase_offset`` or ``balance_gain``.
+        ``weight``, ``offset``, ``pattern_weight``, ``omega``, ``phase_offset``, ``balance_gain``,
+        ``reflex_gain``, ``reflex_offset``, ``reflex_constant`` or ``gait_threshold``.
     prior
         Initial mean, std and bounds.
     value

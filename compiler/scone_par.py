@@ -6,7 +6,7 @@ tab. Numbers are written as the shortest text that reads back exactly, which is 
 files contain, so importing and exporting a SCONE file gives back the same bytes.
 
 The YAML form keeps the same three numbers per parameter, in the file's order, with the group
-of each parameter (``reflex``, ``cpg``, ``balance``, or ``scenario`` for the initial-state
+of each parameter (``reflex``, ``cpg``, ``balance``, ``gait``, or ``scenario`` for the initial-state
 offsets that belong to a scenario rather than to the network).
 """
 
@@ -166,7 +166,7 @@ class _Entry(BaseModel):
     value: float
     mean: float | None = None
     std: float | None = Field(None, ge=0)
-    group: Literal["reflex", "cpg", "balance", "scenario", ""] = ""
+    group: Literal["reflex", "cpg", "balance", "gait", "scenario", ""] = ""
 
 
 class ParameterFileModel(BaseModel):

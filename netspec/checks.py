@@ -16,6 +16,7 @@ from netspec.registry import (
     ACTIVATIONS,
     BALANCE_SIGNALS,
     EVENTS,
+    GAIT_MACHINES,
     GAIT_STATES,
     OSCILLATORS,
     PATTERN_SHAPES,
@@ -30,7 +31,21 @@ TEMPLATE_FIELDS: dict[str, set[str]] = {
     "omega": {"side"},
     "phase_offset": {"side"},
     "balance": {"gate", "muscle", "segment", "signal", "gain", "side"},
+    "reflex": {"gate", "reflex", "target", "source", "segment", "gain", "side"},
+    "gait": {"threshold"},
 }
+
+#: Per source kind, the channels a direct reflex may have.
+REFLEX_CHANNELS: dict[str, tuple[str, ...]] = {"muscle": ("length", "velocity", "force"), "dof": ("position", "velocity")}
+
+
+def reflex_states(states: list[str] | list[list[str]] | None) -> list[tuple[str, ...]]:
+    """A reflex's instances: one state tuple each (an empty tuple: ungated)."""
+    if not states:
+        return [()]
+    if all(isinstance(s, str) for s in states):
+        return [tuple(states)]  # type: ignore[arg-type]
+    return [tuple(group) for group in states]
 
 
 def template_fields(template: str) -> set[str]:
@@ -233,6 +248,46 @@ def check_references(loaded: object) -> list[Diagnostic]:
         for m in bal.muscles:
             if m not in spec.muscles:
                 err("unknown-muscle", f"balance.muscles: '{m}': no such muscle{did_you_mean(m, muscles)}", where("balance", "muscles", m, key=True), allowed_list(muscles))
+
+    # gait machine
+    if spec.gait is not None and spec.gait.machine not in GAIT_MACHINES:
+        err("bad-value", f"gait.machine '{spec.gait.machine}' is not registered{did_you_mean(spec.gait.machine, GAIT_MACHINES)}",
+            where("gait", "machine"), allowed_list(GAIT_MACHINES))
+
+    # direct reflexes
+    for name, r in spec.reflexes.items():
+        path = ("reflexes", name)
+        muscle_globs(r.target, (*path, "target"))
+        kind = "muscle"
+        if r.source is not None:
+            if r.source in BALANCE_SIGNALS:
+                kind = "dof"
+            elif r.source not in spec.muscles:
+                err("unknown-muscle", f"reflexes.{name}.source '{r.source}' is neither a muscle nor a balance signal"
+                    f"{did_you_mean(r.source, [*muscles, *BALANCE_SIGNALS])}", where(*path, "source"),
+                    allowed_list([*muscles, *BALANCE_SIGNALS]))
+        for ch in ("length", "velocity", "force", "position"):
+            c = getattr(r, ch)
+            if c is None:
+                continue
+            if ch not in REFLEX_CHANNELS[kind]:
+                err("bad-value", f"reflexes.{name}.{ch}: a {'DofReflex' if kind == 'dof' else 'MuscleReflex'} has no {ch} term",
+                    where(*path, ch, key=True), ", ".join(REFLEX_CHANNELS[kind]))
+            elif kind == "dof" and c.allow_negative is not None:
+                err("bad-value", f"reflexes.{name}.{ch}.allow_negative: a DofReflex keeps negative terms",
+                    where(*path, ch, "allow_negative", key=True), "allow_negative on muscle signals only")
+        if not any(getattr(r, ch) is not None for ch in ("length", "velocity", "force", "position", "constant")):
+            err("missing-key", f"reflexes.{name} has no term", where(*path, key=True), "length, velocity, force, position or constant")
+        if r.min is not None and r.max is not None and r.min > r.max:
+            err("bad-value", f"reflexes.{name}: min {r.min:g} is above max {r.max:g}", where(*path, "min"), "min <= max")
+        if r.states:
+            flat = [s for group in reflex_states(r.states) for s in group]
+            nested = not all(isinstance(s, str) for s in r.states)
+            for i, group in enumerate(r.states):
+                if nested:
+                    states(group, (*path, "states", i))
+            if not nested:
+                states(flat, (*path, "states"))
 
     # naming
     for kind in TEMPLATE_FIELDS:

@@ -109,7 +109,8 @@ def cmd_compile(args: argparse.Namespace) -> int:
     c = summary["parameters"]
     e = summary["edges"]
     print(f"{circuit.name}: {summary['neurons']['total']} neurons, {e['total']} connections")
-    print(f"parameters: {c['total']} = {c['reflex']} reflex + {c['cpg']} CPG + {c['balance']} balance")
+    print(f"parameters: {c['total']} = {c['reflex']} reflex + {c['cpg']} CPG + {c['balance']} balance"
+          + (f" + {c['gait']} gait" if c["gait"] else ""))
     print("connections by action: " + ", ".join(f"{a} {n}" for a, n in e["by_action"].items()))
     changes = [f"{c['fixed']} parameters fixed"] if c["fixed"] else []
     changes += [f"{e['scaled']} connections scaled"] if e["scaled"] else []
@@ -265,6 +266,38 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_optimize(args: argparse.Namespace) -> int:
+    from runtime.optimize import Optimization, Settings, print_line
+
+    settings = Settings(scenario=args.scenario, init=args.init, generations=args.generations, popsize=args.popsize,
+                        sigma=args.sigma, seed=args.seed, freeze=list(args.freeze or []), duration=args.duration,
+                        init_std=args.init_std)
+    try:
+        opt = Optimization(settings, args.out, resume=args.resume)
+    except ValueError as exc:
+        raise SpecError([Diagnostic("bad-value", str(exc), Location("<command line>"))]) from None
+    st = opt.state
+    print(f"{'resuming' if args.resume else 'starting'} {args.out}: {len(opt.free)} of {len(opt.table)} parameters free, "
+          f"population {st['es'].popsize}, generation {st['generation']} of {settings.generations}", file=sys.stderr)
+    try:
+        summary = opt.run(print_line, executor=args.executor, workers=args.workers)
+    except KeyboardInterrupt:
+        print(f"interrupted after generation {opt.state['generation']}; continue with --resume", file=sys.stderr)
+        return 130
+    except ValueError as exc:  # an unknown executor
+        raise SpecError([Diagnostic("bad-value", str(exc), Location("<command line>"),
+                                    "serial, process, dask, dask://HOST:PORT")]) from None
+    finally:
+        opt.close()
+    best, final = summary["best"], summary["final"] or {}
+    state = f"fell at {final['fall_time']:.2f} s" if final.get("fell") else "did not fall"
+    speed = f"{final['speed']:.2f} m/s" if final.get("speed") is not None else "-"
+    print(f"wrote {args.out}/best.par, best.yaml, history.csv, summary.json, convergence.png: best {best['objective']:.5g} "
+          f"(generation {best['generation']}), replay {state}, {speed}; {summary['evaluations']} evaluations, "
+          f"{summary['failed_evaluations']} failed")
+    return 0
+
+
 def cmd_schema(args: argparse.Namespace) -> int:
     from netspec.docgen import json_schema
 
@@ -342,6 +375,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--duration", type=float, help="override the scenario's duration (s)")
     p.add_argument("--no-report", action="store_true", help="skip report.html")
     p.set_defaults(func=cmd_simulate)
+
+    p = sub.add_parser("optimize", help="CMA-ES over a scenario's parameters (checkpointed every generation)")
+    p.add_argument("scenario", help="scenario spec (.yaml) with its measures")
+    p.add_argument("--out", required=True, help="results folder (best.par, best.yaml, history.csv, summary.json, plots)")
+    p.add_argument("--init", help="start from this parameter file (.par or .yaml; default: the priors' means)")
+    p.add_argument("--generations", type=int, default=100, help="stop after this many generations (default 100)")
+    p.add_argument("--popsize", type=int, help="lambda, candidates per generation (default: CMA-ES's 4 + 3 ln n)")
+    p.add_argument("--sigma", type=float, default=1.0, help="initial step, in prior standard deviations (default 1)")
+    p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    p.add_argument("--freeze", action="append", metavar="PATTERN",
+                   help="keep these parameters at their start value: a glob over names, or @reflex, @cpg, @balance, @scenario (repeatable)")
+    p.add_argument("--init-std", action="store_true", help="initial stds from the --init file's std column, not the priors")
+    p.add_argument("--duration", type=float, help="simulated seconds per evaluation (default: the scenario's)")
+    p.add_argument("--executor", default="process", help="serial, process (default), dask (local cluster) or dask://HOST:PORT")
+    p.add_argument("--workers", type=int, help="worker processes (default: one per core)")
+    p.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
+    p.set_defaults(func=cmd_optimize)
 
     p = sub.add_parser("import-osim", help="import an OpenSim 3 model (.osim) into a plant spec")
     p.add_argument("model", help="the .osim file")

@@ -19,6 +19,7 @@ from netspec.registry import (
     ACTIVATIONS,
     BALANCE_SIGNALS,
     EVENTS,
+    GAIT_MACHINES,
     GAIT_STATES,
     OSCILLATORS,
     PATTERN_SHAPES,
@@ -42,6 +43,9 @@ SECTIONS: list[type[BaseModel]] = [
     models.PatternWeights,
     models.Balance,
     models.Gains,
+    models.GaitMachine,
+    models.Reflex,
+    models.ReflexChannel,
     models.Naming,
     models.SetPatch,
     models.ScalePatch,
@@ -138,7 +142,7 @@ def spec_reference() -> str:
     lines += ["", "### Gait states", "", "In SCONE's order (bit i of a state mask such as `S00011` is state i): "
               + ", ".join(f"`{s}`" for s in GAIT_STATES) + ".", ""]
     shapes = {k: v.formula for k, v in PATTERN_SHAPES.items()}
-    for title, table in (("Events", EVENTS), ("Balance signals", BALANCE_SIGNALS), ("Oscillators", OSCILLATORS), ("Pattern shapes", shapes)):
+    for title, table in (("Gait-state machines", GAIT_MACHINES), ("Events", EVENTS), ("Balance signals", BALANCE_SIGNALS), ("Oscillators", OSCILLATORS), ("Pattern shapes", shapes)):
         lines += [f"### {title}", ""] + _table([(f"`{k}`", v) for k, v in table.items()], ("name", "meaning")) + [""]
     lines += ["## Diagnostic codes", "", "Printed as `FILE:LINE:COL: error[CODE]: what; allowed: ...`; any error exits with code 2.", ""]
     lines += _table([(f"`{k}`", v) for k, v in CODES.items()], ("code", "meaning"))

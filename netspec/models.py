@@ -175,13 +175,90 @@ class Balance(Strict):
     muscles: dict[Name, Gains] = Field(min_length=1)
 
 
+class GaitMachine(Strict):
+    """The per-leg gait-state machine that sets the state flags gated connections read (SCONE's
+    GaitStateController). A threshold left out takes SCONE's default as a constant (no parameter);
+    one given becomes a parameter named by ``naming.gait`` (fixed when the prior is a constant).
+
+    With machine ``scone`` a leg's load is its contact force in body weights and its sagittal
+    position is its foot's (``foot`` body) centre of mass minus the pelvis's (the parent body of
+    the thigh, ``thigh``), forward positive, in leg lengths. Transitions, checked once per control
+    step on the current plant state (``self``: this leg, ``other``: the contralateral one):
+    EarlyStance -> Liftoff if other is loaded (load > stance_load_threshold) and this foot is behind
+    it (``pos < other pos``), else -> LateStance if ``pos < late_stance_threshold``; LateStance ->
+    Liftoff on the same contralateral test or ``pos < liftoff_threshold``; Liftoff -> Swing if
+    ``load <= swing_load_threshold``; Swing -> EarlyStance if loaded and ``pos > other pos``,
+    -> Landing if not loaded and ``pos > landing_threshold``; Landing -> EarlyStance if loaded.
+    The first step initializes from Unknown as SCONE does."""
+
+    machine: str = Field("scone", description="registered gait-state machine")
+    stance_load_threshold: PriorField | None = Field(
+        None, description="load (body weights) above which a leg may enter stance (default 0.1)")
+    swing_load_threshold: PriorField | None = Field(
+        None, description="load at or below which a Liftoff leg enters Swing (default: stance_load_threshold)")
+    landing_threshold: PriorField | None = Field(
+        None, description="sagittal foot position (leg lengths) beyond which an unloaded Swing leg is Landing (default 0)")
+    late_stance_threshold: PriorField | None = Field(
+        None, description="sagittal foot position (leg lengths) behind which an EarlyStance leg is in LateStance (default 0)")
+    liftoff_threshold: float = Field(
+        -1.0, description="sagittal foot position (leg lengths) behind which a LateStance leg lifts off (SCONE's default, "
+        "-1, never triggers)")
+    load: Literal["magnitude", "vertical"] = Field(
+        "magnitude", description="leg load: the contact force's magnitude (SCONE's Leg::GetLoad) or its vertical component")
+    leg_length: float | None = Field(
+        None, gt=0, description="m (SCONE's override_leg_length); default: the sum of the body-origin distances from "
+        "the foot up to the thigh, as SCONE measures it")
+    foot: str = Field("calcn", description="foot body, without the side suffix")
+    thigh: str = Field("femur", description="upper leg body, without the side suffix (its parent is the base)")
+
+
+class ReflexChannel(Strict):
+    """One term of a direct reflex: ``gain * (signal - offset)`` for a muscle signal,
+    ``gain * (offset - signal)`` for a coordinate (SCONE's MuscleReflex and DofReflex)."""
+
+    gain: PriorField = Field(description="KL, KV, KF (muscle) or KP, KV (coordinate)")
+    offset: PriorField | None = Field(
+        None, description="L0, V0, F0 or P0, V0 (default: SCONE's, L0 = 1, the others 0; not a parameter)")
+    allow_negative: bool | None = Field(
+        None, description="keep a negative term (muscle signals only; SCONE's allow_neg_L/V/F, default: "
+        "length and force yes, velocity no)")
+
+
+class Reflex(Strict):
+    """A direct, delayed pathway from a plant signal to the excitation of target muscles, without
+    neurons: SCONE's MuscleReflex (a muscle source), DofReflex (a coordinate source, e.g.
+    pelvis_tilt) and FeedForwardController of degree 0 (``constant`` only), inside a
+    ConditionalController (``states``). Its output, ``min(max(C0 + sum of terms, min), max)``, is
+    added to the motoneuron's output before the excitation is clamped to [0.01, 1]."""
+
+    target: Globs = Field(description="target muscles (names or globs, one instance per muscle and side)")
+    source: str | None = Field(
+        None, description="a muscle (its sensors feed the targets on the same side) or a registered balance "
+        "signal (a DofReflex); default: each target muscle itself")
+    states: list[str] | list[list[str]] | None = Field(
+        None, min_length=1, description="gait states in which it acts; a list of lists makes one instance per "
+        "inner list, with its own parameters (SCONE's comma-separated states)")
+    delay: float = Field(0.0, ge=0, description="one-way delay of its input in s")
+    length: ReflexChannel | None = Field(None, description="normalized fiber length term (KL, L0)")
+    velocity: ReflexChannel | None = Field(
+        None, description="normalized fiber velocity term (KV, V0), or the coordinate's rate for a DofReflex")
+    force: ReflexChannel | None = Field(None, description="normalized tendon force term (KF, F0)")
+    position: ReflexChannel | None = Field(None, description="coordinate term of a DofReflex (KP, P0)")
+    constant: PriorField | None = Field(None, description="constant output C0 (a feed-forward drive)")
+    min: float | None = Field(None, description="lower clamp of the output (SCONE's min_control_value)")
+    max: float | None = Field(None, description="upper clamp of the output (SCONE's max_control_value)")
+    description: str | None = None
+
+
 class Naming(Strict):
     """Parameter-name templates. The defaults are SCONE's, so names match its .par files.
 
     Fields: ``{src} {dst} {muscle}`` (muscle names, with the side suffix when sides do not share
     parameters), ``{src_segment} {dst_segment} {segment}``, ``{src_pop} {dst_pop} {pop}``,
     ``{offset}``, ``{pattern}``, ``{side}``, ``{gate}`` (SCONE state mask, e.g. S00011),
-    ``{signal}``, ``{gain}`` (P0, KP, KV).
+    ``{signal}``, ``{gain}`` (P0, KP, KV; for reflexes also KL, L0, KF, F0, V0, C0), ``{reflex}``
+    (SCONE's reflex name: the target muscle, or ``<target>-<source>`` for another source),
+    ``{threshold}`` (a gait machine's threshold name).
     """
 
     weight: str = "{src}.{src_segment}.{src_pop}->{dst}.{dst_segment}.{dst_pop}.w"
@@ -190,6 +267,8 @@ class Naming(Strict):
     omega: str = "phase_oscillator.omega"
     phase_offset: str = "phase_{side}.offset"
     balance: str = "{gate}.{muscle}-{signal}.{gain}"
+    reflex: str = "{gate}.{reflex}.{gain}"
+    gait: str = "{threshold}"
 
 
 class Defaults(Strict):
@@ -314,5 +393,9 @@ class NetworkSpec(Strict):
     rules: dict[Name, Rule] = Field(default_factory=dict)
     cpg: CPG | None = None
     balance: Balance | None = None
+    gait: GaitMachine | None = Field(
+        None, description="gait-state machine (default: machine load, the scenario's stance_threshold)")
+    reflexes: dict[Name, Reflex] = Field(
+        default_factory=dict, description="direct reflexes and feed-forward drives, in parameter order")
     naming: Naming = Field(default_factory=Naming)
     patches: list[Patch] = Field(default_factory=list, description="applied in order, base first")

@@ -69,6 +69,8 @@ register_receptor(
     lambda v, ops: 65.0 / 200.0 * ops.sqrt(ops.fmax(v, 0.0)),
 )
 register_receptor("spindle_length", "fiber_length_norm", "l_norm", lambda x, ops: x)
+# SCONE's MuscleVelocitySensor as a MuscleReflex reads it (no Prochazka transform)
+register_receptor("fiber_velocity", "fiber_velocity_norm", "v_norm", lambda v, ops: v)
 register_receptor("tendon_force", "tendon_force_norm", "f_norm", lambda x, ops: x)
 register_receptor(
     "foot_contact", "foot_contact_force_norm", "f_contact / body weight", lambda x, ops: x, scope="leg"
@@ -78,10 +80,21 @@ register_receptor(
 #: LateStance give the parameter prefix ``S00011``.
 GAIT_STATES: tuple[str, ...] = ("EarlyStance", "LateStance", "Liftoff", "Swing", "Landing")
 
+#: Gait-state machines: how a leg's state is found from its load and foot position.
+GAIT_MACHINES: dict[str, str] = {
+    "load": "two states: EarlyStance while the leg's vertical ground force exceeds the scenario's "
+            "stance_threshold, Swing otherwise (the default when a network has no gait: block)",
+    "scone": "SCONE's GaitStateController: EarlyStance, LateStance, Liftoff, Swing, Landing from the leg load "
+             "(body weights) and the foot's sagittal position relative to the pelvis (leg lengths), with the "
+             "contralateral leg's load and position",
+}
+
 #: Discrete events that can reset an oscillator.
 EVENTS: dict[str, str] = {
-    "heel_strike": "the leg's vertical ground force rises through the load threshold",
-    "toe_off": "the leg's vertical ground force falls through the load threshold",
+    "heel_strike": "the leg enters stance (machine load: its vertical ground force rises through the threshold; "
+                   "machine scone: it enters EarlyStance from Swing or Landing)",
+    "toe_off": "the leg leaves stance (machine load: its vertical ground force falls through the threshold; "
+               "machine scone: it enters Swing)",
 }
 
 #: Body signals a balance controller can feed back (angle and its rate).

@@ -9,8 +9,11 @@ advanced with them; the generalized forces (muscles, contact, limits, perturbati
 PyBullet step. A fall (COM below ``fall_height`` of its start) or a non-finite state ends the run
 as a failed evaluation with its reason; it never raises.
 
-Gait states: EarlyStance is set while in stance, Swing otherwise; LateStance, Liftoff and
-Landing are not yet detected (the paper's circuit gates only on EarlyStance or LateStance).
+Gait states: a network without a ``gait:`` block gets the two-state machine (EarlyStance while
+in stance, Swing otherwise; the paper's circuit, which gates only on EarlyStance or LateStance);
+one with ``gait: {machine: scone}`` gets SCONE's five-state GaitStateController
+(:mod:`compiler.gait_states`), compiled into the same step, its thresholds read from the
+parameter vector, its previous states in the ``stance_prev`` input.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ import numpy as np
 from compiler import compile_spec
 from compiler.build import compile_functions
 from compiler.expand import Circuit
+from compiler.gait_states import SconeMachine, scone_events, scone_machine, state_flags
 from compiler.layout import NetworkLayout
 from compiler.lower import lower
 from compiler.params import Parameter, ParameterTable
@@ -36,6 +40,7 @@ from compiler.plant_step import (
     sense_function,
 )
 from netspec.errors import Diagnostic, Location, SpecError
+from netspec.registry import GAIT_STATES
 from netspec.models import Side
 from netspec.plant import PlantSpec, load_plant
 from netspec.priors import Prior
@@ -65,6 +70,8 @@ class RunResult:
     failed: str | None = None
     wall_time: float = 0.0
     info: dict = field(default_factory=dict)
+    #: per step and side (sides order) the gait state in effect, its index in GAIT_STATES
+    gait_state: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -72,8 +79,9 @@ class PlantSignals:
     """What the network reads at one plant state: expressions of ``(q, qdot, muscles, stance_prev)``.
 
     ``sensors`` are the network's sensor channels (``layout.sensors`` order, noise-free);
-    ``events`` its event and gait-state flags (``layout.events`` order); ``stance`` one flag per
-    side (sides order), which is the next step's ``stance_prev``; ``grf`` per foot (right, left;
+    ``events`` its event and gait-state flags (``layout.events`` order); ``stance`` the gait state
+    per side (sides order), which is the next step's ``stance_prev``: a stance flag (1 or 0) for
+    the two-state machine, the state's index in ``GAIT_STATES`` (-1: not yet known) for SCONE's; ``grf`` per foot (right, left;
     x, y), ``com`` and ``com_velocity`` as the sense function gives them; ``foot`` maps a side to
     its foot's index in ``grf``.
     """
@@ -88,12 +96,17 @@ class PlantSignals:
 
 
 def plant_signals(plant: PlantSpec, sense: ca.Function, lay: NetworkLayout, sides: Mapping[str, Side],
-                  stance_threshold: float, q: ca.SX, qd: ca.SX, ms: ca.SX, prev: ca.SX, where: str) -> PlantSignals:
+                  stance_threshold: float, q: ca.SX, qd: ca.SX, ms: ca.SX, prev: ca.SX, where: str,
+                  machine: SconeMachine | None = None, p: ca.SX | None = None) -> PlantSignals:
     """The network's sensor channels and gait events from the plant state (the closed loop's, and the
     imitation stage's from a recorded trajectory).
 
-    A leg is in stance while its foot's vertical ground force exceeds ``stance_threshold`` body
-    weights; a heel strike is a step in stance after one out of it (``prev``), a toe-off the reverse.
+    Without ``machine`` a leg is in stance (EarlyStance) while its foot's vertical ground force
+    exceeds ``stance_threshold`` body weights, in Swing otherwise; a heel strike is a step in stance
+    after one out of it (``prev``), a toe-off the reverse. With ``machine`` (SCONE's five states,
+    :mod:`compiler.gait_states`, thresholds from the parameter vector ``p``), ``prev`` and the
+    result hold state indices, and heel strike and toe-off are the entries into EarlyStance (from
+    Swing or Landing) and into Swing.
     """
     psens, grf, com, com_v = sense(q, qd, ms)
     muscles, names = list(plant.muscles), list(plant.coordinates)
@@ -116,6 +129,14 @@ def plant_signals(plant: PlantSpec, sense: ca.Function, lay: NetworkLayout, side
             raise SpecError([Diagnostic("bad-value", f"the plant has no signal for the network's sensor channel {name}",
                                         Location(where), "muscle signals of the plant's muscles, pelvis_tilt, foot contact")])
     ev = [ca.SX(0)] * len(lay.events)
+    if machine is not None:
+        new, _ = machine.step(q, grf, [foot[s] for s in sides], weight, prev, p)
+        for i, s in enumerate(sides):
+            heel, toe = scone_events(prev[i], new[i])
+            ev[lay.event_index(s, "heel_strike")], ev[lay.event_index(s, "toe_off")] = heel, toe
+            for st, flag in zip(GAIT_STATES, state_flags(new[i]), strict=True):
+                ev[lay.event_index(s, st)] = flag
+        return PlantSignals(ca.vertcat(*chan), ca.vertcat(*ev), ca.vertcat(*new), grf, com, com_v, foot)
     for i, s in enumerate(sides):
         ev[lay.event_index(s, "heel_strike")] = stance[s] * (1.0 - prev[i])
         ev[lay.event_index(s, "toe_off")] = (1.0 - stance[s]) * prev[i]
@@ -148,8 +169,12 @@ class ClosedLoop:
         prev = ca.SX.sym("stance_prev", len(self.circuit.spec.sides.names))
         p = ca.SX.sym("p", len(lay.parameters))
         force, noise = ca.SX.sym("perturbation", 2), ca.SX.sym("noise", len(lay.sensors))
+        gait = self.circuit.graph.graph.get("gait")
+        self.machine = None if gait is None or gait["machine"] == "load" else scone_machine(
+            gait, self.plant, lp.pins, [sd.suffix for sd in self.circuit.spec.sides.names.values()], lay.parameters,
+            str(base / spec.network))
         sig = plant_signals(self.plant, sense, lay, self.circuit.spec.sides.names, spec.stance_threshold, q, qd, ms, prev,
-                            str(scenario))
+                            str(scenario), self.machine, p)
         grf, com, com_v = sig.grf, sig.com, sig.com_velocity
         self.foot = sig.foot  # side -> index of its foot in the (right, left) ground-force vector
         # the same channels, noise-free, fill the network's delay lines at the start of a run
@@ -251,21 +276,28 @@ class ClosedLoop:
         a["x"][:] = np.array(self.init_fn(a["p"], a["sensors0"])).ravel()
         # ... then set each activation to the controller's first output and equilibrate again
         a["force"][:] = 0.0
+        if self.machine is not None:  # SCONE finds each leg's state from Unknown at its first update
+            a["prev"][:] = -1.0
         self._trigger()
         first = np.array([a["exc"][list(lay.muscles).index(m)] for m in self.lowered_plant.muscles])
         a["muscles"][0::2] = first
         a["muscles"][1::2] = self.lowered_plant.equilibrium(self.q, first)
         weight = sum(b.mass for b in self.plant.bodies.values()) * abs(self.plant.gravity[1])
-        a["prev"][:] = [grf[2 * self.foot[s] + 1] > spec.stance_threshold * weight for s in self.circuit.spec.sides.names]
+        if self.machine is not None:
+            a["prev"][:] = a["stance"]
+        else:
+            a["prev"][:] = [grf[2 * self.foot[s] + 1] > spec.stance_threshold * weight for s in self.circuit.spec.sides.names]
         com_start = com[1]
         steps = int(round((duration or spec.duration) / spec.dt))
         n = len(self.names)
         rec = {k: np.zeros((steps, w)) for k, w in (("q", n), ("qdot", n), ("grf", 4), ("com", 2), ("com_v", 2),
                                                    ("exc", len(a["exc"])), ("probes", len(a["probes"])),
-                                                   ("act", len(a["exc"])), ("lce", len(a["exc"])), ("y", len(lay.neurons)))}
+                                                   ("act", len(a["exc"])), ("lce", len(a["exc"])), ("y", len(lay.neurons)),
+                                                   ("state", len(a["stance"])))}
         record = [(rec["q"], self.q), (rec["qdot"], self.qdot), (rec["grf"], a["grf"]), (rec["com"], a["com"]),
                   (rec["com_v"], a["com_v"]), (rec["exc"], a["exc"]), (rec["probes"], a["probes"]),
-                  (rec["act"], a["muscles"][0::2]), (rec["lce"], a["muscles"][1::2]), (rec["y"], a["x"][: len(lay.neurons)])]
+                  (rec["act"], a["muscles"][0::2]), (rec["lce"], a["muscles"][1::2]), (rec["y"], a["x"][: len(lay.neurons)]),
+                  (rec["state"], a["stance"])]
         rng = np.random.default_rng(spec.seed)
         pushes = spec.perturbations
         fell, fall_time, failed, k = False, None, None, 0
@@ -311,12 +343,14 @@ class ClosedLoop:
             failed = "non-finite network state at the end of the run"
         m = k + 1 if (fell and stop_on_fall and not failed) and k < steps else k  # a failed row is incomplete
         m = min(m, steps)
+        states = rec["state"][:m] if self.machine is not None else np.where(rec["state"][:m] > 0.5, 0.0, 3.0)
         return RunResult(time=np.arange(m) * spec.dt, q=rec["q"][:m], qdot=rec["qdot"][:m], grf=rec["grf"][:m],
                          com=rec["com"][:m], com_velocity=rec["com_v"][:m], excitation=rec["exc"][:m], probes=rec["probes"][:m],
                          activation=rec["act"][:m], neurons=rec["y"][:m], fiber_length=rec["lce"][:m],
                          fell=fell, fall_time=fall_time, failed=failed, wall_time=wall,
                          info={"build_seconds": self.build_seconds, "backend": self.build_info.backend,
-                               "initial_com_height": float(com_start), "q0": q0.tolist()})
+                               "initial_com_height": float(com_start), "q0": q0.tolist()},
+                         gait_state=states)
 
     # ------------------------------------------------------------------ scoring
     def evaluator(self) -> Evaluator:
