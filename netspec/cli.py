@@ -267,15 +267,20 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
 
 def cmd_optimize(args: argparse.Namespace) -> int:
+    from runtime.executors import EXECUTORS, check_executor
     from runtime.optimize import Optimization, Settings, print_line
 
+    try:
+        check_executor(args.executor)
+    except ValueError as exc:
+        raise SpecError([Diagnostic("bad-value", str(exc), Location("<command line>"), EXECUTORS)]) from None
+    if args.generations < 1 or (args.popsize is not None and args.popsize < 2) or args.sigma <= 0:
+        raise SpecError([Diagnostic("bad-value", "--generations must be at least 1, --popsize at least 2 and --sigma positive",
+                                    Location("<command line>"))])
     settings = Settings(scenario=args.scenario, init=args.init, generations=args.generations, popsize=args.popsize,
                         sigma=args.sigma, seed=args.seed, freeze=list(args.freeze or []), duration=args.duration,
                         init_std=args.init_std)
-    try:
-        opt = Optimization(settings, args.out, resume=args.resume)
-    except ValueError as exc:
-        raise SpecError([Diagnostic("bad-value", str(exc), Location("<command line>"))]) from None
+    opt = Optimization(settings, args.out, resume=args.resume)
     st = opt.state
     print(f"{'resuming' if args.resume else 'starting'} {args.out}: {len(opt.free)} of {len(opt.table)} parameters free, "
           f"population {st['es'].popsize}, generation {st['generation']} of {settings.generations}", file=sys.stderr)
@@ -284,9 +289,6 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         print(f"interrupted after generation {opt.state['generation']}; continue with --resume", file=sys.stderr)
         return 130
-    except ValueError as exc:  # an unknown executor
-        raise SpecError([Diagnostic("bad-value", str(exc), Location("<command line>"),
-                                    "serial, process, dask, dask://HOST:PORT")]) from None
     finally:
         opt.close()
     best, final = summary["best"], summary["final"] or {}

@@ -1,0 +1,181 @@
+"""Where candidate evaluations run: in this process, in a local process pool, or on Dask.
+
+Every executor evaluates a batch of parameter vectors of one :class:`Problem` and returns the
+results in the batch's order, so an optimization does not depend on which worker ran what:
+each run starts from the same initial state and PyBullet is deterministic for a given state, so
+the same seed gives the same optimization on any executor and any number of workers.
+
+Each worker process keeps one :class:`~runtime.closed_loop.ClosedLoop` per problem (one
+PyBullet client, one loaded compiled library), built on its first task.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+import traceback
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+from multiprocessing import get_context
+
+import numpy as np
+
+#: the objective given to an evaluation that raised (a finite value keeps CMA-ES well defined)
+FAILED_OBJECTIVE = 1.0e4
+
+
+@dataclass(frozen=True)
+class Problem:
+    """What a worker needs to evaluate a candidate: the scenario, every parameter's base
+    value, and which of them the candidate vector sets (in order)."""
+
+    scenario: str
+    base: dict[str, float]
+    free: tuple[str, ...]
+    duration: float | None = None
+
+    @property
+    def key(self) -> tuple:
+        return (self.scenario, self.duration, self.free, tuple(sorted(self.base.items())))
+
+
+@dataclass
+class EvalResult:
+    objective: float
+    fell: bool = False
+    fall_time: float | None = None
+    failed: str | None = None
+    simulated: float = 0.0
+    wall_time: float = 0.0
+    terms: dict[str, float] = field(default_factory=dict)
+    speed: float | None = None
+
+
+_LOOPS: dict[tuple, object] = {}  # per worker process: problem key -> (ClosedLoop, table)
+
+
+def _loop_for(problem: Problem) -> tuple:
+    from runtime.closed_loop import ClosedLoop
+
+    key = problem.key
+    if key not in _LOOPS:
+        for old in _LOOPS.values():  # one problem per worker at a time
+            old[0].close()
+        _LOOPS.clear()
+        loop = ClosedLoop(problem.scenario)
+        table = loop.table.with_values({k: v for k, v in problem.base.items() if not loop.table[k].fixed})
+        _LOOPS[key] = (loop, table)
+    return _LOOPS[key]
+
+
+def evaluate_one(problem: Problem, x: Sequence[float]) -> EvalResult:
+    """Simulate and score one candidate; never raises (a failure is a result with a reason)."""
+    t0 = time.perf_counter()
+    try:
+        loop, table = _loop_for(problem)
+        run = loop.run(table.with_values(dict(zip(problem.free, map(float, x), strict=True))), problem.duration)
+        ev = loop.score(run, problem.duration)
+        objective = ev.objective if math.isfinite(ev.objective) else FAILED_OBJECTIVE
+        failed = run.failed if math.isfinite(ev.objective) else (run.failed or "non-finite objective")
+        simulated = float(run.time[-1] + loop.spec.dt) if len(run.time) else 0.0
+        speed = next((t.details.get("speed") for t in ev.terms if t.kind == "gait"), None)
+        return EvalResult(objective, run.fell, run.fall_time, failed, simulated, time.perf_counter() - t0,
+                          {t.name: t.weighted for t in ev.terms}, speed)
+    except Exception as exc:  # an evaluation must not take the optimization down
+        last = traceback.extract_tb(exc.__traceback__)[-1]
+        return EvalResult(FAILED_OBJECTIVE, failed=f"{type(exc).__name__} at {os.path.basename(last.filename)}:{last.lineno}: {exc}",
+                          wall_time=time.perf_counter() - t0)
+
+
+def evaluate_batch(problem: Problem, xs: Sequence[Sequence[float]]) -> list[EvalResult]:
+    return [evaluate_one(problem, x) for x in xs]
+
+
+class SerialExecutor:
+    """Evaluations in this process, one after another."""
+
+    workers = 1
+    name = "serial"
+
+    def map(self, problem: Problem, xs: Sequence[np.ndarray]) -> list[EvalResult]:
+        return evaluate_batch(problem, xs)
+
+    def close(self) -> None:
+        for loop, _ in _LOOPS.values():
+            loop.close()
+        _LOOPS.clear()
+
+
+class ProcessExecutor:
+    """A local pool of worker processes (spawned: each imports the package and builds its own
+    closed loop once)."""
+
+    name = "process"
+
+    def __init__(self, workers: int | None = None) -> None:
+        self.workers = workers or max(1, (os.cpu_count() or 1))
+        self.pool = ProcessPoolExecutor(self.workers, mp_context=get_context("spawn"))
+
+    def map(self, problem: Problem, xs: Sequence[np.ndarray]) -> list[EvalResult]:
+        futures = [self.pool.submit(evaluate_one, problem, list(map(float, x))) for x in xs]
+        return [f.result() for f in futures]
+
+    def close(self) -> None:
+        self.pool.shutdown(cancel_futures=True)
+
+
+class DaskExecutor:
+    """Evaluations on a Dask distributed cluster (``dask://HOST:PORT``), or on a local cluster
+    of ``workers`` processes when no address is given."""
+
+    name = "dask"
+
+    def __init__(self, address: str | None = None, workers: int | None = None) -> None:
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:  # pragma: no cover - depends on the installation
+            raise RuntimeError("the dask executor needs the 'distributed' package: pip install 'netspec[dask]'") from None
+        self.cluster = None
+        if address is None:
+            self.cluster = LocalCluster(n_workers=workers or 2, threads_per_worker=1, processes=True,
+                                        dashboard_address=None)
+            self.client = Client(self.cluster)
+        else:
+            self.client = Client(address)
+        self.workers = max(1, len(self.client.scheduler_info().get("workers", {})))
+
+    def map(self, problem: Problem, xs: Sequence[np.ndarray]) -> list[EvalResult]:
+        futures = self.client.map(evaluate_one, [problem] * len(xs), [list(map(float, x)) for x in xs], pure=False)
+        return self.client.gather(futures)
+
+    def close(self) -> None:
+        self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+
+
+EXECUTORS = "serial, process, dask (a local cluster), dask://HOST:PORT"
+
+
+def check_executor(spec: str | None) -> None:
+    """Raise ``ValueError`` for an executor name :func:`make_executor` does not know."""
+    spec = spec or "process"
+    if spec not in ("serial", "process", "dask") and not spec.startswith(("dask://", "tcp://")):
+        raise ValueError(f"unknown executor {spec!r}: {EXECUTORS}")
+
+
+def make_executor(spec: str | None, workers: int | None = None) -> SerialExecutor | ProcessExecutor | DaskExecutor:
+    """``serial``, ``process`` (default), ``dask`` (a local cluster) or ``dask://HOST:PORT``."""
+    check_executor(spec)
+    spec = spec or "process"
+    if spec == "serial" or (spec == "process" and workers == 1):
+        return SerialExecutor()
+    if spec == "process":
+        return ProcessExecutor(workers)
+    if spec == "dask":
+        return DaskExecutor(None, workers)
+    if spec.startswith("dask://"):
+        return DaskExecutor("tcp://" + spec[len("dask://"):], workers)
+    return DaskExecutor(spec, workers)  # tcp://

@@ -1,0 +1,320 @@
+"""CMA-ES over a scenario's parameters: parallel, checkpointed every generation, resumable.
+
+The search runs on the free parameters (those neither fixed by the spec nor frozen with
+``freeze`` patterns) with the ``cma`` package: the initial mean is the parameter file's values
+(``init``) or the priors' means, the initial standard deviation of each parameter its prior's
+std times ``sigma``, within the priors' bounds.
+
+After every generation the whole state (the CMA-ES object, numpy's global random state that
+``cma`` samples from, the best candidate, the history, the failure counts) is written to
+``OUT/checkpoint.pkl`` with an atomic replace, and the artefacts (best.par, best.yaml,
+history.csv, summary.json) are rewritten the same way. A run killed at any moment loses at most
+the generation it was evaluating; ``resume`` continues from the checkpoint and, as evaluations
+are deterministic, reaches the same result as a run that was never interrupted.
+"""
+
+from __future__ import annotations
+
+import csv
+import fnmatch
+import io
+import json
+import math
+import pickle
+import re
+import sys
+import time
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from netspec.errors import Diagnostic, Location, SpecError
+from netspec.fileio import atomic_write_bytes, atomic_write_text
+from runtime.executors import EvalResult, Problem, make_executor
+
+CHECKPOINT = "checkpoint.pkl"
+VERSION = 1
+
+
+@dataclass
+class Settings:
+    """One optimization's settings; those that shape the search must match on resume."""
+
+    scenario: str
+    init: str | None = None
+    generations: int = 100
+    popsize: int | None = None
+    sigma: float = 1.0
+    seed: int = 1
+    freeze: list[str] = field(default_factory=list)
+    duration: float | None = None
+    init_std: bool = False
+
+    def shape(self) -> dict:
+        return {k: v for k, v in asdict(self).items() if k != "generations"}
+
+
+def reason_of(failed: str) -> str:
+    """A failure's category: its text without numbers (``non-finite state at t = 1.2 s`` ->
+    ``non-finite state at t = # s``)."""
+    return re.sub(r"-?\d+(\.\d+)?(e-?\d+)?", "#", failed)
+
+
+def select_frozen(names: list[str], groups: dict[str, str], patterns: list[str]) -> tuple[set[str], list[str]]:
+    """The names matched by ``patterns`` (globs; ``@group`` selects a parameter group), and the
+    patterns that matched nothing."""
+    frozen, empty = set(), []
+    for pat in patterns:
+        hit = {n for n in names if (groups[n] == pat[1:] if pat.startswith("@") else fnmatch.fnmatchcase(n, pat))}
+        if not hit:
+            empty.append(pat)
+        frozen |= hit
+    return frozen, empty
+
+
+class Optimization:
+    """Set up (or resume) an optimization in ``out``; :meth:`run` carries it on."""
+
+    def __init__(self, settings: Settings, out: str | Path, resume: bool = False) -> None:
+        from compiler.scone_par import apply, read_params
+        from runtime.closed_loop import ClosedLoop
+
+        self.out = Path(out)
+        ck = self.out / CHECKPOINT
+        if ck.exists() and not resume:
+            raise SpecError([Diagnostic("io-error", f"{self.out} holds an optimization already", Location(str(ck)),
+                                        "--resume to continue it, or another --out")])
+        if resume and not ck.exists():
+            raise SpecError([Diagnostic("io-error", f"no checkpoint to resume in {self.out}", Location(str(ck)),
+                                        "the --out folder of an earlier run")])
+        self.loop = ClosedLoop(settings.scenario)
+        table = self.loop.table
+        init_std = {}
+        if settings.init:
+            pf = read_params(settings.init)
+            table = apply(table, pf, strict=True, removed=self.loop.circuit.removed)
+            init_std = {r.name: r.std for r in pf.rows}
+        self.table = table
+        groups = {p.name: p.group for p in table}
+        candidates = [p.name for p in table if not p.fixed]
+        frozen, empty = select_frozen(candidates, groups, settings.freeze)
+        if empty:
+            raise SpecError([Diagnostic("patch-selects-nothing", f"--freeze {p!r} selects no free parameter", Location("<command line>"),
+                                        "glob patterns over parameter names, or @reflex, @cpg, @balance, @gait, @scenario")
+                             for p in empty])
+        self.free = [n for n in candidates if n not in frozen]
+        if not self.free:
+            raise SpecError([Diagnostic("bad-value", "every parameter is fixed or frozen: nothing to optimize", Location("<command line>"))])
+        self.problem = Problem(str(settings.scenario), dict(zip(table.names, map(float, table.values()), strict=True)),
+                               tuple(self.free), settings.duration)
+        if resume:
+            with open(ck, "rb") as fh:
+                self.state = pickle.load(fh)
+            old = self.state["settings"].shape()
+            new = settings.shape()
+            diff = {k: (old[k], new[k]) for k in old if old[k] != new[k]}
+            if diff:
+                raise SpecError([Diagnostic("bad-value", "the checkpoint was made with other settings: "
+                                            + ", ".join(f"{k} {a!r} (now {b!r})" for k, (a, b) in diff.items()),
+                                            Location(str(ck)), "the settings of the run being resumed; only --generations may change")])
+            self.state["settings"].generations = settings.generations
+            np.random.set_state(self.state["np_random"])
+        else:
+            self.state = self._fresh(settings, init_std)
+        self.settings: Settings = self.state["settings"]
+
+    # ---------------------------------------------------------------- set-up
+    def _fresh(self, settings: Settings, init_std: dict[str, float]) -> dict:
+        import cma
+
+        x0 = np.array([self.table[n].value for n in self.free])
+        stds = np.array([init_std.get(n, 0.0) if settings.init_std else self.table[n].prior.std for n in self.free])
+        stds = np.where(stds > 0, stds, np.maximum(1e-3, 0.01 * np.abs(x0)))
+        lo = [self.table[n].prior.lower for n in self.free]
+        hi = [self.table[n].prior.upper for n in self.free]
+        lo = [None if not math.isfinite(v) else v for v in lo]
+        hi = [None if not math.isfinite(v) else v for v in hi]
+        x0 = np.clip(x0, [v if v is not None else -np.inf for v in lo], [v if v is not None else np.inf for v in hi])
+        opts = {"seed": settings.seed, "CMA_stds": list(stds), "bounds": [lo, hi], "verbose": -9,
+                "maxiter": 10**9, "tolfun": 0, "tolflatfitness": 10**9, "tolfunhist": 0, "tolstagnation": 10**9}
+        if settings.popsize:
+            opts["popsize"] = settings.popsize
+        es = cma.CMAEvolutionStrategy(list(x0), settings.sigma, opts)
+        return {"version": VERSION, "settings": settings, "es": es, "np_random": np.random.get_state(),
+                "generation": 0, "evaluations": 0, "best": None, "history": [], "failures": Counter(),
+                "falls": 0, "elapsed": 0.0, "eval_seconds": 0.0, "free": list(self.free)}
+
+    # ---------------------------------------------------------------- running
+    def run(self, display: Callable[[str], None] | None = None, executor: str | None = None,
+            workers: int | None = None) -> dict:
+        """Run generations until ``settings.generations``; returns the summary."""
+        st, es = self.state, self.state["es"]
+        ex = make_executor(executor, workers)
+        try:
+            while st["generation"] < self.settings.generations:
+                t0 = time.perf_counter()
+                xs = es.ask()
+                t1 = time.perf_counter()
+                results: list[EvalResult] = ex.map(self.problem, xs)
+                t2 = time.perf_counter()
+                f = [r.objective for r in results]
+                es.tell(xs, f)
+                self._account(xs, results)
+                st["generation"] += 1
+                st["np_random"] = np.random.get_state()
+                st["eval_seconds"] += t2 - t1
+                st["elapsed"] += time.perf_counter() - t0
+                t3 = time.perf_counter()
+                self._checkpoint()
+                st["elapsed"] += time.perf_counter() - t3  # the write is overhead too (counted from the next checkpoint)
+                if display is not None:
+                    display(self.progress_line(f, time.perf_counter() - t0))
+        finally:
+            ex.close()
+        self.finish()
+        return self.summary()
+
+    def _account(self, xs: list, results: list[EvalResult]) -> None:
+        st = self.state
+        f = np.array([r.objective for r in results])
+        i = int(np.argmin(f))
+        if st["best"] is None or f[i] < st["best"]["objective"]:
+            st["best"] = {"objective": float(f[i]), "x": [float(v) for v in xs[i]], "generation": st["generation"] + 1,
+                          "result": asdict(results[i])}
+        for r in results:
+            if r.failed:
+                st["failures"][reason_of(r.failed)] += 1
+            if r.fell:
+                st["falls"] += 1
+        st["evaluations"] += len(results)
+        mean_terms: dict[str, float] = {}
+        for r in results:
+            for k, v in r.terms.items():
+                mean_terms[k] = mean_terms.get(k, 0.0) + v / len(results)
+        st["history"].append({
+            "generation": st["generation"] + 1, "evaluations": st["evaluations"], "best": float(f.min()),
+            "median": float(np.median(f)), "worst": float(f.max()), "best_so_far": st["best"]["objective"],
+            "sigma": float(self.state["es"].sigma), "falls": int(sum(r.fell for r in results)),
+            "failed": int(sum(bool(r.failed) for r in results)),
+            "best_speed": results[i].speed, "eval_wall": float(sum(r.wall_time for r in results)),
+        })
+
+    def progress_line(self, f: list[float], gen_seconds: float) -> str:
+        st = self.state
+        h = st["history"][-1]
+        rate = len(f) / gen_seconds if gen_seconds > 0 else 0.0
+        left = (self.settings.generations - st["generation"]) * gen_seconds
+        speed = f"gait speed {h['best_speed']:.2f} m/s" if h["best_speed"] is not None else "-"
+        return (f"gen {st['generation']}/{self.settings.generations}  best {h['best']:.4g} (so far {st['best']['objective']:.4g}, "
+                f"{speed})  median {h['median']:.4g}  falls {h['falls']}/{len(f)}  {rate:.2f} eval/s  "
+                f"left {_hms(left)}")
+
+    # ---------------------------------------------------------------- output
+    def _checkpoint(self) -> None:
+        t0 = time.perf_counter()
+        self.out.mkdir(parents=True, exist_ok=True)
+        atomic_write_bytes(self.out / CHECKPOINT, pickle.dumps(self.state, protocol=pickle.HIGHEST_PROTOCOL))
+        self._write_artifacts()
+        self.state["write_seconds"] = self.state.get("write_seconds", 0.0) + time.perf_counter() - t0
+
+    def best_table(self) -> object:
+        best = self.state["best"]
+        return self.table.with_values(dict(zip(self.free, best["x"], strict=True)))
+
+    def _write_artifacts(self) -> None:
+        from compiler.scone_par import ParRow, format_par, format_yaml_params, from_table
+
+        es = self.state["es"]
+        table = self.best_table()
+        pf = from_table(table, source=f"netspec optimize {self.settings.scenario}", spec=self.loop.spec.network)
+        mean = dict(zip(self.free, map(float, es.result.xfavorite), strict=True))
+        std = dict(zip(self.free, map(float, es.result.stds), strict=True))
+        rows = tuple(ParRow(r.name, r.value, mean.get(r.name, r.value), std.get(r.name, 0.0), r.group) for r in pf.rows)
+        pf = type(pf)(rows, pf.newline, pf.source, pf.spec)
+        atomic_write_text(self.out / "best.par", format_par(pf))
+        atomic_write_text(self.out / "best.yaml", format_yaml_params(pf))
+        buf = io.StringIO()
+        hist = self.state["history"]
+        if hist:
+            w = csv.DictWriter(buf, fieldnames=list(hist[0]), lineterminator="\n")
+            w.writeheader()
+            w.writerows(hist)
+        atomic_write_text(self.out / "history.csv", buf.getvalue())
+        atomic_write_text(self.out / "summary.json", json.dumps(self.summary(), indent=2, default=float) + "\n")
+
+    def summary(self) -> dict:
+        st = self.state
+        ev = st["evaluations"]
+        gen_time = st["elapsed"]
+        overhead = (gen_time - st["eval_seconds"]) / gen_time if gen_time > 0 else None
+        import cma
+
+        return {
+            "scenario": self.settings.scenario, "settings": asdict(self.settings), "free_parameters": len(self.free),
+            "parameters": len(self.table), "popsize": int(st["es"].popsize), "generation": st["generation"],
+            "evaluations": ev, "best": st["best"], "falls": st["falls"],
+            "failed_evaluations": int(sum(st["failures"].values())), "failures_by_reason": dict(st["failures"]),
+            "optimizer_seconds": gen_time, "evaluation_seconds": st["eval_seconds"],
+            "checkpoint_seconds": st.get("write_seconds", 0.0),
+            "evaluations_per_second": ev / gen_time if gen_time > 0 else None,
+            "optimizer_overhead": overhead, "sigma": float(st["es"].sigma), "cma_version": cma.__version__,
+            "final": st.get("final"),
+        }
+
+    def finish(self) -> None:
+        """Replay the best candidate: its gait summary goes into summary.json; convergence plot."""
+        from runtime.gait import analyse
+
+        if self.state["best"] is None:
+            return
+        r = self.loop.run(self.best_table(), self.settings.duration)
+        weight = sum(b.mass for b in self.loop.plant.bodies.values()) * abs(self.loop.plant.gravity[1])
+        g = analyse(r.time, r.grf, r.com[:, 0], r.com_velocity[:, 0], weight, self.loop.spec.stance_threshold)
+        self.state["final"] = {"objective": self.loop.score(r, self.settings.duration).objective, "fell": r.fell,
+                               "fall_time": r.fall_time, "failed": r.failed, "speed": g.speed,
+                               "step_length": g.step_length, "step_duration": g.step_duration,
+                               "stance_fraction": g.stance_fraction, "cycles": g.cycles}
+        self._plot()
+        self._write_artifacts()
+
+    def _plot(self) -> None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        hist = self.state["history"]
+        if not hist:
+            return
+        gen = [h["generation"] for h in hist]
+        fig, ax = plt.subplots(1, 2, figsize=(10, 3.6), constrained_layout=True)
+        ax[0].plot(gen, [h["best_so_far"] for h in hist], label="best so far")
+        ax[0].plot(gen, [h["best"] for h in hist], ".", ms=3, label="generation best")
+        ax[0].plot(gen, [h["median"] for h in hist], label="generation median", alpha=0.7)
+        ax[0].set_yscale("log")
+        ax[0].set_xlabel("generation")
+        ax[0].set_ylabel("objective")
+        ax[0].legend(fontsize=8)
+        ax[1].plot(gen, [h["sigma"] for h in hist], label="sigma")
+        ax[1].plot(gen, [h["falls"] / max(1, self.state["es"].popsize) for h in hist], label="share of falls")
+        ax[1].set_xlabel("generation")
+        ax[1].legend(fontsize=8)
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=110)
+        plt.close(fig)
+        atomic_write_bytes(self.out / "convergence.png", buf.getvalue())
+
+    def close(self) -> None:
+        self.loop.close()
+
+
+def _hms(seconds: float) -> str:
+    s = int(round(seconds))
+    return f"{s // 3600}:{s % 3600 // 60:02d}:{s % 60:02d}"
+
+
+def print_line(line: str) -> None:
+    print(line, file=sys.stderr, flush=True)
