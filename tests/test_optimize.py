@@ -1,0 +1,151 @@
+"""The optimizer: determinism across executors, checkpoints that survive SIGKILL, freezing,
+failure accounting and the command line's errors. Runs are tiny (0.2 s walks, 4 candidates)."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from netspec.cli import main
+from runtime.executors import EvalResult
+from runtime.optimize import Optimization, Settings, reason_of
+from tests.conftest import ROOT, SPECS
+
+SCENARIO = str(SPECS / "scenarios" / "dirusso2023_walk.yaml")
+INIT = str(SPECS / "params" / "spinal.par")
+SMALL = ["--popsize", "4", "--duration", "0.2", "--init", INIT, "--seed", "7"]
+
+
+def history(folder) -> list[dict]:
+    with open(folder / "history.csv") as fh:
+        return list(csv.DictReader(fh))
+
+
+def search(rows: list[dict]) -> list[tuple]:
+    """The columns that the search determines (not timings)."""
+    return [(r["generation"], r["best"], r["median"], r["worst"], r["sigma"]) for r in rows]
+
+
+@pytest.fixture(scope="module")
+def serial_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("opt") / "serial"
+    assert main(["optimize", SCENARIO, "--out", str(out), "--generations", "3", "--executor", "serial", *SMALL]) == 0
+    return out
+
+
+def test_a_run_writes_its_artefacts(serial_run):
+    rows = history(serial_run)
+    assert [int(r["generation"]) for r in rows] == [1, 2, 3]
+    assert [int(r["evaluations"]) for r in rows] == [4, 8, 12]
+    s = json.loads((serial_run / "summary.json").read_text())
+    assert s["generation"] == 3 and s["evaluations"] == 12
+    assert s["best"]["objective"] == pytest.approx(min(float(r["best"]) for r in rows))
+    assert s["final"]["objective"] == pytest.approx(s["best"]["objective"])  # the replay of the best scores the same
+    for name in ("best.par", "best.yaml", "convergence.png", "checkpoint.pkl"):
+        assert (serial_run / name).stat().st_size > 0
+    # best.par holds every parameter, and the best values
+    from compiler.scone_par import read_params
+
+    pf = read_params(serial_run / "best.par")
+    assert len(pf.rows) == 256
+    assert 0 < s["optimizer_overhead"] < 1
+
+
+@pytest.mark.parametrize("executor", ["process", "dask"])
+def test_same_seed_same_result_on_any_executor(serial_run, tmp_path, executor):
+    if executor == "dask":
+        pytest.importorskip("distributed")
+    out = tmp_path / executor
+    assert main(["optimize", SCENARIO, "--out", str(out), "--generations", "3", "--executor", executor,
+                 "--workers", "2", *SMALL]) == 0
+    assert search(history(out)) == search(history(serial_run))
+
+
+def test_sigkill_loses_at_most_a_generation_and_resume_reaches_the_same_result(serial_run, tmp_path):
+    out = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "netspec.cli", "optimize", SCENARIO, "--out", str(out), "--generations", "3",
+           "--executor", "serial", *SMALL]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, stdin=subprocess.DEVNULL)
+    try:
+        deadline = time.time() + 120
+        while time.time() < deadline and not ((out / "history.csv").exists() and len(history(out)) >= 1):
+            time.sleep(0.05)
+        os.kill(proc.pid, signal.SIGKILL)
+    finally:
+        proc.wait()
+    done = len(history(out))
+    assert 1 <= done < 3, "the run was not killed mid-way"
+    assert main(["optimize", SCENARIO, "--out", str(out), "--generations", "3", "--executor", "serial", "--resume", *SMALL]) == 0
+    assert search(history(out)) == search(history(serial_run))
+    a = json.loads((out / "summary.json").read_text())["best"]
+    b = json.loads((serial_run / "summary.json").read_text())["best"]
+    assert a["x"] == b["x"]
+
+
+def test_resume_continues_to_more_generations(serial_run, tmp_path):
+    import shutil
+
+    out = tmp_path / "more"
+    shutil.copytree(serial_run, out)
+    assert main(["optimize", SCENARIO, "--out", str(out), "--generations", "4", "--executor", "serial", "--resume", *SMALL]) == 0
+    rows = history(out)
+    assert len(rows) == 4 and search(rows[:3]) == search(history(serial_run))
+
+
+def test_freezing_by_group_keeps_those_parameters(tmp_path):
+    from compiler.scone_par import read_params
+
+    out = tmp_path / "frozen"
+    assert main(["optimize", SCENARIO, "--out", str(out), "--generations", "1", "--executor", "serial",
+                 "--freeze", "@reflex", "--freeze", "phase_oscillator.omega", *SMALL]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["free_parameters"] == 256 - 183 - 1
+    start, best = read_params(INIT).values(), read_params(out / "best.par").values()
+    reflex = [n for n in best if n.endswith(".w") and "->" in n and not n.startswith("P")]
+    assert reflex and all(best[n] == start[n] for n in reflex)
+    assert best["phase_oscillator.omega"] == start["phase_oscillator.omega"]
+    assert any(best[n] != start[n] for n in best if n.startswith("P0."))
+
+
+def test_failures_are_counted_by_reason():
+    assert reason_of("non-finite state at t = 1.234 s") == reason_of("non-finite state at t = 0.5 s")
+    opt = Optimization(Settings(scenario=SCENARIO, popsize=4, duration=0.1), "/nonexistent/never-written")
+    try:
+        xs = opt.state["es"].ask()
+        results = [EvalResult(10.0), EvalResult(5.0, fell=True), EvalResult(1e4, failed="non-finite state at t = 0.2 s"),
+                   EvalResult(1e4, failed="non-finite state at t = 0.9 s")]
+        opt._account(xs, results)
+        assert dict(opt.state["failures"]) == {"non-finite state at t = # s": 2}
+        assert opt.state["falls"] == 1
+        assert opt.state["best"]["objective"] == 5.0
+        assert opt.state["history"][-1]["failed"] == 2
+    finally:
+        opt.close()
+
+
+def test_command_line_errors_exit_2_and_change_nothing(serial_run, tmp_path, capsys):
+    before = (serial_run / "checkpoint.pkl").read_bytes()
+    # an existing run without --resume
+    assert main(["optimize", SCENARIO, "--out", str(serial_run), "--generations", "3", *SMALL]) == 2
+    assert "--resume" in capsys.readouterr().err
+    # a resume with another seed
+    args = ["optimize", SCENARIO, "--out", str(serial_run), "--generations", "3", "--resume", "--executor", "serial",
+            "--popsize", "4", "--duration", "0.2", "--init", INIT, "--seed", "8"]
+    assert main(args) == 2
+    assert "seed 7 (now 8)" in capsys.readouterr().err
+    assert (serial_run / "checkpoint.pkl").read_bytes() == before
+    # a pattern that selects nothing, an unknown executor, nothing to resume
+    assert main(["optimize", SCENARIO, "--out", str(tmp_path / "a"), "--freeze", "*.KPP", *SMALL]) == 2
+    assert "selects no free parameter" in capsys.readouterr().err
+    assert main(["optimize", SCENARIO, "--out", str(tmp_path / "b"), "--executor", "mpi", *SMALL]) == 2
+    assert "unknown executor 'mpi'" in capsys.readouterr().err
+    assert main(["optimize", SCENARIO, "--out", str(tmp_path / "c"), "--resume", *SMALL]) == 2
+    assert "no checkpoint" in capsys.readouterr().err
+    assert not any((tmp_path / x).exists() for x in "abc")
