@@ -42,6 +42,7 @@ from netspec.models import (
     EdgeSpec,
     Muscle,
     NetworkSpec,
+    Reflex,
     RemovePatch,
     Rule,
     ScalePatch,
@@ -586,9 +587,7 @@ class _Builder:
         """SCONE's ConditionalController(MuscleReflex, DofReflex, FeedForwardController) instances, in
         SCONE's parameter order: entry, state instance, target muscle; both sides share each name."""
         for name, r in self.spec.reflexes.items():
-            path = ("reflexes", name)
             targets = [m for m in self.spec.muscles if any(fnmatch.fnmatchcase(m, g) for g in r.target)]
-            kind = "dof" if r.source in BALANCE_SIGNALS else "muscle"
             instances = reflex_states(r.states)
             for states in instances:
                 gate = state_mask(states) if states else ""
@@ -600,61 +599,56 @@ class _Builder:
                                         label="RX", muscle_label="reflex", layer=LAYER["reflex"], activation="",
                                         tau=0.0, receptor="", signal="", delay=0.0, segment="", offset_parameter="")
                     for target in targets:
-                        source = r.source or target
-                        t_name = self.pname_muscle(target, side)
-                        s_name = self.pname_muscle(source, side) if kind == "muscle" else source
-                        reflex = t_name if source == target else f"{t_name}-{s_name}"  # SCONE's GetReflexName
+                        self.reflex_instance(name, r, states, gate, rule, side, node, target)
 
-                        def pname(gain: str, t_name: str = t_name, s_name: str = s_name, reflex: str = reflex,
-                                  target: str = target) -> str:
-                            text = self.spec.naming.reflex.format(
-                                gate=gate, reflex=reflex, target=t_name, source=s_name, segment=self.segment(target),
-                                gain=gain, side=side)
-                            return text.lstrip(".")  # an ungated reflex has no state prefix
+    def reflex_instance(self, name: str, r: Reflex, states: tuple[str, ...], gate: str, rule: str, side: str,
+                        node: str, target: str) -> None:
+        """One reflex on one target muscle and side: its parameters and its edge."""
+        path = ("reflexes", name)
+        kind = "dof" if r.source in BALANCE_SIGNALS else "muscle"
+        group = "balance" if kind == "dof" else "reflex"
+        source = r.source or target
+        t_name = self.pname_muscle(target, side)
+        s_name = self.pname_muscle(source, side) if kind == "muscle" else source
+        reflex = t_name if source == target else f"{t_name}-{s_name}"  # SCONE's GetReflexName
+        owner = ("reflexes " + name, gate, target)
 
-                        owner = ("reflexes " + name, gate, target)
-                        group = "balance" if kind == "dof" else "reflex"
-                        channels = [ch for ch in REFLEX_CHANNELS[kind] if getattr(r, ch) is not None]
-                        offsets: dict[str, str | float] = {}
-                        gains: dict[str, str] = {}
+        def param(suffix: str, prior: Prior, at: tuple, pkind: str, ch: str) -> str:
+            text = self.spec.naming.reflex.format(gate=gate, reflex=reflex, target=t_name, source=s_name,
+                                                  segment=self.segment(target), gain=suffix, side=side)
+            return self.add_param(text.lstrip("."),  # an ungated reflex has no state prefix
+                                  (*owner, suffix), (*path, *at), side, prior=prior, group=group, kind=pkind,
+                                  origin=f"reflexes.{name}.{ch}")
 
-                        def offset_of(ch: str) -> None:
-                            c, (_, o_name, o_default, _, _) = getattr(r, ch), REFLEX_TERMS[(kind, ch)]
-                            offsets[ch] = o_default if c.offset is None else self.add_param(
-                                pname(o_name), (*owner, o_name), (*path, ch, "offset"), side, prior=c.offset,
-                                group=group, kind="reflex_offset", origin=f"reflexes.{name}.{ch}")
-
-                        def gain_of(ch: str) -> None:
-                            k_name = REFLEX_TERMS[(kind, ch)][0]
-                            gains[ch] = self.add_param(pname(k_name), (*owner, k_name), (*path, ch, "gain"), side,
-                                                       prior=getattr(r, ch).gain, group=group, kind="reflex_gain",
-                                                       origin=f"reflexes.{name}.{ch}")
-
-                        # SCONE's parameter order: MuscleReflex KL L0 KV V0 KF F0; DofReflex P0 V0 KP KV
-                        for ch in channels if kind == "dof" else []:
-                            offset_of(ch)
-                        for ch in channels:
-                            gain_of(ch)
-                            if kind == "muscle":
-                                offset_of(ch)
-                        terms, used = [], []
-                        for ch in channels:
-                            _, _, _, neg_default, signal = REFLEX_TERMS[(kind, ch)]
-                            c = getattr(r, ch)
-                            channel = (f"{self.muscle_id(source, side)}.{signal}" if kind == "muscle" else f"{source}.{signal}")
-                            neg = neg_default if c.allow_negative is None else c.allow_negative
-                            terms.append((channel, gains[ch], offsets[ch], neg, 1 if kind == "muscle" else -1))
-                            used += [gains[ch]] + ([offsets[ch]] if isinstance(offsets[ch], str) else [])
-                        constant = ""
-                        if r.constant is not None:
-                            constant = self.add_param(pname("C0"), (*owner, "C0"), (*path, "constant"), side, prior=r.constant,
-                                                      group=group, kind="reflex_constant", origin=f"reflexes.{name}.constant")
-                            used.append(constant)
-                        rkind = kind if terms else "feedforward"
-                        v = self.neuron(target, side, self.motor_population())
-                        self.add_edge(node, v, rule=rule, action="reflex", sign=0, parameters=tuple(used), states=tuple(states),
-                                      terms=tuple(terms), constant=constant, delay=r.delay, clamp=(r.min, r.max),
-                                      reflex_kind=rkind)
+        channels = [ch for ch in REFLEX_CHANNELS[kind] if getattr(r, ch) is not None]
+        offsets: dict[str, str | float] = {}
+        gains: dict[str, str] = {}
+        # SCONE's parameter order: MuscleReflex KL L0 KV V0 KF F0 C0; DofReflex P0 V0 KP KV C0
+        order = [("offset", ch) for ch in channels] + [("gain", ch) for ch in channels] if kind == "dof" else \
+            [x for ch in channels for x in (("gain", ch), ("offset", ch))]
+        for what, ch in order:
+            c = getattr(r, ch)
+            k_name, o_name, o_default, _, _ = REFLEX_TERMS[(kind, ch)]
+            if what == "gain":
+                gains[ch] = param(k_name, c.gain, (ch, "gain"), "reflex_gain", ch)
+            else:
+                offsets[ch] = o_default if c.offset is None else param(o_name, c.offset, (ch, "offset"), "reflex_offset", ch)
+        terms, used = [], []
+        for ch in channels:
+            _, _, _, neg_default, signal = REFLEX_TERMS[(kind, ch)]
+            c = getattr(r, ch)
+            channel = f"{self.muscle_id(source, side)}.{signal}" if kind == "muscle" else f"{source}.{signal}"
+            neg = neg_default if c.allow_negative is None else c.allow_negative
+            terms.append((channel, gains[ch], offsets[ch], neg, 1 if kind == "muscle" else -1))
+            used += [gains[ch]] + ([offsets[ch]] if isinstance(offsets[ch], str) else [])
+        constant = ""
+        if r.constant is not None:
+            constant = param("C0", r.constant, ("constant",), "reflex_constant", "constant")
+            used.append(constant)
+        v = self.neuron(target, side, self.motor_population())
+        self.add_edge(node, v, rule=rule, action="reflex", sign=0, parameters=tuple(used), states=tuple(states),
+                      terms=tuple(terms), constant=constant, delay=r.delay, clamp=(r.min, r.max),
+                      reflex_kind=kind if terms else "feedforward")
 
     def motor_population(self) -> str:
         return next(p for p, d in self.spec.populations.items() if d.kind == "motor")

@@ -40,10 +40,10 @@ from compiler.plant_step import (
     sense_function,
 )
 from netspec.errors import Diagnostic, Location, SpecError
-from netspec.registry import GAIT_STATES
 from netspec.models import Side
 from netspec.plant import PlantSpec, load_plant
 from netspec.priors import Prior
+from netspec.registry import GAIT_STATES
 from netspec.scenario import ScenarioSpec, load_scenario
 from runtime.initial_state import apply_offsets, read_sto, set_initial_load
 from runtime.measures import Evaluation, Evaluator, trajectory_of
