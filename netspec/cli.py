@@ -76,7 +76,12 @@ def cmd_check(args: argparse.Namespace) -> int:
                 from runtime.initial_state import read_sto
 
                 read_sto(base / scenario.initial_state.file, plant)
-                print(f"{path}: ok (scenario: {scenario.duration:g} s at {scenario.dt * 1e3:g} ms)")
+                from runtime.measures import check_measures
+
+                bad = check_measures(scenario.measures, plant, scenario._positions, scenario._source)
+                if bad:
+                    raise SpecError(bad)
+                print(f"{path}: ok (scenario: {scenario.duration:g} s at {scenario.dt * 1e3:g} ms, {len(scenario.measures)} measures)")
                 continue
             circuit = expand(load_spec(path))
         except SpecError as exc:

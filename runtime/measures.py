@@ -163,37 +163,11 @@ class Evaluator:
         self._lopt = np.array([m.optimal_fiber_length for m in ms])
         self._vmax = np.array([m.max_contraction_velocity for m in ms])
 
-    # ---------------------------------------------------------------- checks
     def _where(self, *path: str | int) -> Location:
-        loc = self._pos.lookup(("measures", *path)) if self._pos is not None else None
-        return loc or Location(self._source)
+        return _where(self._pos, self._source, *path)
 
     def _check(self) -> None:
-        diags: list[Diagnostic] = []
-
-        def need(name: str, known: list[str], code: str, what: str, *path: str | int) -> None:
-            if name not in known:
-                diags.append(Diagnostic(code, f"unknown {what} {name!r}{did_you_mean(name, known)}",
-                                        self._where(*path), allowed_list(known)))
-
-        bodies = [b for b in self.plant.bodies if b != "ground"]
-        for i, m in enumerate(self.measures):
-            if isinstance(m, GaitMeasure):
-                for j, b in enumerate(m.base_bodies):
-                    need(b, bodies, "unknown-body", "body", i, "base_bodies", j)
-            elif isinstance(m, BodyMeasure):
-                need(m.body, bodies, "unknown-body", "body", i, "body")
-                if not (m.position or m.velocity or m.acceleration):
-                    diags.append(Diagnostic("bad-value", "a body measure needs a position, velocity or acceleration band",
-                                            self._where(i), "position, velocity, acceleration"))
-            elif isinstance(m, DofLimitMeasure):
-                for j, d in enumerate(m.dofs):
-                    need(d, self.coords, "unknown-coordinate", "coordinate", i, "dofs", j)
-            elif isinstance(m, EffortMeasure):
-                for pattern in m.slow_twitch_ratios:
-                    if not any(fnmatch.fnmatchcase(x, pattern) for x in self.muscles):
-                        diags.append(Diagnostic("unknown-muscle", f"the pattern {pattern!r} matches no muscle of the plant",
-                                                self._where(i, "slow_twitch_ratios", pattern), allowed_list(self.muscles)))
+        diags = check_measures(self.measures, self.plant, self._pos, self._source)
         if diags:
             raise SpecError(diags)
 
@@ -470,6 +444,49 @@ class Evaluator:
         end = float(tr.time[-1]) if len(tr.time) else 0.0
         left = 0.0 if tr.complete else max(0.0, min(tr.duration, ref_end) - end)
         return avg + m.peak_error_limit * left, {"error": avg, "time_left": left, "channels": len(self.references[i])}
+
+
+def _where(positions: Positions | None, source: str, *path: str | int) -> Location:
+    loc = positions.lookup(("measures", *path)) if positions is not None else None
+    return loc or Location(source)
+
+
+def check_measures(measures: list, plant: PlantSpec, positions: Positions | None = None,
+                   source: str = "<scenario>") -> list[Diagnostic]:
+    """Names in the measures that the plant lacks (bodies, coordinates, muscle patterns), and
+    body measures without a band, each located in the scenario file."""
+    diags: list[Diagnostic] = []
+    coords, muscles = list(plant.coordinates), list(plant.muscles)
+
+    def need(name: str, known: list[str], code: str, what: str, *path: str | int) -> None:
+        if name not in known:
+            diags.append(Diagnostic(code, f"unknown {what} {name!r}{did_you_mean(name, known)}",
+                                    _where(positions, source, *path), allowed_list(known)))
+
+    bodies = [b for b in plant.bodies if b != "ground"]
+    for i, m in enumerate(measures):
+        if isinstance(m, GaitMeasure):
+            for j, b in enumerate(m.base_bodies):
+                need(b, bodies, "unknown-body", "body", i, "base_bodies", j)
+        elif isinstance(m, BodyMeasure):
+            need(m.body, bodies, "unknown-body", "body", i, "body")
+            if not (m.position or m.velocity or m.acceleration):
+                diags.append(Diagnostic("bad-value", "a body measure needs a position, velocity or acceleration band",
+                                        _where(positions, source, i), "position, velocity, acceleration"))
+        elif isinstance(m, DofLimitMeasure):
+            for j, d in enumerate(m.dofs):
+                need(d, coords, "unknown-coordinate", "coordinate", i, "dofs", j)
+        elif isinstance(m, EffortMeasure):
+            for pattern in m.slow_twitch_ratios:
+                if not any(fnmatch.fnmatchcase(x, pattern) for x in muscles):
+                    diags.append(Diagnostic("unknown-muscle", f"the pattern {pattern!r} matches no muscle of the plant",
+                                            _where(positions, source, i, "slow_twitch_ratios", pattern), allowed_list(muscles)))
+        elif isinstance(m, MimicMeasure):
+            path = Path(source).resolve().parent / m.file
+            if not path.exists():
+                diags.append(Diagnostic("io-error", f"no reference trajectory {m.file}", _where(positions, source, i, "file"),
+                                        "a trajectories.npz of netspec simulate or an OpenSim .sto, relative to the scenario"))
+    return diags
 
 
 def read_sto_table(path: Path, where: Location) -> dict[str, tuple[np.ndarray, np.ndarray]]:
