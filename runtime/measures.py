@@ -153,7 +153,7 @@ class Evaluator:
         self.muscles = list(plant.muscles)
         self.mass = sum(b.mass for b in plant.bodies.values())
         self.weight = self.mass * abs(plant.gravity[1])
-        self._pos, self._source = positions, source
+        self._pos, self._source, self._base = positions, source, Path(base)
         self._check()
         self._signals = self._signal_function(pins)
         self._mapped: tuple[int, ca.Function] | None = None
@@ -167,7 +167,7 @@ class Evaluator:
         return _where(self._pos, self._source, *path)
 
     def _check(self) -> None:
-        diags = check_measures(self.measures, self.plant, self._pos, self._source)
+        diags = check_measures(self.measures, self.plant, self._base, self._pos, self._source)
         if diags:
             raise SpecError(diags)
 
@@ -451,7 +451,7 @@ def _where(positions: Positions | None, source: str, *path: str | int) -> Locati
     return loc or Location(source)
 
 
-def check_measures(measures: list, plant: PlantSpec, positions: Positions | None = None,
+def check_measures(measures: list, plant: PlantSpec, base: Path, positions: Positions | None = None,
                    source: str = "<scenario>") -> list[Diagnostic]:
     """Names in the measures that the plant lacks (bodies, coordinates, muscle patterns), and
     body measures without a band, each located in the scenario file."""
@@ -482,8 +482,7 @@ def check_measures(measures: list, plant: PlantSpec, positions: Positions | None
                     diags.append(Diagnostic("unknown-muscle", f"the pattern {pattern!r} matches no muscle of the plant",
                                             _where(positions, source, i, "slow_twitch_ratios", pattern), allowed_list(muscles)))
         elif isinstance(m, MimicMeasure):
-            path = Path(source).resolve().parent / m.file
-            if not path.exists():
+            if not (base / m.file).exists():
                 diags.append(Diagnostic("io-error", f"no reference trajectory {m.file}", _where(positions, source, i, "file"),
                                         "a trajectories.npz of netspec simulate or an OpenSim .sto, relative to the scenario"))
     return diags
