@@ -5,7 +5,10 @@ time without stopping at a fall (the cost per step is what is measured; whether 
 reported alongside), with the scenario's plant substeps (2: contact at 0.5 ms). Goal (issue 5):
 at least 20x real time on one core (10 s in 0.5 s).
 
-    python benchmarks/closed_loop.py [--json] [--duration S]
+    python benchmarks/closed_loop.py [--json] [--duration S] [--scenario FILE --params FILE.par]
+
+(``--scenario specs/scenarios/ong2019_walk.yaml --params specs/params/ong_best.par``: the Ong 2019
+controller with SCONE's five-state gait machine.)
 """
 
 from __future__ import annotations
@@ -27,11 +30,13 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--duration", type=float, default=10.0)
+    ap.add_argument("--scenario", default=str(ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"))
+    ap.add_argument("--params", default=str(ROOT.parent / "shared" / "reference" / "dirusso2023" / "import" / "initializations" / "spinal.par"))
     args = ap.parse_args()
     t0 = time.perf_counter()
-    loop = ClosedLoop(ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml")
+    loop = ClosedLoop(args.scenario)
     setup = time.perf_counter() - t0
-    table = apply(loop.table, read_par(ROOT.parent / "shared" / "reference" / "dirusso2023" / "import" / "initializations" / "spinal.par"))
+    table = apply(loop.table, read_par(args.params))
     r = loop.run(table, args.duration, stop_on_fall=False)
     loop.close()
     steps = len(r.time)

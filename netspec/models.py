@@ -181,8 +181,8 @@ class GaitMachine(Strict):
     one given becomes a parameter named by ``naming.gait`` (fixed when the prior is a constant).
 
     With machine ``scone`` a leg's load is its contact force in body weights and its sagittal
-    position is its foot's (``foot`` body) centre of mass minus the pelvis's (the parent body of
-    the thigh, ``thigh``), forward positive, in leg lengths. Transitions, checked once per control
+    position is the centre of mass of its ``foot`` body (the talus) minus the pelvis's (the parent
+    body of the ``thigh``), forward positive, in leg lengths. Transitions, checked once per control
     step on the current plant state (``self``: this leg, ``other``: the contralateral one):
     EarlyStance -> Liftoff if other is loaded (load > stance_load_threshold) and this foot is behind
     it (``pos < other pos``), else -> LateStance if ``pos < late_stance_threshold``; LateStance ->
@@ -208,8 +208,10 @@ class GaitMachine(Strict):
     leg_length: float | None = Field(
         None, gt=0, description="m (SCONE's override_leg_length); default: the sum of the body-origin distances from "
         "the foot up to the thigh, as SCONE measures it")
-    foot: str = Field("calcn", description="foot body, without the side suffix")
-    thigh: str = Field("femur", description="upper leg body, without the side suffix (its parent is the base)")
+    foot: str = Field("talus", description="the leg's lower body, whose centre of mass is the foot position, without "
+                      "the side suffix (SCONE's leg_lower_body: by default the body two below the thigh, the talus)")
+    thigh: str = Field("femur", description="the leg's upper body, without the side suffix (SCONE's leg_upper_body; "
+                       "its parent, the pelvis, is the base)")
 
 
 class ReflexChannel(Strict):

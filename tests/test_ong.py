@@ -234,7 +234,7 @@ def test_scenario_table_is_the_90_rows_of_ong_best(loop):
     pf = read_par(PAR)
     assert loop.table.names == tuple(r.name for r in pf.rows) or set(loop.table.names) == {r.name for r in pf.rows}
     assert match(pf, loop.table).summary() == {"matched": 90, "scenario": 0, "removed": 0, "unmatched": 0, "missing": 0}
-    assert loop.machine is not None and loop.machine.leg_lengths[0] == pytest.approx(0.8896, abs=1e-3)
+    assert loop.machine is not None and loop.machine.leg_lengths[0] == pytest.approx(0.8248, abs=1e-3)
 
 
 def test_short_replay_steps_through_scone_states(loop):
@@ -247,3 +247,15 @@ def test_short_replay_steps_through_scone_states(loop):
     assert changes(right) == [E, L, LO, SW]
     assert changes(left) == [SW, LA, E]
     assert np.all(r.excitation >= 0.01) and np.all(r.excitation <= 1.0)
+
+
+# ------------------------------------------------------------------ the paper's circuit
+
+
+def test_paper_circuit_keeps_the_two_state_machine_and_its_parameters(paper_circuit):
+    assert paper_circuit.graph.graph["gait"] is None  # the closed loop's two-state default
+    scone = compile_spec(SPECS / "examples" / "dirusso2023_scone_gait.yaml")
+    assert scone.graph.graph["gait"]["machine"] == "scone"
+    assert scone.graph.graph["gait"]["stance_load_threshold"] == ("const", 0.1)
+    assert scone.graph.graph["gait"]["swing_load_threshold"] == ("const", 0.1)  # SCONE: defaults to stance's
+    assert scone.parameters.names == paper_circuit.parameters.names  # SCONE's defaults add no parameter
