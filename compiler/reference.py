@@ -63,8 +63,16 @@ class ReferenceNetwork:
         self.motor_index = motors
         src, dst, par, gain, gates, kind, mot = [], [], [], [], [], [], []
         self.balance = []
-        for u, v, d in g.edges(data=True):
+        self.reflexes = []  # direct reflexes: (motor, probe block, gain, gate events, C0, terms, lo, hi)
+        for u, v, key, d in g.edges(keys=True, data=True):
             side = g.nodes[v]["side"]
+            if d["action"] == "reflex":
+                terms = [(ch, line, pidx[gname], pidx[o] if isinstance(o, str) else None, o, neg, sign)
+                         for (ch, line), (_, gname, o, neg, sign) in zip(lay.reflex_input[key], d["terms"], strict=True)]
+                block = {"feedforward": 0, "muscle": 1, "dof": 2}[d["reflex_kind"]]
+                self.reflexes.append((motors[v], block, d["gain"], [lay.event_index(side, st) for st in d["states"]],
+                                      pidx[d["constant"]] if d["constant"] else None, terms, *d["clamp"]))
+                continue
             if d["action"] in ("excite", "inhibit", "pattern"):
                 src.append(out_index[u])
                 dst.append(self.index[v])
@@ -134,6 +142,19 @@ class ReferenceNetwork:
             angle, rate = self.delayed(x, s, a_ch, a_line), self.delayed(x, s, r_ch, r_line)
             for k, (p0, kp, kv), gain, gates in self.balance:
                 u_bal[k] += gain * min(1.0, sum(e[j] for j in gates)) * (p[kp] * (p[p0] - angle) - p[kv] * rate)
+        u_dir = np.zeros(m)
+        for k, block, gain, gates, c0, rterms, lo, hi in self.reflexes:
+            total = p[c0] if c0 is not None else 0.0
+            for ch, line, kg, ko, o, neg, sign in rterms:
+                signal = self.delayed(x, s, ch, line)
+                offset = p[ko] if ko is not None else o
+                t = p[kg] * (signal - offset) if sign > 0 else p[kg] * (offset - signal)
+                total += t if neg or t > 0 else 0.0
+            total = total if lo is None else max(total, lo)
+            total = total if hi is None else min(total, hi)
+            term = gain * (min(1.0, sum(e[j] for j in gates)) if gates else 1.0) * total
+            u_dir[k] += term
+            (u_cpg, u_ref, u_bal)[block][k] += term
         x_next = np.empty_like(x)
         x_next[:n] = self.decay * y + (1.0 - self.decay) * u
         # oscillators: RK4 of eq. 6, wrapped, reset on heel strike
@@ -160,5 +181,7 @@ class ReferenceNetwork:
             o = ACTIVATIONS[g.nodes[mn]["activation"]].fn(y_next[self.index[mn]], np)
             if k in self.balance_targets:
                 o = max(0.0, u_bal[k] + o)
+            if any(r[0] == k for r in self.reflexes):
+                o = o + u_dir[k]
             exc[k] = min(max(o, MIN_EXCITATION), 1.0)
         return x_next, exc, np.concatenate([u_cpg, u_ref, u_bal])

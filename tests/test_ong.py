@@ -259,3 +259,32 @@ def test_paper_circuit_keeps_the_two_state_machine_and_its_parameters(paper_circ
     assert scone.graph.graph["gait"]["stance_load_threshold"] == ("const", 0.1)
     assert scone.graph.graph["gait"]["swing_load_threshold"] == ("const", 0.1)  # SCONE: defaults to stance's
     assert scone.parameters.names == paper_circuit.parameters.names  # SCONE's defaults add no parameter
+
+
+def test_compiled_reflexes_match_the_numpy_reference(ong):
+    """1000 steps of random signals and random gait states: the compiled step against the
+    reference semantics written from the graph (compiler/reference.py)."""
+    from compiler.build import build
+    from compiler.reference import ReferenceNetwork
+
+    net = lower(ong, dt=0.001)
+    step = build(net).stepper()
+    ref = ReferenceNetwork(ong, dt=0.001)
+    lay = net.layout
+    rng = np.random.default_rng(3)
+    p = ong.parameters.values() * rng.uniform(0.5, 1.5, len(lay.parameters))
+    s = rng.uniform(0.5, 1.3, len(lay.sensors))
+    step.reset(p, s)
+    x = ref.init(p, s)
+    worst = 0.0
+    for _ in range(1000):
+        s = np.clip(s + rng.normal(0, 0.05, len(s)), -1, 2)
+        e = np.zeros(len(lay.events))
+        for side in ("right", "left"):
+            e[lay.event_index(side, GAIT_STATES[rng.integers(5)])] = 1
+        step.sensors[:] = s
+        step.events[:] = e
+        step.step()
+        x, exc, probes = ref.step(x, s, e, p)
+        worst = max(worst, np.abs(step.excitation - exc).max(), np.abs(step.probes - probes).max())
+    assert worst < 1e-9
