@@ -305,6 +305,22 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_imitate(args: argparse.Namespace) -> int:
+    from runtime.imitation import imitate
+
+    if args.method == "ipopt":
+        options = {"hessian": args.hessian, "max_iter": args.max_iter, "max_wall_time": args.max_time}
+    else:
+        options = {"max_evals": args.max_evals, "max_wall_time": args.max_time, "sigma0": args.sigma, "seed": args.seed,
+                   "popsize": args.popsize}
+    s = imitate(args.scenario, args.reference, args.init, args.out, args.method, list(args.freeze or []),
+                tuple(args.window) if args.window else None, args.target, compiled=not args.no_compile, **options)
+    print(f"wrote {args.out}/best.par, best.yaml, summary.json: {s['method']} J {s['objective_start']:.6g} -> {s['objective']:.6g} "
+          f"(rms {s['rms_start']:.4f} -> {s['rms']:.4f}) over {s['free_parameters']} parameters, {s['iterations']} iterations, "
+          f"{s['wall_time']:.1f} s ({s['status']})")
+    return 0
+
+
 def cmd_schema(args: argparse.Namespace) -> int:
     from netspec.docgen import json_schema
 
@@ -399,6 +415,28 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, help="worker processes (default: one per core)")
     p.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
     p.set_defaults(func=cmd_optimize)
+
+    p = sub.add_parser("imitate", help="fit the network to a recorded run's excitations without the plant (eq. 12)")
+    p.add_argument("scenario", help="scenario spec (.yaml): its network and plant")
+    p.add_argument("--reference", required=True, metavar="RUN_DIR_OR_NPZ", help="a `netspec simulate` folder or its trajectories.npz")
+    p.add_argument("--init", required=True, metavar="FILE.par", help="start from this parameter file (.par or .yaml)")
+    p.add_argument("--out", required=True, help="output folder (best.par, best.yaml, summary.json)")
+    p.add_argument("--method", choices=("ipopt", "cma"), default="ipopt", help="IPOPT on the exact gradient (default) or CMA-ES")
+    p.add_argument("--freeze", action="extend", nargs="+", metavar="PATTERN",
+                   help="keep these parameters at their start value: globs over names, or @reflex, @cpg, @balance")
+    p.add_argument("--window", nargs=2, type=float, metavar=("T0", "T1"), help="score the steps from T0 to T1 s (default: all)")
+    p.add_argument("--target", choices=("excitation", "activation"), default="excitation",
+                   help="the reference's excitations (eq. 12, default) or its activations")
+    p.add_argument("--hessian", choices=("limited-memory", "gauss-newton", "exact"), default="limited-memory",
+                   help="IPOPT's Hessian (default limited-memory; exact is for short windows)")
+    p.add_argument("--max-iter", type=int, default=500, help="IPOPT iterations (default 500)")
+    p.add_argument("--max-evals", type=int, default=4000, help="CMA-ES evaluations (default 4000)")
+    p.add_argument("--max-time", type=float, help="wall-clock limit of the solve, s")
+    p.add_argument("--sigma", type=float, default=1.0, help="CMA-ES initial step, in prior standard deviations (default 1)")
+    p.add_argument("--popsize", type=int, help="CMA-ES population (default 4 + 3 ln n)")
+    p.add_argument("--seed", type=int, default=1, help="CMA-ES seed (default 1)")
+    p.add_argument("--no-compile", action="store_true", help="run J in CasADi's virtual machine instead of compiled C")
+    p.set_defaults(func=cmd_imitate)
 
     p = sub.add_parser("import-osim", help="import an OpenSim 3 model (.osim) into a plant spec")
     p.add_argument("model", help="the .osim file")
