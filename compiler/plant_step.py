@@ -53,23 +53,33 @@ class LoweredPlant:
     dt: float
     pins: dict[str, Pin]
     step: ca.Function
-    fiber_rate: ca.Function
+    fiber_rates: ca.Function
     coordinates: tuple[str, ...]
     muscles: tuple[str, ...]
 
     def equilibrium(self, q: np.ndarray, activation: float | np.ndarray) -> np.ndarray:
-        """Fiber lengths at which every fiber is at rest (force equilibrium) at posture ``q``."""
-        acts = np.broadcast_to(np.asarray(activation, float), (len(self.muscles),))
-        out = np.zeros(len(self.muscles))
-        for i, name in enumerate(self.muscles):
-            m = self.plant.muscles[name]
-            lo, hi = Thelen(m).min_fiber_length, 3.0 * m.optimal_fiber_length
-            for _ in range(100):  # the fiber velocity falls as the fiber lengthens: bisect
-                mid = 0.5 * (lo + hi)
-                v = float(self.fiber_rate(q, acts[i], mid, i))
-                lo, hi = (mid, hi) if v > 0 else (lo, mid)
-            out[i] = 0.5 * (lo + hi)
-        return out
+        """Fiber lengths at which every fiber is at rest (force equilibrium) at posture ``q``.
+
+        The fiber velocity falls as the fiber lengthens, so each muscle's root is bisected, all
+        muscles at once: 100 halvings of [minimum length, 3 optimal lengths].
+        """
+        nm = len(self.muscles)
+        acts = np.broadcast_to(np.asarray(activation, float), (nm,)).copy()
+        lo = np.array([Thelen(self.plant.muscles[m]).min_fiber_length for m in self.muscles])
+        hi = np.array([3.0 * self.plant.muscles[m].optimal_fiber_length for m in self.muscles])
+        q = np.ascontiguousarray(q, float)
+        mid, v = np.zeros(nm), np.zeros(nm)
+        buf, trigger = self.fiber_rates.buffer()
+        for i, arr in enumerate((q, acts, mid)):
+            buf.set_arg(i, memoryview(arr))
+        buf.set_res(0, memoryview(v))
+        for _ in range(100):
+            mid[:] = 0.5 * (lo + hi)
+            trigger()
+            up = v > 0
+            lo = np.where(up, mid, lo)
+            hi = np.where(up, hi, mid)
+        return 0.5 * (lo + hi)
 
 
 def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: dict[str, Pin] | None = None) -> LoweredPlant:
@@ -105,14 +115,11 @@ def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: di
     step = ca.Function("plant_step", [q, qd, ms, u],
                        [tau, ca.vertcat(*nxt), ca.vertcat(*sensors), ca.vertcat(grf["r"], grf["l"]), tau_muscles],
                        ["q", "qdot", "muscles", "excitation"], ["tau", "muscles_next", "sensors", "grf", "tau_muscles"])
-    # fiber velocity of muscle i at rest (qdot = 0), for the equilibrium
-    a_s, l_s, i_s = ca.SX.sym("a"), ca.SX.sym("lce"), ca.SX.sym("i")
-    rates = ca.vertcat(*(Thelen(plant.muscles[m]).fiber_velocity(a_s, l_s, lengths[k]) for k, m in enumerate(muscles)))
-    pick = ca.SX(0)
-    for k in range(nm):
-        pick = ca.if_else(i_s == k, rates[k], pick)
-    fiber_rate = ca.Function("fiber_rate", [q, a_s, l_s, i_s], [pick])
-    return LoweredPlant(plant, dt, pins, step, fiber_rate, tuple(names), tuple(muscles))
+    # every fiber's velocity at rest (qdot = 0), for the equilibrium
+    a_v, l_v = ca.SX.sym("a", nm), ca.SX.sym("lce", nm)
+    rates = ca.vertcat(*(Thelen(plant.muscles[m]).fiber_velocity(a_v[k], l_v[k], lengths[k]) for k, m in enumerate(muscles)))
+    fiber_rates = ca.Function("fiber_rates", [q, a_v, l_v], [rates])
+    return LoweredPlant(plant, dt, pins, step, fiber_rates, tuple(names), tuple(muscles))
 
 
 def sense_function(plant: PlantSpec, pins: dict[str, Pin]) -> ca.Function:
