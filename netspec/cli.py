@@ -427,7 +427,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--window", nargs=2, type=float, metavar=("T0", "T1"), help="score the steps from T0 to T1 s (default: all)")
     p.add_argument("--target", choices=("excitation", "activation"), default="excitation",
                    help="the reference's excitations (eq. 12, default) or its activations")
-    p.add_argument("--hessian", choices=("limited-memory", "gauss-newton", "exact"), default="limited-memory",
+    p.add_argument("--hessian", choices=("limited-memory", "exact"), default="limited-memory",
                    help="IPOPT's Hessian (default limited-memory; exact is for short windows)")
     p.add_argument("--max-iter", type=int, default=500, help="IPOPT iterations (default 500)")
     p.add_argument("--max-evals", type=int, default=4000, help="CMA-ES evaluations (default 4000)")

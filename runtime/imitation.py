@@ -16,7 +16,7 @@ network that has been driven by the reference up to then, as in the closed loop.
 
 Both solvers work on the same normalized variables ``z = (p - p_start) / s`` (``s`` the priors'
 standard deviations) of the free parameters, with the priors' bounds: IPOPT with the exact
-gradient and a limited-memory (default), Gauss-Newton or exact Hessian, and CMA-ES (``cma``).
+gradient and a limited-memory Hessian (or CasADi's exact one), and CMA-ES (``cma``).
 """
 
 from __future__ import annotations
@@ -49,10 +49,10 @@ from runtime.closed_loop import plant_signals
 #: what a reference trajectory must hold
 REQUIRED = ("time", "q", "qdot", "activation", "fiber_length", "excitation", "coordinates", "muscles", "plant_muscles")
 TARGETS = ("excitation", "activation")
-HESSIANS = ("limited-memory", "gauss-newton", "exact")
+HESSIANS = ("limited-memory", "exact")
 
 
-def _bad(msg: str, where: str, allowed: str = "", code: str = "bad-reference") -> SpecError:
+def _bad(msg: str, where: str, allowed: str = "", code: str = "bad-value") -> SpecError:
     return SpecError([Diagnostic(code, msg, Location(where), allowed)])
 
 
@@ -62,8 +62,8 @@ def load_trajectory(path: str | Path) -> tuple[dict[str, np.ndarray], str]:
     Raises
     ------
     SpecError
-        ``io-error`` when there is no such file, ``bad-reference`` when it is not an npz or lacks
-        an array the imitation needs.
+        ``io-error`` when there is no such file or it is not an npz archive, ``missing-key`` when
+        it lacks an array the imitation needs, ``bad-value`` for arrays of the wrong shape.
     """
     p = Path(path)
     if p.is_dir():
@@ -71,15 +71,17 @@ def load_trajectory(path: str | Path) -> tuple[dict[str, np.ndarray], str]:
     where = str(p)
     if not p.exists():
         raise _bad("no such file", where, "a run folder of `netspec simulate` or its trajectories.npz", "io-error")
+    if not zipfile.is_zipfile(p):
+        raise _bad("not an npz archive", where, "trajectories.npz written by `netspec simulate`", "io-error")
     try:
         with np.load(p, allow_pickle=False) as z:
             data = {k: z[k] for k in z.files}
     except (OSError, ValueError, zipfile.BadZipFile) as exc:
-        raise _bad(f"not a readable npz file ({exc})", where, "trajectories.npz written by `netspec simulate`") from None
+        raise _bad(f"not a readable npz archive ({exc})", where, "trajectories.npz written by `netspec simulate`", "io-error") from None
     missing = [k for k in REQUIRED if k not in data]
     if missing:
         raise _bad(f"the trajectory lacks {', '.join(missing)}", where,
-                   f"arrays {', '.join(REQUIRED)} (re-run `netspec simulate` to record them)")
+                   f"arrays {', '.join(REQUIRED)} (re-run `netspec simulate` to record them)", "missing-key")
     n = len(data["time"])
     if n < 2:
         raise _bad(f"the trajectory has {n} sample(s)", where, "at least 2 control steps")
@@ -158,18 +160,18 @@ class Imitation:
             raise _bad(f"unknown target {target!r}", "<command line>", ", ".join(TARGETS), "bad-value")
         data, where = load_trajectory(path)
         lay, plant = self.layout, self.plant
-        for key, expected, what in (("coordinates", list(plant.coordinates), "the plant's coordinates"),
-                                    ("plant_muscles", list(plant.muscles), "the plant's muscles"),
-                                    ("muscles", list(lay.muscles), "the network's muscles")):
+        for key, expected, what, code in (("coordinates", list(plant.coordinates), "the plant's coordinates", "unknown-coordinate"),
+                                          ("plant_muscles", list(plant.muscles), "the plant's muscles", "unknown-muscle"),
+                                          ("muscles", list(lay.muscles), "the network's muscles", "unknown-muscle")):
             got = [str(x) for x in data[key]]
             if got != expected:
                 raise _bad(f"the reference's {key} {got} differ from {what} in {self.scenario}", where,
-                           f"a trajectory of this scenario: {expected}", "reference-mismatch")
+                           f"a trajectory of this scenario: {expected}", code)
         t = np.asarray(data["time"], float)
         dt = self.spec.dt
         if len(t) > 1 and not np.allclose(np.diff(t), dt, rtol=1e-6, atol=1e-9):
             raise _bad(f"the reference is not sampled at the scenario's control step {dt:g} s", where,
-                       "a trajectory of this scenario", "reference-mismatch")
+                       "a trajectory of this scenario")
         t0, t1 = (float(t[0]), float(t[-1])) if window is None else (float(window[0]), float(window[1]))
         if not (t0 < t1 and t0 >= t[0] - 1e-9 and t0 <= t[-1]):
             raise _bad(f"window {t0:g} to {t1:g} s does not lie in the reference ({t[0]:g} to {t[-1]:g} s)",
@@ -313,10 +315,9 @@ class ImitationProblem:
         s, e = ca.MX.sym("sensors", len(lay.sensors), n), ca.MX.sym("events", len(lay.events), n)
         tgt, w = ca.MX.sym("target", len(lay.motors), n), ca.MX.sym("weight", len(lay.motors), n)
         _, exc, _ = rollout_function(lowered, n)(lowered.init(p, s0), s, e, p)
-        res = ca.sqrt(w) * (tgt - exc)
-        j = ca.sumsqr(res)
+        j = ca.sum1(ca.sum2(w * (tgt - exc) ** 2))
         args, names = [p, s0, s, e, tgt, w], ["p", "sensors0", "sensors", "events", "target", "weight"]
-        self._graph = {"J": j, "residual": ca.vec(res), "args": args}
+        self._graph = {"J": j, "args": args}
         f_j = ca.Function("imitation_J", args, [j], names, ["J"])
         f_e = ca.Function("imitation_excitation", [p, s0, s, e], [exc], names[:4], ["excitation"])
         self.build_seconds, self.backend = 0.0, "casadi-vm"
@@ -325,7 +326,6 @@ class ImitationProblem:
             funcs, info = compile_functions([f_j, f_j.jacobian()], cache=cache)
             f_j = funcs["imitation_J"]
             self.build_seconds, self.backend = time.perf_counter() - t0, info.backend
-        self._cache = cache
         data = [ca.DM(ref.sensors0), ca.DM(ref.sensors), ca.DM(ref.events), ca.DM(ref.target), ca.DM(ref.weight)]
         self._data = data
         pp = ca.MX.sym("p", len(lay.parameters))
@@ -373,20 +373,22 @@ class ImitationProblem:
         return math.sqrt(j / max(1, self.ref.n_scored * self.ref.target.shape[0]))
 
     # ------------------------------------------------------------------ solvers
-    def _zp(self) -> tuple[ca.MX, ca.MX, ca.MX]:
+    def _zp(self) -> tuple[ca.MX, ca.MX]:
         z = ca.MX.sym("z", self.n_free)
         p = ca.MX(ca.DM(self.start))
         p[self.free] = ca.DM(self.start[self.free]) + ca.DM(self.scale) * z
-        return z, p, ca.MX.sym("par", 0)
+        return z, p
 
     def solve_ipopt(self, hessian: str = "limited-memory", max_iter: int = 500, tol: float = 1e-8,
                     max_wall_time: float | None = None, print_level: int = 0) -> Result:
-        """IPOPT on the exact gradient; ``hessian`` ``limited-memory`` (L-BFGS), ``gauss-newton``
-        (``2 R^T R`` of the residuals' Jacobian ``R``) or ``exact`` (CasADi's second derivatives,
-        in its virtual machine: affordable for short windows only)."""
+        """IPOPT on the exact gradient; ``hessian`` ``limited-memory`` (L-BFGS) or ``exact``
+        (CasADi's second derivatives in its virtual machine). ``exact`` costs minutes to build and
+        seconds per evaluation for a few hundred steps, and on the paper's circuit gives NaN: the
+        Ia receptor's ``sqrt(max(0, v))`` has an infinite slope at 0, and forward derivatives
+        through the delay lines multiply it by zero (docs/imitation.md)."""
         if hessian not in HESSIANS:
             raise _bad(f"unknown Hessian {hessian!r}", "<command line>", ", ".join(HESSIANS), "bad-value")
-        z, p, par = self._zp()
+        z, p = self._zp()
         opts: dict = {"print_time": False, "ipopt.print_level": print_level, "ipopt.sb": "yes",
                       "ipopt.max_iter": max_iter, "ipopt.tol": tol}
         if max_wall_time is not None:
@@ -398,10 +400,7 @@ class ImitationProblem:
             opts["ipopt.hessian_approximation"] = "exact"
         else:
             f = self.J_of_p(p)
-            if hessian == "limited-memory":
-                opts["ipopt.hessian_approximation"] = "limited-memory"
-            else:
-                opts["hess_lag"] = self._gauss_newton(z, p, par)
+            opts["ipopt.hessian_approximation"] = "limited-memory"
         history: list[tuple[float, float]] = []
         t0 = time.perf_counter()
         best = [math.inf]
@@ -423,17 +422,6 @@ class ImitationProblem:
         calls = st.get("n_call_nlp_f", 0) + st.get("n_call_nlp_grad_f", 0)
         return Result("ipopt", self.full(zs), j_start, j_end, int(st.get("iter_count", 0)), int(calls), wall,
                       str(st.get("return_status", "")), history, {"hessian": hessian})
-
-    def _gauss_newton(self, z: ca.MX, p: ca.MX, par: ca.MX) -> ca.Function:
-        args = self._graph["args"]
-        # in CasADi's virtual machine: the C of this Jacobian (forward sweeps through the fold) is
-        # tens of MB, more than gcc compiles in minutes
-        jac = ca.Function("imitation_residual_jacobian", args, [ca.jacobian(self._graph["residual"], args[0])])
-        r = jac(p, *self._data)[:, self.free] @ ca.diag(ca.DM(self.scale))
-        lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", 0)
-        h = ca.triu(2.0 * lam_f * ca.mtimes(r.T, r))
-        return ca.Function("imitation_hess_lag", [z, par, lam_f, lam_g], [h],
-                           ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
 
     def solve_cma(self, sigma0: float = 1.0, max_evals: int = 4000, max_wall_time: float | None = None,
                   popsize: int | None = None, seed: int = 1, target: float | None = None) -> Result:
