@@ -2,7 +2,10 @@
 and to our plant from the same initial state. If both plants move alike, the difference from
 the paper lies in the controller's semantics; if they part, in the plant.
 
-    python scripts/replay_in_opensim.py [--params FILE] [--duration S] [--json]
+    python scripts/replay_in_opensim.py [--scenario FILE] [--params FILE] [--duration S] [--json]
+
+(``--scenario specs/scenarios/ong2019_walk.yaml --params specs/params/ong_best.par``: the Ong 2019
+controller's excitations.)
 """
 
 from __future__ import annotations
@@ -27,11 +30,12 @@ REF = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import"
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--scenario", default=str(ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"))
     ap.add_argument("--params", default=str(REF / "initializations" / "spinal.par"))
     ap.add_argument("--duration", type=float, default=0.6)
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
-    loop = ClosedLoop(ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml")
+    loop = ClosedLoop(args.scenario)
     table = apply(loop.table, read_params(args.params))
     r = loop.run(table, args.duration, stop_on_fall=False)
     q0 = np.array(r.info["q0"])
