@@ -251,7 +251,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
                 "excitation": r.excitation, "probes": r.probes, "activation": r.activation, "fiber_length": r.fiber_length,
                 "neurons": r.neurons, "neuron_names": np.array(loop.layout.neurons),
                 "coordinates": np.array(loop.names), "muscles": np.array(loop.layout.muscles),
-                "plant_muscles": np.array(loop.lowered_plant.muscles), "probe_names": np.array(loop.layout.probes)}
+                "plant_muscles": np.array(loop.lowered_plant.muscles), "probe_names": np.array(loop.layout.probes),
+                "gait_state": r.gait_state, "sides": np.array(list(loop.circuit.spec.sides.names))}
         buf = io.BytesIO()
         np.savez_compressed(buf, **data)
         report = None
