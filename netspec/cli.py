@@ -307,6 +307,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
 
 
 def cmd_imitate(args: argparse.Namespace) -> int:
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # CMA-ES's eigendecompositions: see docs/imitation.md
     from runtime.imitation import imitate
 
     if args.method == "ipopt":

@@ -161,12 +161,17 @@ class Imitation:
         data, where = load_trajectory(path)
         lay, plant = self.layout, self.plant
         for key, expected, what, code in (("coordinates", list(plant.coordinates), "the plant's coordinates", "unknown-coordinate"),
-                                          ("plant_muscles", list(plant.muscles), "the plant's muscles", "unknown-muscle"),
-                                          ("muscles", list(lay.muscles), "the network's muscles", "unknown-muscle")):
+                                          ("plant_muscles", list(plant.muscles), "the plant's muscles", "unknown-muscle")):
             got = [str(x) for x in data[key]]
             if got != expected:
                 raise _bad(f"the reference's {key} {got} differ from {what} in {self.scenario}", where,
-                           f"a trajectory of this scenario: {expected}", code)
+                           f"a trajectory of this scenario's plant: {expected}", code)
+        # the reference's excitations are in its own network's order (another controller's, e.g. Ong 2019's)
+        ref_muscles = [str(x) for x in data["muscles"]]
+        lacking = [m for m in lay.muscles if m not in ref_muscles]
+        if lacking:
+            raise _bad(f"the reference's muscles {ref_muscles} lack the network's {lacking}", where,
+                       "excitations of every muscle the network drives", "unknown-muscle")
         t = np.asarray(data["time"], float)
         dt = self.spec.dt
         if len(t) > 1 and not np.allclose(np.diff(t), dt, rtol=1e-6, atol=1e-9):
@@ -195,7 +200,7 @@ class Imitation:
         ms0[0::2], ms0[1::2] = act0, self.lowered_plant.equilibrium(q[:, 0], act0)
         sensors0 = np.array(self.signals(q[:, 0], qd[:, 0], ms0, stance[:, 0])[0]).ravel()
         to_net = [list(plant.muscles).index(m) for m in lay.muscles]
-        exc = np.asarray(data["excitation"][:n].T, float)
+        exc = np.asarray(data["excitation"][:n][:, [ref_muscles.index(m) for m in lay.muscles]].T, float)
         goal = exc if target == "excitation" else np.asarray(data["activation"][:n][:, to_net].T, float)
         weight = np.broadcast_to((t[:n] >= t0 - 0.5 * dt).astype(float), goal.shape).copy()
         return Reference(where, target, t[:n], sensors0, sensors, events, goal, weight, exc, (t0, float(t[n - 1])))
@@ -242,11 +247,15 @@ class Result:
     #: (seconds since the start, best objective so far), one entry per iteration
     history: list[tuple[float, float]] = field(default_factory=list)
     options: dict = field(default_factory=dict)
+    #: processor time of the solve (robust to other load on the machine), and of it in J and dJ/dp
+    cpu_time: float = 0.0
+    evaluation_cpu_time: float = 0.0
 
     def summary(self) -> dict:
         return {"method": self.method, "objective_start": self.objective_start, "objective": self.objective,
                 "iterations": self.iterations, "evaluations": self.evaluations, "wall_time": self.wall_time,
-                "status": self.status, **self.options}
+                "cpu_time": self.cpu_time, "evaluation_cpu_time": self.evaluation_cpu_time, "status": self.status,
+                **self.options}
 
 
 class _Monitor(ca.Callback):
@@ -413,15 +422,17 @@ class ImitationProblem:
         opts["iteration_callback"] = monitor
         solver = ca.nlpsol("imitation", "ipopt", {"x": z, "f": f}, opts)
         j_start = self.objective(np.zeros(self.n_free))
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         sol = solver(x0=np.zeros(self.n_free), lbx=self.lower, ubx=self.upper)
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
         st = solver.stats()
         zs = np.array(sol["x"]).ravel()
         j_end = self.objective(zs)
-        calls = st.get("n_call_nlp_f", 0) + st.get("n_call_nlp_grad_f", 0)
-        return Result("ipopt", self.full(zs), j_start, j_end, int(st.get("iter_count", 0)), int(calls), wall,
-                      str(st.get("return_status", "")), history, {"hessian": hessian})
+        n_f, n_g = int(st.get("n_call_nlp_f", 0)), int(st.get("n_call_nlp_grad_f", 0))
+        in_f = float(st.get("t_proc_nlp_f", 0.0)) + float(st.get("t_proc_nlp_grad_f", 0.0)) + float(st.get("t_proc_nlp_hess_l", 0.0))
+        return Result("ipopt", self.full(zs), j_start, j_end, int(st.get("iter_count", 0)), n_f + n_g, wall,
+                      str(st.get("return_status", "")), history,
+                      {"hessian": hessian, "objective_calls": n_f, "gradient_calls": n_g}, cpu, in_f)
 
     def solve_cma(self, sigma0: float = 1.0, max_evals: int = 4000, max_wall_time: float | None = None,
                   popsize: int | None = None, seed: int = 1, target: float | None = None) -> Result:
@@ -441,18 +452,21 @@ class ImitationProblem:
         t0 = time.perf_counter()
         es = cma.CMAEvolutionStrategy(np.zeros(self.n_free), sigma0, opts)
         best_z, best_j = np.zeros(self.n_free), j_start
+        c0, in_f = time.process_time(), 0.0
         while not es.stop():
             xs = es.ask()
+            c1 = time.process_time()
             fs = [self.objective(x) for x in xs]
+            in_f += time.process_time() - c1
             es.tell(xs, fs)
             k = int(np.argmin(fs))
             if fs[k] < best_j:
                 best_z, best_j = np.array(xs[k]), fs[k]
             history.append((time.perf_counter() - t0, best_j))
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
         stop = ", ".join(f"{k}" for k in es.stop())
         return Result("cma", self.full(best_z), j_start, best_j, int(es.countiter), int(es.countevals), wall, stop,
-                      history, {"sigma0": sigma0, "popsize": int(es.popsize), "seed": seed})
+                      history, {"sigma0": sigma0, "popsize": int(es.popsize), "seed": seed}, cpu, in_f)
 
     def solve(self, method: str = "ipopt", **options: object) -> Result:
         """:meth:`solve_ipopt` or :meth:`solve_cma`."""

@@ -71,6 +71,14 @@ def test_sensors_and_events_of_a_recorded_run_are_the_closed_loops(imitation, re
     assert ref.events[lay.event_index("right", "heel_strike"), 0] == 0.0  # no event on the first step
 
 
+def test_a_reference_of_another_network_order_is_matched_by_muscle_name(imitation, recorded, tmp_path):
+    npz = recorded[0] / "trajectories.npz"
+    d = dict(np.load(npz))
+    order = np.arange(len(d["muscles"]))[::-1]
+    np.savez(tmp_path / "r.npz", **{**d, "muscles": d["muscles"][order], "excitation": d["excitation"][:, order]})
+    assert np.array_equal(imitation.reference(tmp_path / "r.npz").target, imitation.reference(npz).target)
+
+
 def test_the_network_replays_the_recorded_excitations_exactly(imitation, problem):
     ref, table = problem
     prob = imitation.problem(ref, table, compiled=False)
@@ -171,7 +179,7 @@ def test_imitate_command_errors_are_located_with_exit_code_2(recorded, tmp_path,
         np.savez(ref, **_npz(npz, fiber_length=None))
     elif case == "muscles":
         d = _npz(npz)
-        np.savez(ref, **_npz(npz, muscles=d["muscles"][::-1]))
+        np.savez(ref, **_npz(npz, muscles=np.array(["nobody_r", *d["muscles"][1:]])))
     elif case == "coordinates":
         d = _npz(npz)
         np.savez(ref, **_npz(npz, coordinates=np.array([f"x{i}" for i in range(len(d["coordinates"]))])))
