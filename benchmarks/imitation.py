@@ -104,7 +104,7 @@ def main() -> int:
         else:
             pf = from_table(im.circuit.parameters, source="priors")
         table = apply(im.circuit.parameters, pf, strict=True, removed=im.circuit.removed)
-        ref = im.reference(reference, args.target, tuple(args.window))
+        ref = im.reference(reference, args.target, tuple(args.window), np.array([table[n].value for n in im.layout.parameters]))
         t1 = time.perf_counter()
         prob = im.problem(ref, table, args.freeze, compiled=not args.no_compile)
         setup_s = time.perf_counter() - t1

@@ -36,6 +36,7 @@ from compiler import compile_spec
 from compiler.batch import rollout_function
 from compiler.build import compile_functions
 from compiler.expand import Circuit
+from compiler.gait_states import scone_machine
 from compiler.lower import LoweredNetwork, lower
 from compiler.params import ParameterTable
 from compiler.plant_step import lower_plant, sense_function
@@ -140,21 +141,29 @@ class Imitation:
         n, nm = len(self.plant.coordinates), len(self.plant.muscles)
         q, qd = ca.SX.sym("q", n), ca.SX.sym("qdot", n)
         ms, prev = ca.SX.sym("muscles", 2 * nm), ca.SX.sym("stance_prev", len(sides))
+        p = ca.SX.sym("p", len(lay.parameters))
+        gait = self.circuit.graph.graph.get("gait")  # as ClosedLoop builds it
+        self.machine = None if gait is None or gait["machine"] == "load" else scone_machine(
+            gait, self.plant, lp.pins, [sd.suffix for sd in sides.values()], lay.parameters, str(base / spec.network))
         sig = plant_signals(self.plant, sense_function(self.plant, lp.pins), lay, sides, spec.stance_threshold,
-                            q, qd, ms, prev, self.scenario)
-        self.signals = ca.Function("plant_signals", [q, qd, ms, prev], [sig.sensors, sig.events, sig.stance])
+                            q, qd, ms, prev, self.scenario, self.machine, p)
+        self.signals = ca.Function("plant_signals", [q, qd, ms, prev, p], [sig.sensors, sig.events, sig.stance])
+        #: parameters the gait events depend on (a gait machine's thresholds): the events are
+        #: computed once, from the start's values, so these are held there
+        self.gait_parameters = tuple(n for n, d in zip(lay.parameters, ca.which_depends(sig.events, p, 1, False), strict=True) if d)
         missing = [m for m in lp.muscles if m not in lay.muscles]
         if missing:
             raise _bad(f"the network drives no motoneuron for the plant's muscles {missing}", self.scenario,
                        "a network whose muscles and sides cover the plant's", "unknown-muscle")
 
-    def reference(self, path: str | Path, target: str = "excitation",
-                  window: tuple[float, float] | None = None) -> Reference:
+    def reference(self, path: str | Path, target: str = "excitation", window: tuple[float, float] | None = None,
+                  p: np.ndarray | None = None) -> Reference:
         """The network's inputs along a recorded trajectory, and the target to imitate.
 
         ``target``: ``excitation`` (eq. 12: the reference's excitations) or ``activation`` (the
         reference's activations, what SCONE's MimicMeasure compares). ``window`` ``(t0, t1)`` in s:
-        the steps scored; the network runs from the first step up to ``t1``.
+        the steps scored; the network runs from the first step up to ``t1``. ``p``: the network's
+        parameters for a gait machine's thresholds (default: the spec's values).
         """
         if target not in TARGETS:
             raise _bad(f"unknown target {target!r}", "<command line>", ", ".join(TARGETS), "bad-value")
@@ -186,19 +195,21 @@ class Imitation:
         nm = len(plant.muscles)
         ms = np.empty((2 * nm, n))
         ms[0::2], ms[1::2] = data["activation"][:n].T, data["fiber_length"][:n].T
-        sides = len(self.circuit.spec.sides.names)
-        mapped = self.signals.map(n)
-        # stance depends on the state alone; the first step's "previous stance" is its own (no event at 0)
-        _, _, stance = mapped(q, qd, ms, np.zeros((sides, n)))
-        stance = np.array(stance)
-        prev = np.hstack([stance[:, :1], stance[:, :-1]])
-        sensors, events, _ = (np.array(v) for v in mapped(q, qd, ms, prev))
-        # the delay lines start filled with the sensors at the initial state and SCONE's first
-        # equilibrium (activation ``initial_state.activation``), as ClosedLoop.run fills them
+        pv = self.circuit.parameters.values() if p is None else np.asarray(p, float)
+        # as ClosedLoop.run: the delay lines start filled with the sensors at the initial state and
+        # SCONE's first equilibrium (activation ``initial_state.activation``); the first step's
+        # previous gait state is the one found at the start (from Unknown for SCONE's machine), so
+        # no event fires on it; then each step's state is the next one's previous state
         act0 = self.spec.initial_state.activation
         ms0 = np.empty(2 * nm)
         ms0[0::2], ms0[1::2] = act0, self.lowered_plant.equilibrium(q[:, 0], act0)
-        sensors0 = np.array(self.signals(q[:, 0], qd[:, 0], ms0, stance[:, 0])[0]).ravel()
+        prev = np.full(len(self.circuit.spec.sides.names), -1.0 if self.machine is not None else 0.0)
+        s0, _, state = self.signals(q[:, 0], qd[:, 0], ms0, prev, pv)
+        sensors0 = np.array(s0).ravel()
+        sensors, events = np.empty((len(lay.sensors), n)), np.empty((len(lay.events), n))
+        for k in range(n):  # sequential: a gait machine's state carries over
+            sk, ek, state = self.signals(q[:, k], qd[:, k], ms[:, k], state, pv)
+            sensors[:, k], events[:, k] = np.array(sk).ravel(), np.array(ek).ravel()
         to_net = [list(plant.muscles).index(m) for m in lay.muscles]
         exc = np.asarray(data["excitation"][:n][:, [ref_muscles.index(m) for m in lay.muscles]].T, float)
         goal = exc if target == "excitation" else np.asarray(data["activation"][:n][:, to_net].T, float)
@@ -207,8 +218,9 @@ class Imitation:
 
     def problem(self, ref: Reference, table: ParameterTable, freeze: Sequence[str] = (), compiled: bool = True,
                 cache: Path | None = None) -> ImitationProblem:
-        """The least-squares problem of ``ref`` over the network parameters of ``table`` not frozen."""
-        return ImitationProblem(self.lowered, ref, table, freeze, compiled, cache)
+        """The least-squares problem of ``ref`` over the network parameters of ``table`` not frozen
+        (nor read by the gait machine: :attr:`gait_parameters`)."""
+        return ImitationProblem(self.lowered, ref, table, freeze, compiled, cache, self.gait_parameters)
 
 
 def free_parameters(table: ParameterTable, names: Sequence[str], freeze: Sequence[str]) -> list[int]:
@@ -300,10 +312,10 @@ class ImitationProblem:
     """
 
     def __init__(self, lowered: LoweredNetwork, ref: Reference, table: ParameterTable, freeze: Sequence[str] = (),
-                 compiled: bool = True, cache: Path | None = None) -> None:
+                 compiled: bool = True, cache: Path | None = None, held: Sequence[str] = ()) -> None:
         lay = lowered.layout
         self.lowered, self.ref, self.names = lowered, ref, lay.parameters
-        self.free = free_parameters(table, lay.parameters, freeze)
+        self.free = [i for i in free_parameters(table, lay.parameters, freeze) if lay.parameters[i] not in set(held)]
         if not self.free:
             raise _bad("every parameter is frozen", "<command line>", "fewer --freeze patterns", "bad-value")
         rows = [table[n] for n in lay.parameters]
@@ -512,7 +524,7 @@ def imitate(scenario: str | Path, reference: str | Path, init: str | Path, out: 
     im = Imitation(scenario)
     pf = read_params(init)
     table = apply(im.circuit.parameters, pf, strict=True, removed=im.circuit.removed)
-    ref = im.reference(reference, target, window)
+    ref = im.reference(reference, target, window, np.array([table[n].value for n in im.layout.parameters]))
     prob = im.problem(ref, table, freeze, compiled)
     res = prob.solve(method, **options)
     best = best_parameters(pf, table, res.p, prob.names)
@@ -521,7 +533,7 @@ def imitate(scenario: str | Path, reference: str | Path, init: str | Path, out: 
     summary = {
         "scenario": str(scenario), "reference": ref.path, "init": str(init), "target": target,
         "window": list(ref.window), "steps": ref.n_steps, "scored_steps": ref.n_scored, "freeze": list(freeze),
-        "free_parameters": prob.n_free, "clipped_to_bounds": prob.clipped,
+        "free_parameters": prob.n_free, "held_gait_parameters": list(im.gait_parameters), "clipped_to_bounds": prob.clipped,
         **res.summary(), "rms_start": prob.rms(res.objective_start), "rms": prob.rms(res.objective),
         "backend": prob.backend, "build_seconds": prob.build_seconds, "total_seconds": time.perf_counter() - t0,
     }

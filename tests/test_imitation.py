@@ -86,6 +86,22 @@ def test_the_network_replays_the_recorded_excitations_exactly(imitation, problem
     assert prob.objective(np.zeros(prob.n_free)) < 1e-20
 
 
+def test_with_scones_gait_machine_the_replay_is_exact_too(tmp_path):
+    """The paper's circuit with SCONE's five-state machine: gait states carry over from step to step."""
+    scenario = ROOT / "specs" / "scenarios" / "dirusso2023_walk_scone_gait.yaml"
+    if not scenario.exists():
+        pytest.skip("no scenario with SCONE's gait machine in this checkout")
+    assert main(["simulate", str(scenario), "--params", str(SPINAL), "--out", str(tmp_path), "--duration", "0.3",
+                 "--no-report"]) == 0
+    im = Imitation(scenario)
+    assert im.machine is not None
+    table = apply(im.circuit.parameters, read_params(SPINAL))
+    ref = im.reference(tmp_path, p=table.values())
+    prob = im.problem(ref, table, compiled=False)
+    assert not set(prob.free_names) & set(im.gait_parameters)
+    np.testing.assert_allclose(prob.excitation(prob.start), ref.excitation, rtol=0, atol=1e-12)
+
+
 def test_gradient_matches_central_differences(imitation, problem):
     ref, table = problem
     rng = np.random.default_rng(3)
