@@ -77,6 +77,10 @@ def test_a_reference_of_another_network_order_is_matched_by_muscle_name(imitatio
     order = np.arange(len(d["muscles"]))[::-1]
     np.savez(tmp_path / "r.npz", **{**d, "muscles": d["muscles"][order], "excitation": d["excitation"][:, order]})
     assert np.array_equal(imitation.reference(tmp_path / "r.npz").target, imitation.reference(npz).target)
+    # activations as the target: the plant's order turned into the network's
+    act = imitation.reference(npz, target="activation").target
+    plant = [str(m) for m in d["plant_muscles"]]
+    assert np.array_equal(act, d["activation"][:, [plant.index(m) for m in imitation.layout.muscles]].T)
 
 
 def test_the_network_replays_the_recorded_excitations_exactly(imitation, problem):
