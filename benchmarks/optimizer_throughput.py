@@ -2,18 +2,20 @@
 
 Three measurements in one run, on the same machine:
 
-1. the closed-loop benchmark: one walk of the paper's scenario with spinal.par for
-   ``--duration`` s, run and scored in this process, never stopping at a fall; 2 / its wall time
-   is what two workers could reach if nothing else cost anything;
+1. the closed loop alone: one run of the paper's scenario with spinal.par for up to
+   ``--duration`` s (it stops at the fall, as candidates do), run and scored in this process;
+   2 / its wall time is what two workers could reach on such candidates if nothing else cost;
 2. the optimizer on one worker in this process (``serial``): ``--generations`` generations of
    ``--popsize`` candidates around spinal.par, every evaluation ``--duration`` s long (candidates
    that fall stop early, as in a real run);
 3. the same optimization (same seed, so the same candidates) on a pool of 2 worker processes.
 
-Reported: evaluations per second of each, the pool's speed-up over one worker, its efficiency
-against the ideal 2x, and the optimizer's own overhead: the share of its wall time spent
-outside evaluations (sampling, CMA-ES update, checkpoint and artefact writes). Goal (issue 6):
-overhead at most 10 %.
+Each optimization runs one untimed warm-up generation first (workers start and build their
+closed loop then). Reported: evaluations per second of each, the pool's speed-up over one worker,
+its efficiency against the ideal 2x, the optimizer's own overhead (the share of its wall time
+spent outside evaluating a generation: sampling, the CMA-ES update, checkpoint and artefact
+writes; goal, issue 6: at most 10 %), and the workers' idle share while a generation is evaluated
+(inter-process transfers and waiting for the slowest candidate of a generation).
 
     python benchmarks/optimizer_throughput.py [--json] [--generations 3] [--popsize 20] [--duration 2]
 """
@@ -22,11 +24,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import tempfile
 import time
 from pathlib import Path
 
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as `netspec optimize` (see docs/imitation.md)
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
@@ -39,21 +43,25 @@ INIT = ROOT / "specs" / "params" / "spinal.par"
 
 
 def optimize(executor: str, workers: int, args: argparse.Namespace, folder: Path) -> dict:
-    s = Settings(scenario=str(SCENARIO), init=str(INIT), generations=args.generations, popsize=args.popsize,
+    """``--generations`` timed generations after one untimed warm-up generation (the workers
+    start, import and build their closed loop during the first)."""
+    s = Settings(scenario=str(SCENARIO), init=str(INIT), generations=args.generations + 1, popsize=args.popsize,
                  duration=args.duration, seed=3)
     opt = Optimization(s, folder / executor)
     try:
-        t0 = time.perf_counter()
-        summary = opt.run(None, executor=executor, workers=workers)
-        wall = time.perf_counter() - t0
+        opt.run(None, executor=executor, workers=workers)
+        hist = opt.state["history"][1:]
     finally:
         opt.close()
-    return {"evaluations": summary["evaluations"], "evaluations_per_second": round(summary["evaluations_per_second"], 3),
-            "optimizer_overhead": round(summary["optimizer_overhead"], 4),
-            "optimizer_seconds": round(summary["optimizer_seconds"], 3),
-            "evaluation_seconds": round(summary["evaluation_seconds"], 3),
-            "wall_including_setup_and_final_replay_s": round(wall, 2),
-            "best": summary["best"]["objective"], "falls": summary["falls"]}
+    evals = sum(args.popsize for _ in hist)
+    wall = sum(h["seconds"] + h["write_seconds"] for h in hist)
+    in_map = sum(h["map_seconds"] for h in hist)
+    worker_busy = sum(h["eval_wall"] for h in hist)  # summed over the workers
+    return {"evaluations": evals, "evaluations_per_second": round(evals / wall, 3),
+            "optimizer_overhead": round(1 - in_map / wall, 4),
+            "seconds": round(wall, 3), "in_evaluations_s": round(in_map, 3),
+            "worker_idle_share": round(1 - worker_busy / (workers * in_map), 4) if in_map > 0 else None,
+            "best": min(h["best"] for h in hist), "falls": sum(h["falls"] for h in hist)}
 
 
 def main() -> int:
@@ -68,9 +76,10 @@ def main() -> int:
     table = apply(loop.table, read_params(INIT), removed=loop.circuit.removed)
     loop.run(table, 0.1)  # warm
     t0 = time.perf_counter()
-    r = loop.run(table, args.duration, stop_on_fall=False)
+    r = loop.run(table, args.duration)  # stops at a fall, as candidates do
     loop.score(r, args.duration)
     closed = time.perf_counter() - t0
+    simulated = float(len(r.time) * loop.spec.dt)
     loop.close()
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -78,7 +87,7 @@ def main() -> int:
         pool = optimize("process", 2, args, Path(tmp))
     ideal = 2.0 / closed
     out = {
-        "closed_loop": {"simulated_s": args.duration, "run_and_score_s": round(closed, 4),
+        "closed_loop": {"simulated_s": simulated, "run_and_score_s": round(closed, 4),
                         "evaluations_per_second_one_core": round(1.0 / closed, 3),
                         "ideal_evaluations_per_second_two_workers": round(ideal, 3)},
         "serial": serial, "process_2_workers": pool,

@@ -273,16 +273,37 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
 
 def cmd_optimize(args: argparse.Namespace) -> int:
-    from runtime.executors import EXECUTORS, check_executor
+    # one BLAS thread in this process and in the workers (inherited): CMA-ES's eigendecompositions
+    # of a 256 x 256 covariance slow down many times with OpenBLAS threads on a busy machine
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    from runtime.executors import EXECUTORS, check_executor, make_executor
     from runtime.optimize import Optimization, Settings, print_line
 
     try:
         check_executor(args.executor)
     except ValueError as exc:
         raise SpecError([Diagnostic("bad-value", str(exc), Location("<command line>"), EXECUTORS)]) from None
-    if args.generations < 1 or (args.popsize is not None and args.popsize < 2) or args.sigma <= 0:
-        raise SpecError([Diagnostic("bad-value", "--generations must be at least 1, --popsize at least 2 and --sigma positive",
-                                    Location("<command line>"))])
+    import math
+
+    bad = []
+    if args.generations < 1:
+        bad.append("--generations must be at least 1")
+    if args.popsize is not None and args.popsize < 2:
+        bad.append("--popsize must be at least 2")
+    if not (math.isfinite(args.sigma) and args.sigma > 0):
+        bad.append("--sigma must be a positive number")
+    if args.seed < 0:
+        bad.append("--seed must be 0 or more")
+    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
+        bad.append("--duration must be a positive number of seconds")
+    if args.workers is not None and args.workers < 1:
+        bad.append("--workers must be at least 1")
+    out = Path(args.out)
+    parent = next((p for p in (out, *out.parents) if p.exists()), Path("."))
+    if not os.access(parent, os.W_OK) or (out.exists() and not out.is_dir()):
+        bad.append(f"--out {args.out} cannot be written (nearest existing folder: {parent})")
+    if bad:
+        raise SpecError([Diagnostic("bad-value", b, Location("<command line>")) for b in bad])
     settings = Settings(scenario=args.scenario, init=args.init, generations=args.generations, popsize=args.popsize,
                         sigma=args.sigma, seed=args.seed, freeze=list(args.freeze or []), duration=args.duration,
                         init_std=args.init_std)
@@ -291,7 +312,11 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     print(f"{'resuming' if args.resume else 'starting'} {args.out}: {len(opt.free)} of {len(opt.table)} parameters free, "
           f"population {st['es'].popsize}, generation {st['generation']} of {settings.generations}", file=sys.stderr)
     try:
-        summary = opt.run(print_line, executor=args.executor, workers=args.workers)
+        try:
+            executor = make_executor(args.executor, args.workers)
+        except (ValueError, RuntimeError) as exc:  # a Dask cluster that cannot be used
+            raise SpecError([Diagnostic("bad-value", str(exc), Location("<command line>"), EXECUTORS)]) from None
+        summary = opt.run(print_line, executor=executor)
     except KeyboardInterrupt:
         print(f"interrupted after generation {opt.state['generation']}; continue with --resume", file=sys.stderr)
         return 130

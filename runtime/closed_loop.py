@@ -276,6 +276,7 @@ class ClosedLoop:
         a["x"][:] = np.array(self.init_fn(a["p"], a["sensors0"])).ravel()
         # ... then set each activation to the controller's first output and equilibrate again
         a["force"][:] = 0.0
+        a["noise"][:] = 0.0  # the first output must not see the previous run's last noise sample
         if self.machine is not None:  # SCONE finds each leg's state from Unknown at its first update
             a["prev"][:] = -1.0
         self._trigger()

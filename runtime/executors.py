@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 import time
 import traceback
 from collections.abc import Sequence
@@ -54,6 +55,7 @@ class EvalResult:
 
 
 _LOOPS: dict[tuple, object] = {}  # per worker process: problem key -> (ClosedLoop, table)
+_LOCK = threading.Lock()  # one evaluation at a time per process (a closed loop is not thread-safe)
 
 
 def _loop_for(problem: Problem) -> tuple:
@@ -72,6 +74,11 @@ def _loop_for(problem: Problem) -> tuple:
 
 def evaluate_one(problem: Problem, x: Sequence[float]) -> EvalResult:
     """Simulate and score one candidate; never raises (a failure is a result with a reason)."""
+    with _LOCK:
+        return _evaluate_one(problem, x)
+
+
+def _evaluate_one(problem: Problem, x: Sequence[float]) -> EvalResult:
     t0 = time.perf_counter()
     try:
         loop, table = _loop_for(problem)
@@ -115,12 +122,34 @@ class ProcessExecutor:
     name = "process"
 
     def __init__(self, workers: int | None = None) -> None:
-        self.workers = workers or max(1, (os.cpu_count() or 1))
+        self.workers = workers or usable_cores()
         self.pool = ProcessPoolExecutor(self.workers, mp_context=get_context("spawn"))
 
     def map(self, problem: Problem, xs: Sequence[np.ndarray]) -> list[EvalResult]:
-        futures = [self.pool.submit(evaluate_one, problem, list(map(float, x))) for x in xs]
-        return [f.result() for f in futures]
+        """Evaluate ``xs`` in order. A worker that dies (a crash in native code, the OOM killer)
+        breaks the pool: it is rebuilt and the unfinished candidates are submitted again; a
+        candidate that breaks the pool twice is a failed evaluation."""
+        from concurrent.futures.process import BrokenProcessPool
+
+        xs = [list(map(float, x)) for x in xs]
+        out: list[EvalResult | None] = [None] * len(xs)
+        strikes = [0] * len(xs)
+        while any(r is None for r in out):
+            todo = [i for i, r in enumerate(out) if r is None]
+            futures = {i: self.pool.submit(evaluate_one, problem, xs[i]) for i in todo}
+            broken = False
+            for i, f in futures.items():
+                try:
+                    out[i] = f.result()
+                except BrokenProcessPool:
+                    broken = True
+                    strikes[i] += 1
+                    if strikes[i] >= 2:
+                        out[i] = EvalResult(FAILED_OBJECTIVE, failed="the worker process died during the evaluation")
+            if broken:
+                self.pool.shutdown(cancel_futures=True)
+                self.pool = ProcessPoolExecutor(self.workers, mp_context=get_context("spawn"))
+        return out  # type: ignore[return-value]
 
     def close(self) -> None:
         self.pool.shutdown(cancel_futures=True)
@@ -144,7 +173,13 @@ class DaskExecutor:
             self.client = Client(self.cluster)
         else:
             self.client = Client(address)
-        self.workers = max(1, len(self.client.scheduler_info().get("workers", {})))
+        info = self.client.scheduler_info().get("workers", {})
+        threaded = [w for w, d in info.items() if d.get("nthreads", 1) > 1]
+        if threaded:
+            self.close()
+            raise ValueError(f"Dask workers with more than one thread ({', '.join(threaded)}): a closed loop is not "
+                             "thread-safe; start them with `dask worker ADDRESS --nthreads 1 --nworkers N`")
+        self.workers = max(1, len(info))
 
     def map(self, problem: Problem, xs: Sequence[np.ndarray]) -> list[EvalResult]:
         futures = self.client.map(evaluate_one, [problem] * len(xs), [list(map(float, x)) for x in xs], pure=False)
@@ -154,6 +189,14 @@ class DaskExecutor:
         self.client.close()
         if self.cluster is not None:
             self.cluster.close()
+
+
+def usable_cores() -> int:
+    """Cores this process may run on (affinity and cgroup-pinned sets, not the machine's count)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not on Linux
+        return max(1, os.cpu_count() or 1)
 
 
 EXECUTORS = "serial, process, dask (a local cluster), dask://HOST:PORT"

@@ -464,7 +464,14 @@ def check_measures(measures: list, plant: PlantSpec, base: Path, positions: Posi
                                     _where(positions, source, *path), allowed_list(known)))
 
     bodies = [b for b in plant.bodies if b != "ground"]
+    seen: dict[str, int] = {}
     for i, m in enumerate(measures):
+        label = m.name or m.kind
+        if label in seen:
+            diags.append(Diagnostic("duplicate-name", f"two measures are named {label!r} (measures {seen[label]} and {i}): "
+                                    "their terms would be reported as one", _where(positions, source, i),
+                                    "a unique name per measure (the default is the kind)"))
+        seen.setdefault(label, i)
         if isinstance(m, GaitMeasure):
             for j, b in enumerate(m.base_bodies):
                 need(b, bodies, "unknown-body", "body", i, "base_bodies", j)
@@ -477,6 +484,11 @@ def check_measures(measures: list, plant: PlantSpec, base: Path, positions: Posi
             for j, d in enumerate(m.dofs):
                 need(d, coords, "unknown-coordinate", "coordinate", i, "dofs", j)
         elif isinstance(m, EffortMeasure):
+            for x in muscles:
+                hits = [p for p in m.slow_twitch_ratios if fnmatch.fnmatchcase(x, p)]
+                if len(hits) > 1:  # SCONE refuses this too
+                    diags.append(Diagnostic("bad-value", f"the muscle {x!r} matches several slow-twitch patterns: {hits}",
+                                            _where(positions, source, i, "slow_twitch_ratios", hits[1]), "one pattern per muscle"))
             for pattern in m.slow_twitch_ratios:
                 if not any(fnmatch.fnmatchcase(x, pattern) for x in muscles):
                     diags.append(Diagnostic("unknown-muscle", f"the pattern {pattern!r} matches no muscle of the plant",
@@ -516,5 +528,13 @@ def trajectory_of(run: object, network_muscles: list[str] | tuple[str, ...], pla
     the plant's muscle order)."""
     order = [list(network_muscles).index(m) for m in plant_muscles]
     complete = not (run.fell or run.failed) and len(run.time) > 0
-    return Trajectory(run.time, run.q, run.qdot, run.grf, run.com, run.excitation[:, order], run.activation,
-                      run.fiber_length, duration, complete)
+    tr = Trajectory(run.time, run.q, run.qdot, run.grf, run.com, run.excitation[:, order], run.activation,
+                    run.fiber_length, duration, complete)
+    # a run that failed on a non-finite state may have recorded a few such rows before the check
+    # caught it: score it up to its last finite row, as a run that stopped there
+    finite = np.ones(len(run.time), bool)
+    for arr in (tr.q, tr.qdot, tr.grf, tr.com, tr.excitation, tr.activation, tr.fiber_length):
+        finite &= np.isfinite(arr).all(axis=1)
+    if not finite.all():
+        tr = tr.cut(int(np.argmin(finite)))
+    return tr

@@ -5,12 +5,13 @@ The search runs on the free parameters (those neither fixed by the spec nor froz
 (``init``) or the priors' means, the initial standard deviation of each parameter its prior's
 std times ``sigma``, within the priors' bounds.
 
-After every generation the whole state (the CMA-ES object, numpy's global random state that
-``cma`` samples from, the best candidate, the history, the failure counts) is written to
+After every generation the whole state (the CMA-ES object with its own random generator, the
+best candidate, the history, the failure counts, and what defines the problem: the free names,
+every base value and hashes of the scenario's files) is written to
 ``OUT/checkpoint.pkl`` with an atomic replace, and the artefacts (best.par, best.yaml,
 history.csv, summary.json) are rewritten the same way. A run killed at any moment loses at most
-the generation it was evaluating; ``resume`` continues from the checkpoint and, as evaluations
-are deterministic, reaches the same result as a run that was never interrupted.
+the generation it was evaluating; ``resume`` continues from the checkpoint (refusing one whose settings or problem differ) and,
+as evaluations are deterministic, reaches the same result as a run that was never interrupted.
 """
 
 from __future__ import annotations
@@ -90,6 +91,7 @@ class Optimization:
         if resume and not ck.exists():
             raise SpecError([Diagnostic("io-error", f"no checkpoint to resume in {self.out}", Location(str(ck)),
                                         "the --out folder of an earlier run")])
+        self.settings_scenario = settings.scenario
         self.loop = ClosedLoop(settings.scenario)
         table = self.loop.table
         init_std = {}
@@ -108,11 +110,15 @@ class Optimization:
         self.free = [n for n in candidates if n not in frozen]
         if not self.free:
             raise SpecError([Diagnostic("bad-value", "every parameter is fixed or frozen: nothing to optimize", Location("<command line>"))])
-        self.problem = Problem(str(settings.scenario), dict(zip(table.names, map(float, table.values()), strict=True)),
+        self.problem = Problem(str(Path(settings.scenario).resolve()), dict(zip(table.names, map(float, table.values()), strict=True)),
                                tuple(self.free), settings.duration)
         if resume:
-            with open(ck, "rb") as fh:
-                self.state = pickle.load(fh)
+            try:
+                with open(ck, "rb") as fh:
+                    self.state = pickle.load(fh)
+            except Exception as exc:  # another cma or netspec version, a damaged file
+                raise SpecError([Diagnostic("io-error", f"cannot read the checkpoint: {type(exc).__name__}: {exc}",
+                                            Location(str(ck)), "a checkpoint.pkl written by this version of netspec")]) from None
             old = self.state["settings"].shape()
             new = settings.shape()
             diff = {k: (old[k], new[k]) for k in old if old[k] != new[k]}
@@ -120,6 +126,14 @@ class Optimization:
                 raise SpecError([Diagnostic("bad-value", "the checkpoint was made with other settings: "
                                             + ", ".join(f"{k} {a!r} (now {b!r})" for k, (a, b) in diff.items()),
                                             Location(str(ck)), "the settings of the run being resumed; only --generations may change")])
+            saved = self.state.get("problem")
+            now = self._identity()
+            if saved is not None and saved != now:
+                what = [k for k in ("version", "free", "base", "files") if saved.get(k) != now.get(k)]
+                changed = [n for n in now["files"] if saved.get("files", {}).get(n) != now["files"][n]]
+                raise SpecError([Diagnostic("bad-value", f"the problem changed since the checkpoint ({', '.join(what)}"
+                                            + (f": {', '.join(changed)}" if changed else "") + ")", Location(str(ck)),
+                                            "the scenario, network, plant, state and --init files of the run being resumed")])
             self.state["settings"].generations = settings.generations
             np.random.set_state(self.state["np_random"])
         else:
@@ -138,21 +152,40 @@ class Optimization:
         lo = [None if not math.isfinite(v) else v for v in lo]
         hi = [None if not math.isfinite(v) else v for v in hi]
         x0 = np.clip(x0, [v if v is not None else -np.inf for v in lo], [v if v is not None else np.inf for v in hi])
-        opts = {"seed": settings.seed, "CMA_stds": list(stds), "bounds": [lo, hi], "verbose": -9,
+        # cma samples through opts["randn"]: give it its own generator, seeded here, which is
+        # pickled with the strategy (the checkpoint holds its state; nothing shares it). cma's own
+        # "seed" option only seeds numpy's global generator (and 0 there means "from the clock").
+        rng = np.random.RandomState(settings.seed)
+        opts = {"seed": settings.seed + 1, "randn": rng.randn, "CMA_stds": list(stds), "bounds": [lo, hi], "verbose": -9,
                 "maxiter": 10**9, "tolfun": 0, "tolflatfitness": 10**9, "tolfunhist": 0, "tolstagnation": 10**9}
         if settings.popsize:
             opts["popsize"] = settings.popsize
         es = cma.CMAEvolutionStrategy(list(x0), settings.sigma, opts)
         return {"version": VERSION, "settings": settings, "es": es, "np_random": np.random.get_state(),
                 "generation": 0, "evaluations": 0, "best": None, "history": [], "failures": Counter(),
-                "falls": 0, "elapsed": 0.0, "eval_seconds": 0.0, "free": list(self.free)}
+                "falls": 0, "elapsed": 0.0, "eval_seconds": 0.0, "free": list(self.free),
+                "problem": self._identity()}
+
+    def _identity(self) -> dict:
+        """What the checkpoint's candidates mean: the free names, every base value, and the
+        contents of the files that define the problem."""
+        import hashlib
+
+        files = {}
+        base = self.loop.base
+        for rel in (self.settings_scenario, base / self.loop.spec.plant, base / self.loop.spec.network,
+                    base / self.loop.spec.initial_state.file):
+            path = Path(rel)
+            files[path.name] = hashlib.sha256(path.read_bytes()).hexdigest()[:16]
+        return {"version": VERSION, "free": list(self.free), "base": dict(self.problem.base), "files": files}
 
     # ---------------------------------------------------------------- running
-    def run(self, display: Callable[[str], None] | None = None, executor: str | None = None,
+    def run(self, display: Callable[[str], None] | None = None, executor: str | object | None = None,
             workers: int | None = None) -> dict:
-        """Run generations until ``settings.generations``; returns the summary."""
+        """Run generations until ``settings.generations``; returns the summary. ``executor`` is a
+        name for :func:`~runtime.executors.make_executor` or an executor (closed at the end)."""
         st, es = self.state, self.state["es"]
-        ex = make_executor(executor, workers)
+        ex = executor if hasattr(executor, "map") else make_executor(executor, workers)
         try:
             while st["generation"] < self.settings.generations:
                 t0 = time.perf_counter()
@@ -163,13 +196,16 @@ class Optimization:
                 f = [r.objective for r in results]
                 es.tell(xs, f)
                 self._account(xs, results)
+                st["history"][-1]["map_seconds"] = t2 - t1
                 st["generation"] += 1
                 st["np_random"] = np.random.get_state()
                 st["eval_seconds"] += t2 - t1
+                st["history"][-1]["seconds"] = time.perf_counter() - t0  # without this generation's writes
                 st["elapsed"] += time.perf_counter() - t0
                 t3 = time.perf_counter()
                 self._checkpoint()
                 st["elapsed"] += time.perf_counter() - t3  # the write is overhead too (counted from the next checkpoint)
+                st["history"][-1]["write_seconds"] = time.perf_counter() - t3  # (in the file from the next write)
                 if display is not None:
                     display(self.progress_line(f, time.perf_counter() - t0))
         finally:
@@ -190,16 +226,13 @@ class Optimization:
             if r.fell:
                 st["falls"] += 1
         st["evaluations"] += len(results)
-        mean_terms: dict[str, float] = {}
-        for r in results:
-            for k, v in r.terms.items():
-                mean_terms[k] = mean_terms.get(k, 0.0) + v / len(results)
         st["history"].append({
             "generation": st["generation"] + 1, "evaluations": st["evaluations"], "best": float(f.min()),
             "median": float(np.median(f)), "worst": float(f.max()), "best_so_far": st["best"]["objective"],
             "sigma": float(self.state["es"].sigma), "falls": int(sum(r.fell for r in results)),
             "failed": int(sum(bool(r.failed) for r in results)),
             "best_speed": results[i].speed, "eval_wall": float(sum(r.wall_time for r in results)),
+            "seconds": 0.0, "map_seconds": 0.0, "write_seconds": 0.0,
         })
 
     def progress_line(self, f: list[float], gen_seconds: float) -> str:

@@ -90,6 +90,19 @@ def test_gait_measure_by_hand(plant):
     assert r.details["speed"] == pytest.approx(1.0, rel=1e-6)
 
 
+def test_gait_measure_scores_only_the_steps_after_initiation(plant):
+    # 0.5 m/s until 1.5 s, then 1.2 m/s: steps 1-2 are slow but not scored; step 3 (1.2-1.8 s)
+    # averages (0.5 + 1.2) / 2 = 0.85 m/s, 0.15 below the window [1.0, 1.5]: it scores 0.85;
+    # steps 4-6 are in the window and score 1
+    tr = gait_run(plant, 1.0, 3.5, True)
+    ix = list(plant[0].coordinates).index("pelvis_tx")
+    x = np.where(tr.time < 1.5, 0.5 * tr.time, 0.75 + 1.2 * (tr.time - 1.5))
+    tr.q[:, ix], tr.qdot[:, ix], tr.com[:, 0] = x, np.where(tr.time < 1.5, 0.5, 1.2), x
+    r = evaluate(plant, GaitMeasure(kind="gait", min_velocity=1.0, max_velocity=1.5), tr)
+    scored = 0.6 * 0.85 + 0.6 + 0.6 + 0.499
+    assert r.result == pytest.approx(1 - scored / (0.6 * 3 + 0.499), rel=1e-6)
+
+
 def test_gait_measure_counts_the_time_left_after_a_fall(plant):
     m = GaitMeasure(kind="gait", min_velocity=1.09, max_velocity=1.01)
     r = evaluate(plant, m, gait_run(plant, 1.0, 3.5, False))
@@ -264,6 +277,15 @@ def test_unknown_names_are_located_errors(plant, tmp_path):
     for d in err.value.diagnostics:
         assert d.location.file == str(f) and d.location.line > 0
         assert ("haed" in lines[d.location.line - 1]) or ("knee_angel_r" in lines[d.location.line - 1])
+
+
+def test_duplicate_names_and_overlapping_slow_twitch_patterns_are_errors(plant):
+    from runtime.measures import check_measures
+
+    two = [EffortMeasure(kind="effort", measure_type="squared_activation"),
+           EffortMeasure(kind="effort", measure_type="uchida2016", slow_twitch_ratios={"soleus*": 0.8, "*_r": 0.5})]
+    codes = sorted(d.code for d in check_measures(two, plant[0], SPECS))
+    assert codes == ["bad-value", "duplicate-name"], codes
 
 
 def test_unknown_measure_kind_is_a_located_schema_error(tmp_path):

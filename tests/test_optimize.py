@@ -130,6 +130,47 @@ def test_failures_are_counted_by_reason():
         opt.close()
 
 
+def test_seed_zero_is_reproducible():
+    a = Optimization(Settings(scenario=SCENARIO, popsize=4, seed=0), "/nonexistent/a")
+    b = Optimization(Settings(scenario=SCENARIO, popsize=4, seed=0), "/nonexistent/b")
+    try:
+        assert [list(x) for x in a.state["es"].ask()] == [list(x) for x in b.state["es"].ask()]
+    finally:
+        a.close()
+        b.close()
+
+
+def test_resume_refuses_a_changed_problem(tmp_path, capsys):
+    scenario = tmp_path / "walk.yaml"
+    text = (SPECS / "scenarios" / "dirusso2023_walk.yaml").read_text()
+    for name in ("plant", "network"):
+        text = text.replace(f"{name}: ../", f"{name}: {SPECS}/")
+    text = text.replace("file: ../", f"file: {SPECS}/")
+    scenario.write_text(text)
+    out = tmp_path / "run"
+    args = ["optimize", str(scenario), "--out", str(out), "--generations", "1", "--executor", "serial", *SMALL]
+    assert main(args) == 0
+    scenario.write_text(text.replace("fall_height: 0.85", "fall_height: 0.8"))
+    assert main([*args[:5], "2", *args[6:], "--resume"]) == 2
+    err = capsys.readouterr().err
+    assert "the problem changed since the checkpoint" in err and "walk.yaml" in err
+
+
+@pytest.mark.parametrize("bad, message", [
+    (["--duration", "0"], "--duration must be a positive"),
+    (["--duration", "-1"], "--duration must be a positive"),
+    (["--workers", "0"], "--workers must be at least 1"),
+    (["--sigma", "nan"], "--sigma must be a positive"),
+    (["--seed", "-1"], "--seed must be 0 or more"),
+    (["--generations", "0"], "--generations must be at least 1"),
+])
+def test_bad_options_exit_2_before_anything_runs(tmp_path, capsys, bad, message):
+    out = tmp_path / "x"
+    assert main(["optimize", SCENARIO, "--out", str(out), "--executor", "serial", "--init", INIT, *bad]) == 2
+    assert message in capsys.readouterr().err
+    assert not out.exists()
+
+
 def test_command_line_errors_exit_2_and_change_nothing(serial_run, tmp_path, capsys):
     before = (serial_run / "checkpoint.pkl").read_bytes()
     # an existing run without --resume
