@@ -128,7 +128,9 @@ class Optimization:
                                             Location(str(ck)), "the settings of the run being resumed; only --generations may change")])
             saved = self.state.get("problem")
             now = self._identity()
-            if saved is not None and saved != now:
+            if saved is None:  # a checkpoint from before problems were recorded: adopt this one
+                self.state["problem"] = now
+            elif saved != now:
                 what = [k for k in ("version", "free", "base", "files") if saved.get(k) != now.get(k)]
                 changed = [n for n in now["files"] if saved.get("files", {}).get(n) != now["files"][n]]
                 raise SpecError([Diagnostic("bad-value", f"the problem changed since the checkpoint ({', '.join(what)}"
