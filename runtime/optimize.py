@@ -253,6 +253,8 @@ class Optimization:
         self.out.mkdir(parents=True, exist_ok=True)
         atomic_write_bytes(self.out / CHECKPOINT, pickle.dumps(self.state, protocol=pickle.HIGHEST_PROTOCOL))
         self._write_artifacts()
+        if self.state["generation"] % 10 == 0:
+            self._plot()
         self.state["write_seconds"] = self.state.get("write_seconds", 0.0) + time.perf_counter() - t0
 
     def best_table(self) -> object:
@@ -316,34 +318,39 @@ class Optimization:
         self._write_artifacts()
 
     def _plot(self) -> None:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        hist = self.state["history"]
-        if not hist:
-            return
-        gen = [h["generation"] for h in hist]
-        fig, ax = plt.subplots(1, 2, figsize=(10, 3.6), constrained_layout=True)
-        ax[0].plot(gen, [h["best_so_far"] for h in hist], label="best so far")
-        ax[0].plot(gen, [h["best"] for h in hist], ".", ms=3, label="generation best")
-        ax[0].plot(gen, [h["median"] for h in hist], label="generation median", alpha=0.7)
-        ax[0].set_yscale("log")
-        ax[0].set_xlabel("generation")
-        ax[0].set_ylabel("objective")
-        ax[0].legend(fontsize=8)
-        ax[1].plot(gen, [h["sigma"] for h in hist], label="sigma")
-        ax[1].plot(gen, [h["falls"] / max(1, self.state["es"].popsize) for h in hist], label="share of falls")
-        ax[1].set_xlabel("generation")
-        ax[1].legend(fontsize=8)
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=110)
-        plt.close(fig)
-        atomic_write_bytes(self.out / "convergence.png", buf.getvalue())
+        plot_history(self.state["history"], int(self.state["es"].popsize), self.out / "convergence.png")
 
     def close(self) -> None:
         self.loop.close()
+
+
+def plot_history(hist: list[dict], popsize: int, path: Path) -> None:
+    """``convergence.png``: best and median objective, sigma and the share of falls per generation."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    if not hist:
+        return
+    f = lambda k: [float(h[k]) for h in hist]  # noqa: E731  (history.csv rows are strings)
+    gen = f("generation")
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.6), constrained_layout=True)
+    ax[0].plot(gen, f("best_so_far"), label="best so far")
+    ax[0].plot(gen, f("best"), ".", ms=3, label="generation best")
+    ax[0].plot(gen, f("median"), label="generation median", alpha=0.7)
+    ax[0].set_yscale("log")
+    ax[0].set_xlabel("generation")
+    ax[0].set_ylabel("objective")
+    ax[0].legend(fontsize=8)
+    ax[1].plot(gen, f("sigma"), label="sigma")
+    ax[1].plot(gen, [v / max(1, popsize) for v in f("falls")], label="share of falls")
+    ax[1].set_xlabel("generation")
+    ax[1].legend(fontsize=8)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    plt.close(fig)
+    atomic_write_bytes(path, buf.getvalue())
 
 
 def _hms(seconds: float) -> str:
