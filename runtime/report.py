@@ -133,7 +133,13 @@ def make_report(summary: dict, data: dict, plant, frames: int = 120) -> str:  # 
     # stick figure
     anim = _stick_figure(plant, q, t, frames, plt, FuncAnimation, PillowWriter)
     rows = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(_fmt(v))}</td></tr>" for k, v in summary.items()
-                   if k not in ("heel_strikes",))
+                   if k not in ("heel_strikes", "measures"))
+    if summary.get("measures"):
+        m = summary["measures"]
+        terms = "".join(f"<tr><td>{html.escape(name)}</td><td>{html.escape(t['kind'])}</td><td>{_fmt(t['result'])}</td>"
+                        f"<td>{_fmt(t['weighted'])}</td></tr>" for name, t in m["terms"].items())
+        rows += (f"<tr><th>objective</th><td>{_fmt(m['objective'])} (scored to {_fmt(m['scored_until'])} s)"
+                 f"<table><tr><th>measure</th><th>kind</th><th>result</th><th>weighted</th></tr>{terms}</table></td></tr>")
     body = "".join(f"<h2>{html.escape(title)}</h2><img alt='{html.escape(title)}' src='{src}'>" for title, src in images)
     return f"""<!doctype html><html><head><meta charset="utf-8"><title>netspec run</title>
 <style>body{{font-family:Helvetica,Arial,sans-serif;margin:24px;max-width:1400px}} img{{max-width:100%}}
