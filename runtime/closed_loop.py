@@ -302,12 +302,15 @@ class ClosedLoop:
         rng = np.random.default_rng(spec.seed)
         pushes = spec.perturbations
         fell, fall_time, failed, k = False, None, None, 0
+        read, apply, trigger, ftrigger = self.bullet.read, self.bullet.apply, self._trigger, self._ftrigger
+        tau_held, tau_c, tau_l, tau_sub = a["tau_held"], a["tau_c"], a["tau_l"], np.zeros_like(a["tau"])
+        substeps = spec.plant_substeps - 1
         t0 = time.perf_counter()
         for k in range(steps):
             t = k * spec.dt
             if progress is not None and k % 1000 == 0:
                 progress(t)
-            self.bullet.read()
+            read()
             if pushes:
                 a["force"][:] = 0.0
                 for pz in pushes:
@@ -316,7 +319,7 @@ class ClosedLoop:
                         a["force"] += pz.force[:2]
             if spec.sensor_noise:
                 a["noise"][:] = rng.normal(0.0, spec.sensor_noise, len(a["noise"]))
-            self._trigger()
+            trigger()
             # a NaN can hide in the network (the excitation clamp swallows it): check the sums,
             # every 10 steps (a check costs a few us)
             if k % 10 == 0 and not (np.isfinite(a["tau"].sum()) and np.isfinite(a["muscles_next"].sum())
@@ -332,11 +335,13 @@ class ClosedLoop:
                 fell, fall_time = True, t
                 if stop_on_fall:
                     break
-            self.bullet.apply(a["tau"])
-            for _ in range(spec.plant_substeps - 1):  # contact and limits again, muscle forces held
-                self.bullet.read()
-                self._ftrigger()
-                self.bullet.apply(a["tau_held"] + a["tau_c"] + a["tau_l"])
+            apply(a["tau"])
+            for _ in range(substeps):  # contact and limits again, muscle forces held
+                read()
+                ftrigger()
+                np.add(tau_held, tau_c, out=tau_sub)  # (held + contact) + limits, as before: same sums
+                tau_sub += tau_l
+                apply(tau_sub)
         else:
             k = steps
         wall = time.perf_counter() - t0

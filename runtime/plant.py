@@ -114,6 +114,8 @@ class BulletPlant:
         self.free = [k for k in self.names if k in self.joint_of]
         self.indices = [self.joint_of[k] for k in self.free]
         self.map = np.array([self.names.index(k) for k in self.free])
+        # the free coordinates are usually the first ones, in order: a slice then, not a gather
+        self._take = slice(0, len(self.map)) if np.array_equal(self.map, np.arange(len(self.map))) else self.map
         pb.setJointMotorControlArray(self.body, self.indices, pb.VELOCITY_CONTROL, forces=[0.0] * len(self.indices),
                                      physicsClientId=c)
         self.q = np.array([self.plant.coordinates[k].default for k in self.names], float)
@@ -128,14 +130,14 @@ class BulletPlant:
 
     def read(self) -> tuple[np.ndarray, np.ndarray]:
         """Call 1 of 3: joint positions and speeds into :attr:`q` and :attr:`qdot`."""
-        pos, vel, _, _ = zip(*pb.getJointStates(self.body, self.indices, physicsClientId=self.client), strict=True)
-        self.q[self.map] = pos
-        self.qdot[self.map] = vel
+        states = pb.getJointStates(self.body, self.indices, physicsClientId=self.client)
+        self.q[self._take] = [s[0] for s in states]
+        self.qdot[self._take] = [s[1] for s in states]
         return self.q, self.qdot
 
     def apply(self, tau: np.ndarray) -> None:
         """Calls 2 and 3: the generalized forces for this step, then one step."""
-        pb.setJointMotorControlArray(self.body, self.indices, pb.TORQUE_CONTROL, forces=tau[self.map].tolist(),
+        pb.setJointMotorControlArray(self.body, self.indices, pb.TORQUE_CONTROL, forces=tau[self._take].tolist(),
                                      physicsClientId=self.client)
         pb.stepSimulation(physicsClientId=self.client)
 
