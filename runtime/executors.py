@@ -16,7 +16,7 @@ import os
 import threading
 import time
 import traceback
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from multiprocessing import get_context
@@ -125,31 +125,38 @@ class ProcessExecutor:
         self.workers = workers or usable_cores()
         self.pool = ProcessPoolExecutor(self.workers, mp_context=get_context("spawn"))
 
-    def map(self, problem: Problem, xs: Sequence[np.ndarray]) -> list[EvalResult]:
-        """Evaluate ``xs`` in order. A worker that dies (a crash in native code, the OOM killer)
-        breaks the pool: it is rebuilt and the unfinished candidates are submitted again; a
-        candidate that breaks the pool twice is a failed evaluation."""
+    def map(self, problem: Problem, xs: Sequence[np.ndarray], fn: Callable[[Problem, list[float]], EvalResult] | None = None
+            ) -> list[EvalResult]:
+        """Evaluate ``xs`` in order (with ``fn``, a module-level function; default
+        :func:`evaluate_one`). A worker that dies (a crash in native code, the OOM killer) breaks
+        the pool and every evaluation in flight: the pool is rebuilt and those candidates are
+        evaluated again one at a time; one that takes its worker down again, alone, is a failed
+        evaluation (so the outcome does not depend on which candidates ran beside it)."""
+        fn = fn or evaluate_one
         from concurrent.futures.process import BrokenProcessPool
 
         xs = [list(map(float, x)) for x in xs]
         out: list[EvalResult | None] = [None] * len(xs)
-        strikes = [0] * len(xs)
-        while any(r is None for r in out):
-            todo = [i for i, r in enumerate(out) if r is None]
-            futures = {i: self.pool.submit(evaluate_one, problem, xs[i]) for i in todo}
-            broken = False
-            for i, f in futures.items():
+        futures = [self.pool.submit(fn, problem, x) for x in xs]
+        again = []
+        for i, f in enumerate(futures):
+            try:
+                out[i] = f.result()
+            except BrokenProcessPool:  # this one, or one running beside it, took a worker down
+                again.append(i)
+        if again:
+            self._restart()
+            for i in again:  # one at a time, so that a crash now is this candidate's own
                 try:
-                    out[i] = f.result()
+                    out[i] = self.pool.submit(fn, problem, xs[i]).result()
                 except BrokenProcessPool:
-                    broken = True
-                    strikes[i] += 1
-                    if strikes[i] >= 2:
-                        out[i] = EvalResult(FAILED_OBJECTIVE, failed="the worker process died during the evaluation")
-            if broken:
-                self.pool.shutdown(cancel_futures=True)
-                self.pool = ProcessPoolExecutor(self.workers, mp_context=get_context("spawn"))
+                    out[i] = EvalResult(FAILED_OBJECTIVE, failed="the worker process died during the evaluation")
+                    self._restart()
         return out  # type: ignore[return-value]
+
+    def _restart(self) -> None:
+        self.pool.shutdown(cancel_futures=True)
+        self.pool = ProcessPoolExecutor(self.workers, mp_context=get_context("spawn"))
 
     def close(self) -> None:
         self.pool.shutdown(cancel_futures=True)

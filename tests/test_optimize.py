@@ -190,3 +190,17 @@ def test_command_line_errors_exit_2_and_change_nothing(serial_run, tmp_path, cap
     assert main(["optimize", SCENARIO, "--out", str(tmp_path / "c"), "--resume", *SMALL]) == 2
     assert "no checkpoint" in capsys.readouterr().err
     assert not any((tmp_path / x).exists() for x in "abc")
+
+
+def test_a_crashed_worker_is_replaced_and_its_candidate_evaluated_again(tmp_path):
+    from runtime.executors import Problem, ProcessExecutor
+    from tests.crashing_worker import evaluate
+
+    ex = ProcessExecutor(2)
+    try:
+        problem = Problem(str(tmp_path), {}, ("a",))
+        out = ex.map(problem, [[1.0], [13.0], [2.0], [66.0], [3.0]], fn=evaluate)
+    finally:
+        ex.close()
+    assert [r.objective for r in out[:3]] == [1.0, 13.0, 2.0] and out[4].objective == 3.0
+    assert out[3].failed == "the worker process died during the evaluation"
