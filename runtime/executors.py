@@ -190,7 +190,13 @@ class DaskExecutor:
 
     def map(self, problem: Problem, xs: Sequence[np.ndarray]) -> list[EvalResult]:
         futures = self.client.map(evaluate_one, [problem] * len(xs), [list(map(float, x)) for x in xs], pure=False)
-        return self.client.gather(futures)
+        out = []
+        for f in futures:  # evaluate_one never raises: an error here is the cluster's (a worker lost
+            try:           # more often than distributed's allowed_failures, a lost scheduler)
+                out.append(f.result())
+            except Exception as exc:
+                out.append(EvalResult(FAILED_OBJECTIVE, failed=f"Dask: {type(exc).__name__}"))
+        return out
 
     def close(self) -> None:
         self.client.close()
