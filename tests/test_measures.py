@@ -299,3 +299,42 @@ def test_unknown_measure_kind_is_a_located_schema_error(tmp_path):
     d = err.value.diagnostics[0]
     assert d.location.line == 8, d.format()
     assert "gait" in (d.allowed or "") + d.message
+
+
+def test_uchida2016_measure_per_muscle_against_the_muscle_model(plant):
+    """Every muscle with its own activation, excitation and fibre length: the measure's compiled,
+    mapped and reshaped signals against the muscle model evaluated muscle by muscle."""
+    import casadi as ca
+
+    from compiler.geometry import Kinematics, mtu_length
+    from compiler.muscle import Thelen
+
+    p, pins = plant
+    tr = still(plant, 0.2)
+    names = list(p.muscles)
+    m = len(names)
+    act = 0.05 + 0.04 * np.arange(m)
+    exc = act[::-1].copy()
+    lopt = np.array([p.muscles[x].optimal_fiber_length for x in names])
+    lce = lopt * (0.85 + 0.02 * np.arange(m))
+    tr.activation[:], tr.excitation[:], tr.fiber_length[:] = act, exc, lce
+    q = ca.SX.sym("q", len(p.coordinates))
+    kin = Kinematics(p, q, pins)
+    rows = []
+    for i, x in enumerate(names):
+        th, mm = Thelen(p.muscles[x]), p.muscles[x]
+        lmt = float(ca.Function("l", [q], [mtu_length(kin, x)])(tr.q[0]))
+        lce_c, cos_phi, tl = (float(v) for v in th.kinematics(ca.DM(lce[i]), ca.DM(lmt)))
+        lce_n = lce_c / mm.optimal_fiber_length
+        fal = float(th.fal(ca.DM(lce_n)))
+        f_active = mm.max_isometric_force * (float(th.fse(ca.DM(tl / mm.tendon_slack_length))) / cos_phi - float(th.fpe(ca.DM(lce_n))))
+        v = float(th.fiber_velocity(ca.DM(act[i]), ca.DM(lce[i]), ca.DM(lmt)))
+        rows.append((lce_n, fal, v, f_active, mm.max_isometric_force / 0.25e6 * 1059.7 * mm.optimal_fiber_length))
+    lce_n, fal, v, f_active, mass = (np.array(c) for c in zip(*rows, strict=True))
+    one = np.ones((1, m))
+    per = uchida2016(exc * one, act * one, lce_n * one, fal * one, v * one, f_active * one, lopt,
+                     np.array([p.muscles[x].max_contraction_velocity for x in names]), mass, np.full(m, 0.5))
+    body = sum(b.mass for b in p.bodies.values())
+    rate = 1.2 * body + per.sum()
+    r = evaluate(plant, EffortMeasure(kind="effort", measure_type="uchida2016"), tr)
+    assert r.result == pytest.approx(rate, rel=1e-9)

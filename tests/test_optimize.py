@@ -18,7 +18,7 @@ from runtime.executors import EvalResult
 from runtime.optimize import Optimization, Settings, reason_of
 from tests.conftest import ROOT, SPECS
 
-SCENARIO = str(SPECS / "scenarios" / "dirusso2023_walk.yaml")
+SCENARIO = str(SPECS / "scenarios" / "dirusso2023_stability.yaml")  # sensor noise on
 INIT = str(SPECS / "params" / "spinal.par")
 SMALL = ["--popsize", "4", "--duration", "0.2", "--init", INIT, "--seed", "7"]
 
