@@ -251,7 +251,7 @@ class Optimization:
     def _checkpoint(self) -> None:
         t0 = time.perf_counter()
         self.out.mkdir(parents=True, exist_ok=True)
-        atomic_write_bytes(self.out / CHECKPOINT, pickle.dumps(self.state, protocol=pickle.HIGHEST_PROTOCOL))
+        atomic_write_bytes(self.out / CHECKPOINT, pickle.dumps(self.state, protocol=pickle.HIGHEST_PROTOCOL), durable=True)
         self._write_artifacts()
         if self.state["generation"] % 10 == 0:
             self._plot()
