@@ -31,7 +31,10 @@ NODE_COLOURS = {
     "pattern": "#5DAE6B",
     "rhythm": "#2E6B3A",
     "balance": "#7D6BA8",
+    "signal": "#8A8A8A",
 }
+#: the short labels of the sensor signals a direct reflex reads
+SIGNAL_LABELS = {"fiber_length_norm": "L", "fiber_velocity_norm": "V", "fiber_velocity": "V", "tendon_force_norm": "F"}
 EDGE_STYLE: dict[str, dict[str, Any]] = {
     "excite": {"color": "#1B7F3B", "arrowstyle": "-|>", "linestyle": "-", "label": "excitatory"},
     "inhibit": {"color": "#C0392B", "arrowstyle": "-[", "linestyle": "-", "label": "inhibitory"},
@@ -39,6 +42,7 @@ EDGE_STYLE: dict[str, dict[str, Any]] = {
     "balance": {"color": "#7D6BA8", "arrowstyle": "-|>", "linestyle": "-.", "label": "balance PD (after MN nonlinearity)"},
     "phase": {"color": "#2E6B3A", "arrowstyle": "-|>", "linestyle": "-", "label": "phase"},
     "coupling": {"color": "#2E6B3A", "arrowstyle": "<|-|>", "linestyle": "--", "label": "oscillator coupling"},
+    "reflex": {"color": "#6A3D9A", "arrowstyle": "-|>", "linestyle": "-", "label": "direct reflex (no neurons; gain signed by its parameter)"},
 }
 
 
@@ -102,9 +106,42 @@ def select(
 
     nodes = [n for n, d in g.nodes(data=True) if keep(n, d)]
     sub = g.subgraph(nodes).copy()
+    _direct_reflexes(circuit, sub, keep_muscles, keep_sides)
     # drop CPG/balance nodes left without targets in the selection
     sub.remove_nodes_from([n for n, d in sub.nodes(data=True) if d["kind"] in ("balance",) and sub.out_degree(n) == 0])
     return sub
+
+
+def _direct_reflexes(circuit: Circuit, sub: nx.MultiDiGraph, muscles: set[str], sides: set[str]) -> None:
+    """Direct reflexes (the ``reflexes:`` block) have no neurons: each becomes an edge from the
+    signal it reads (a muscle's length L, velocity V or force F, the pelvis tilt PT, or the
+    constant drive C0) to its motoneuron, so that they can be drawn like the neural pathways."""
+    g = circuit.graph
+    spec = circuit.spec
+    mid_muscle = {d["muscle_id"]: d["muscle"] for _, d in g.nodes(data=True) if d.get("muscle_id")}
+    for u, v, d in g.edges(data=True):
+        if d["action"] != "reflex" or v not in sub or g.nodes[u]["side"] not in sides:
+            continue
+        side = g.nodes[u]["side"]
+        suffix = spec.sides.names[side].suffix
+        sources = []
+        for channel, *_ in d["terms"]:
+            head, _, signal = channel.rpartition(".")
+            if head in mid_muscle:
+                if mid_muscle[head] not in muscles:
+                    continue
+                sources.append((f"{head}.{SIGNAL_LABELS.get(signal, signal)}", mid_muscle[head], head,
+                                SIGNAL_LABELS.get(signal, signal)))
+            else:
+                sources.append((f"{head}{suffix}.PT", "", "", "PT"))
+        if not d["terms"]:
+            sources.append((f"feedforward{suffix}.C0", "", "", "C0"))
+        for node, muscle, mid, label in dict.fromkeys(sources):
+            if node not in sub:
+                sub.add_node(node, kind="signal", population="signal", muscle=muscle, muscle_id=mid, side=side,
+                             label=label, muscle_label=muscle or label, layer=0)
+            sub.add_edge(node, v, action="reflex", rule=d["rule"], states=d["states"], gain=1.0,
+                         parameters=d["parameters"], sign=0)
 
 
 # ---------------------------------------------------------------- layout
@@ -131,6 +168,8 @@ def layout(circuit: Circuit, g: nx.MultiDiGraph, per_row: int = 5) -> Layout:
     present = {d["population"] for _, d in g.nodes(data=True)}
     per_layer = {k: [p for p in pops if spec.populations[p].kind == k and p in present] for k in layers}
     width = max(1, *(len(v) for v in per_layer.values()))
+    if any(d["kind"] == "signal" and d["muscle"] for _, d in g.nodes(data=True)):
+        width = max(width, 3)  # a muscle's L, V and F side by side
     dx, gap = 0.9, 1.2
     col_w = width * dx + gap
     per_row = max(1, per_row)
@@ -146,9 +185,11 @@ def layout(circuit: Circuit, g: nx.MultiDiGraph, per_row: int = 5) -> Layout:
     pos: dict[str, tuple[float, float]] = {}
     labels: list[tuple[str, float, float]] = []
     rows = [-r * ROW_HEIGHT for r in range(max(1, row + 1))]
+    origin: dict[str, tuple[float, float]] = {}
     for muscle, side, r, c in columns:
         x0, y0 = c * col_w, rows[r]
         mid = f"{muscle}{spec.sides.names[side].suffix}"
+        origin[mid] = (x0, y0)
         label = spec.muscles[muscle].label or muscle
         labels.append((label if len(spec.sides.names) == 1 else f"{label} ({side})", x0, y0 + 0.75))
         for kind, names in per_layer.items():
@@ -176,6 +217,15 @@ def layout(circuit: Circuit, g: nx.MultiDiGraph, per_row: int = 5) -> Layout:
         pd = f"balance{spec.sides.names[side].suffix}.PD"
         if pd in g:
             pos[pd] = (start + span - 0.3, y_cpg - 1.8)  # off the line between the oscillators
+        others = [n for n, d in g.nodes(data=True) if d["kind"] == "signal" and d["side"] == side and not d["muscle"]]
+        for k, n in enumerate(sorted(others)):  # pelvis tilt and constant drive of direct reflexes
+            pos[n] = (start + (k + 1) * span / (len(others) + 1), y_cpg)
+    order_sig = ["L", "V", "F"]
+    for n, d in g.nodes(data=True):  # a muscle's signals read by direct reflexes: its sensory row
+        if d["kind"] == "signal" and d["muscle"] and d["muscle_id"] in origin:
+            x0, y0 = origin[d["muscle_id"]]
+            k = order_sig.index(d["label"]) if d["label"] in order_sig else len(order_sig)
+            pos[n] = (x0 + (k - 1) * dx, y0 + layers["sensory"])
     return Layout(pos, labels, rows)
 
 
@@ -212,7 +262,7 @@ def render(circuit: Circuit, g: nx.MultiDiGraph, fmt: str, title: str | None = N
             rad = 0.35 if (y1 > y2) else -0.35
         else:
             rad = 0.18 if x1 < x2 else -0.18
-        linestyle = (0, (4, 2)) if d["states"] and d["action"] in ("excite", "inhibit") else st["linestyle"]
+        linestyle = (0, (4, 2)) if d["states"] and d["action"] in ("excite", "inhibit", "reflex") else st["linestyle"]
         alpha = 0.25 if d["action"] == "pattern" else (0.55 if dense else 0.85)
         lw = (0.6 if dense else 1.1) * max(0.3, min(4.0, abs(d["gain"])))
         if d["gain"] != 1.0:
@@ -242,14 +292,14 @@ def render(circuit: Circuit, g: nx.MultiDiGraph, fmt: str, title: str | None = N
     actions = {d["action"] for _, _, d in g.edges(data=True)}
     kinds = {d["kind"] for _, d in g.nodes(data=True)}
     handles = [
-        Line2D([], [], marker="o", linestyle="", markersize=9, markerfacecolor=NODE_COLOURS[k], markeredgecolor="#222222", label=f"{k} neuron" if k in ("sensory", "inter", "motor", "pattern") else {"rhythm": "rhythm generator", "balance": "balance PD"}[k])
+        Line2D([], [], marker="o", linestyle="", markersize=9, markerfacecolor=NODE_COLOURS[k], markeredgecolor="#222222", label=f"{k} neuron" if k in ("sensory", "inter", "motor", "pattern") else {"rhythm": "rhythm generator", "balance": "balance PD", "signal": "signal read by a direct reflex (L, V, F, PT, C0)"}[k])
         for k in NODE_COLOURS if k in kinds
     ]
     handles += [
         Line2D([], [], color=EDGE_STYLE[a]["color"], linestyle=EDGE_STYLE[a]["linestyle"], linewidth=1.6, marker={"excite": ">", "inhibit": "|"}.get(a, ""), markevery=[1], label=EDGE_STYLE[a]["label"])
         for a in EDGE_STYLE if a in actions
     ]
-    if any(d["states"] and d["action"] in ("excite", "inhibit") for _, _, d in g.edges(data=True)):
+    if any(d["states"] and d["action"] in ("excite", "inhibit", "reflex") for _, _, d in g.edges(data=True)):
         handles.append(Line2D([], [], color="#444444", linestyle=(0, (4, 2)), linewidth=1.6, label="gated by gait state"))
     if any(d["gain"] != 1.0 for _, _, d in g.edges(data=True)):
         handles.append(Line2D([], [], color="#444444", linewidth=3.2, label="line width: gain set by a patch"))

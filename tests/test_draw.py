@@ -80,3 +80,22 @@ def test_unknown_format_writes_nothing(paper_circuit, tmp_path):
         draw(paper_circuit, tmp_path / "c.bmp")
     assert ".svg" in exc.value.diagnostics[0].allowed
     assert not list(tmp_path.iterdir())
+
+
+def test_direct_reflexes_are_drawn_from_the_signals_they_read():
+    """The Ong 2019 controller has no reflex neurons: its reflexes are drawn from the muscle
+    signal (L, V, F), the pelvis tilt (PT) or the constant drive (C0) to the motoneuron."""
+    from compiler import compile_spec
+    from compiler.draw import select
+    from tests.conftest import SPECS
+
+    g = select(compile_spec(SPECS / "networks" / "ong2019.yaml"))
+    edges = {(u, v) for u, v, d in g.edges(data=True) if d["action"] == "reflex"}
+    assert ("soleus_r.F", "tib_ant_r.MN") in edges      # soleus force inhibits tibialis anterior
+    assert ("tib_ant_r.L", "tib_ant_r.MN") in edges     # TA stretch reflex
+    assert ("pelvis_tilt_r.PT", "hamstrings_r.MN") in edges
+    assert ("feedforward_r.C0", "vasti_r.MN") in edges
+    assert not any(d["kind"] == "reflex" for _, d in g.nodes(data=True))  # the stand-in source is not drawn
+    assert all(g.nodes[n]["side"] == "right" for n in g)  # the first side only, by default
+    only = select(compile_spec(SPECS / "networks" / "ong2019.yaml"), muscles=["tib_ant"])
+    assert {u for u, v, d in only.edges(data=True)} <= {"tib_ant_r.L", "feedforward_r.C0", "pelvis_tilt_r.PT"}
