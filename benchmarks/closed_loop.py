@@ -2,8 +2,9 @@
 
 Runs the paper's scenario with its published parameters (spinal.par) for 10 s of simulated
 time without stopping at a fall (the cost per step is what is measured; whether it walks is
-reported alongside), with the scenario's plant substeps (2: contact at 0.5 ms). Goal (issue 5):
-at least 20x real time on one core (10 s in 0.5 s).
+reported alongside), with the scenario's plant substeps (2: contact at 0.5 ms) and, side by side
+in the same run, with 1 (1 ms steps). Goal (issue 5): at least 20x real time on one core (10 s in
+0.5 s).
 
     python benchmarks/closed_loop.py [--json] [--duration S] [--scenario FILE --params FILE.par]
 
@@ -22,8 +23,23 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from compiler.scone_par import apply, read_par  # noqa: E402
+from compiler.scone_par import apply, read_params  # noqa: E402
 from runtime.closed_loop import ClosedLoop  # noqa: E402
+
+
+def measure(scenario: str, params: str, duration: float, substeps: int | None) -> dict:
+    t0 = time.perf_counter()
+    loop = ClosedLoop(scenario, overrides={"plant_substeps": substeps} if substeps else None)
+    setup = time.perf_counter() - t0
+    table = apply(loop.table, read_params(params), removed=loop.circuit.removed)
+    loop.run(table, 0.2)  # warm
+    r = loop.run(table, duration, stop_on_fall=False)
+    loop.close()
+    steps = len(r.time)
+    rtf = steps * loop.spec.dt / r.wall_time
+    return {"plant_substeps": loop.spec.plant_substeps, "simulated_s": round(steps * loop.spec.dt, 3),
+            "wall_s": round(r.wall_time, 3), "step_us": round(r.wall_time / steps * 1e6, 1), "realtime_factor": round(rtf, 1),
+            "meets_goal": bool(rtf >= 20.0), "setup_s (build or cache)": round(setup, 2), "fell": r.fell, "fall_time": r.fall_time}
 
 
 def main() -> int:
@@ -31,20 +47,18 @@ def main() -> int:
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--duration", type=float, default=10.0)
     ap.add_argument("--scenario", default=str(ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"))
-    ap.add_argument("--params", default=str(ROOT.parent / "shared" / "reference" / "dirusso2023" / "import" / "initializations" / "spinal.par"))
+    ap.add_argument("--params", default=str(ROOT / "specs" / "params" / "spinal.par"))
+    ap.add_argument("--repeats", type=int, default=3, help="runs per configuration, alternated; the fastest is reported")
     args = ap.parse_args()
-    t0 = time.perf_counter()
-    loop = ClosedLoop(args.scenario)
-    setup = time.perf_counter() - t0
-    table = apply(loop.table, read_par(args.params))
-    r = loop.run(table, args.duration, stop_on_fall=False)
-    loop.close()
-    steps = len(r.time)
-    out = {"simulated_s": round(steps * loop.spec.dt, 3), "wall_s": round(r.wall_time, 3),
-           "step_us": round(r.wall_time / steps * 1e6, 1), "realtime_factor": round(steps * loop.spec.dt / r.wall_time, 1),
-           "goal_realtime_factor": 20.0, "meets_goal": bool(steps * loop.spec.dt / r.wall_time >= 20.0),
-           "setup_s (build or cache)": round(setup, 2), "plant_substeps": loop.spec.plant_substeps,
-           "fell": r.fell, "fall_time": r.fall_time}
+    configs = {"scenario": None, "one_substep": 1}  # the scenario as written (2 substeps), and 1 ms steps
+    runs: dict[str, list[dict]] = {k: [] for k in configs}
+    for _ in range(max(1, args.repeats)):
+        for name, sub in configs.items():
+            runs[name].append(measure(args.scenario, args.params, args.duration, sub))
+    best = {k: min(v, key=lambda r: r["wall_s"]) for k, v in runs.items()}
+    out = {"goal_realtime_factor": 20.0, **best,
+           "note": "the scenario uses 2 plant substeps (contact at 0.5 ms) because at 1 ms the ground force "
+                   "chatters (docs/fidelity.md); the fall time is the same"}
     print(json.dumps(out) if args.json else json.dumps(out, indent=2))
     return 0
 

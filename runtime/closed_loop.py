@@ -148,8 +148,14 @@ def plant_signals(plant: PlantSpec, sense: ca.Function, lay: NetworkLayout, side
 class ClosedLoop:
     """A scenario made runnable: build once, then :meth:`run` with any parameter vector."""
 
-    def __init__(self, scenario: str | Path, cache: Path | None = None) -> None:
+    def __init__(self, scenario: str | Path, cache: Path | None = None, overrides: Mapping[str, object] | None = None) -> None:
+        """Build the closed loop of a scenario spec; ``overrides`` replace top-level fields of the
+        spec (e.g. ``{"plant_substeps": 1}`` for a benchmark), validated as the spec is."""
         self.spec, base = load_scenario(scenario)
+        if overrides:
+            positions, source = self.spec._positions, self.spec._source
+            self.spec = ScenarioSpec.model_validate({**self.spec.model_dump(), **overrides})
+            self.spec._positions, self.spec._source = positions, source
         self.base = base
         spec: ScenarioSpec = self.spec
         self.plant = load_plant(base / spec.plant)

@@ -1,0 +1,31 @@
+"""The benchmarks run and print what they promise (tiny sizes: figures come from full runs)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+from tests.conftest import ROOT
+
+
+def run(script: str, *args: str) -> dict:
+    out = subprocess.run([sys.executable, str(ROOT / "benchmarks" / script), "--json", *args], cwd=ROOT,
+                         capture_output=True, text=True, timeout=600, stdin=subprocess.DEVNULL)
+    assert out.returncode == 0, out.stderr[-2000:]
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def test_closed_loop_benchmark_reports_both_step_settings():
+    r = run("closed_loop.py", "--duration", "0.2", "--repeats", "1")
+    assert r["scenario"]["plant_substeps"] == 2 and r["one_substep"]["plant_substeps"] == 1
+    for k in ("scenario", "one_substep"):
+        assert r[k]["simulated_s"] == 0.2 and r[k]["wall_s"] > 0 and r[k]["realtime_factor"] > 0
+
+
+def test_optimizer_throughput_benchmark_reports_its_figures():
+    r = run("optimizer_throughput.py", "--generations", "1", "--popsize", "2", "--duration", "0.1")
+    for k in ("serial", "process_2_workers"):
+        assert r[k]["evaluations"] == 2 and r[k]["evaluations_per_second"] > 0
+        assert 0 <= r[k]["optimizer_overhead"] < 1
+    assert r["same_candidates"] is True
