@@ -68,9 +68,22 @@ def apply_offsets(plant: PlantSpec, q: np.ndarray, u: np.ndarray, offsets: dict[
     return q, u
 
 
+_LOAD_FUNCTIONS: dict[tuple, tuple] = {}  # (plant, pins, kind) -> function (the objects kept: ids stay theirs)
+
+
 def vertical_load_function(plant: PlantSpec, pins: dict | None = None, magnitude: bool = False) -> ca.Function:
     """Total vertical ground force (or, with ``magnitude``, the sum of the contact forces'
-    magnitudes, as SCONE sums them) at a posture and speeds (speeds enter through dissipation)."""
+    magnitudes, as SCONE sums them) at a posture and speeds (speeds enter through dissipation).
+
+    Cached: building it costs about 30 ms, which every optimizer evaluation would otherwise pay.
+    """
+    key = (id(plant), id(pins), magnitude)
+    if key not in _LOAD_FUNCTIONS:
+        _LOAD_FUNCTIONS[key] = (_build_load_function(plant, pins, magnitude), plant, pins)
+    return _LOAD_FUNCTIONS[key][0]
+
+
+def _build_load_function(plant: PlantSpec, pins: dict | None, magnitude: bool) -> ca.Function:
     from compiler.contact import sphere_force_of, spheres
     from compiler.geometry import Kinematics
 
