@@ -57,8 +57,8 @@ def main() -> int:
             runs[name].append(measure(args.scenario, args.params, args.duration, sub))
     best = {k: min(v, key=lambda r: r["wall_s"]) for k, v in runs.items()}
     out = {"goal_realtime_factor": 20.0, **best,
-           "note": "the scenario uses 2 plant substeps (contact at 0.5 ms) because at 1 ms the ground force "
-                   "chatters (docs/fidelity.md); the fall time is the same"}
+           "note": "the paper's scenario uses 2 plant substeps (contact at 0.5 ms) because at 1 ms the ground "
+                   "force chatters (docs/fidelity.md); compare the fall times"}
     print(json.dumps(out) if args.json else json.dumps(out, indent=2))
     return 0
 

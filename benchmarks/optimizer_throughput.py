@@ -61,7 +61,8 @@ def optimize(executor: str, workers: int, args: argparse.Namespace, folder: Path
             "optimizer_overhead": round(1 - in_map / wall, 4),
             "seconds": round(wall, 3), "in_evaluations_s": round(in_map, 3),
             "worker_idle_share": round(1 - worker_busy / (workers * in_map), 4) if in_map > 0 else None,
-            "best": min(h["best"] for h in hist), "falls": sum(h["falls"] for h in hist)}
+            "best": min(h["best"] for h in hist), "falls": sum(h["falls"] for h in hist),
+            "search": [(h["best"], h["median"], h["worst"]) for h in opt.state["history"]]}
 
 
 def main() -> int:
@@ -93,7 +94,7 @@ def main() -> int:
         "serial": serial, "process_2_workers": pool,
         "speedup_2_workers": round(pool["evaluations_per_second"] / serial["evaluations_per_second"], 3),
         "efficiency_vs_ideal_2x": round(pool["evaluations_per_second"] / (2 * serial["evaluations_per_second"]), 3),
-        "same_candidates": serial["best"] == pool["best"],
+        "same_candidates": serial.pop("search") == pool.pop("search"),  # every generation's best, median, worst
         "goal_overhead": 0.10,
         "meets_goal": bool(pool["optimizer_overhead"] <= 0.10),
         "note": "runs around spinal.par fall after ~1.4 s, so evaluations of --duration > 1.4 s mostly stop early; "

@@ -133,7 +133,8 @@ def _direct_reflexes(circuit: Circuit, sub: nx.MultiDiGraph, muscles: set[str], 
                 sources.append((f"{head}.{SIGNAL_LABELS.get(signal, signal)}", mid_muscle[head], head,
                                 SIGNAL_LABELS.get(signal, signal)))
             else:
-                sources.append((f"{head}{suffix}.PT", "", "", "PT"))
+                short = "PT" if head == "pelvis_tilt" else head[:4].upper()  # a body signal (BALANCE_SIGNALS)
+                sources.append((f"{head}{suffix}.{short}", "", "", short))
         if not d["terms"]:
             sources.append((f"feedforward{suffix}.C0", "", "", "C0"))
         for node, muscle, mid, label in dict.fromkeys(sources):
@@ -142,6 +143,11 @@ def _direct_reflexes(circuit: Circuit, sub: nx.MultiDiGraph, muscles: set[str], 
                              label=label, muscle_label=muscle or label, layer=0)
             sub.add_edge(node, v, action="reflex", rule=d["rule"], states=d["states"], gain=1.0,
                          parameters=d["parameters"], sign=0)
+
+
+def neuron_count(g: nx.MultiDiGraph) -> int:
+    """Nodes that are neurons (not the signals that direct reflexes read)."""
+    return sum(1 for _, d in g.nodes(data=True) if d["kind"] != "signal")
 
 
 # ---------------------------------------------------------------- layout
@@ -306,8 +312,9 @@ def render(circuit: Circuit, g: nx.MultiDiGraph, fmt: str, title: str | None = N
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=9, frameon=False)
     counts = circuit.parameters.counts()
     ax.set_title(
-        title or f"{circuit.name}: {g.number_of_nodes()} neurons, {g.number_of_edges()} connections shown "
-        f"(circuit: {counts['total']} parameters = {counts['reflex']} reflex + {counts['cpg']} CPG + {counts['balance']} balance)",
+        title or f"{circuit.name}: {neuron_count(g)} neurons, {g.number_of_edges()} connections shown "
+        f"(circuit: {counts['total']} parameters = {counts['reflex']} reflex + {counts['cpg']} CPG + {counts['balance']} balance"
+        + (f" + {counts['gait']} gait" if counts.get("gait") else "") + ")",
         fontsize=12, loc="left",
     )
     ax.set_xlim(min(xs) - 2.2, max(xs) + 1.0)

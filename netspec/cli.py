@@ -29,7 +29,7 @@ def _print_diags(diags: Sequence[Diagnostic], stream: object = None) -> None:
 
 def _spec_arg(p: argparse.ArgumentParser, many: bool = False) -> None:
     if many:
-        p.add_argument("specs", nargs="+", metavar="SPEC", help="network spec files")
+        p.add_argument("specs", nargs="+", metavar="SPEC", help="spec files: network, plant or scenario (by their kind:)")
     else:
         p.add_argument("spec", nargs="?", default=str(DEFAULT_SPEC), metavar="SPEC",
                        help="network spec (default: the bundled dirusso2023)")
@@ -138,7 +138,9 @@ def cmd_draw(args: argparse.Namespace) -> int:
     muscles = [m for m in (args.muscles or "").split(",") if m]
     g = draw(circuit, args.output, muscles=muscles or None, pair=args.pair, side=args.side,
              cpg=not args.no_cpg, balance=not args.no_balance, per_row=args.per_row)
-    print(f"wrote {args.output} ({g.number_of_nodes()} neurons, {g.number_of_edges()} connections)")
+    from compiler.draw import neuron_count
+
+    print(f"wrote {args.output} ({neuron_count(g)} neurons, {g.number_of_edges()} connections)")
     return 0
 
 
@@ -434,8 +436,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--popsize", type=int, help="lambda, candidates per generation (default: CMA-ES's 4 + 3 ln n)")
     p.add_argument("--sigma", type=float, default=1.0, help="initial step, in prior standard deviations (default 1)")
     p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
-    p.add_argument("--freeze", action="append", metavar="PATTERN",
-                   help="keep these parameters at their start value: a glob over names, or @reflex, @cpg, @balance, @scenario (repeatable)")
+    p.add_argument("--freeze", action="extend", nargs="+", metavar="PATTERN",
+                   help="keep these parameters at their start value: globs over names, or @reflex, @cpg, @balance, @gait, @scenario")
     p.add_argument("--init-std", action="store_true", help="initial stds from the --init file's std column, not the priors")
     p.add_argument("--duration", type=float, help="simulated seconds per evaluation (default: the scenario's)")
     p.add_argument("--executor", default="process", help="serial, process (default), dask (local cluster) or dask://HOST:PORT")
@@ -450,7 +452,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, help="output folder (best.par, best.yaml, summary.json)")
     p.add_argument("--method", choices=("ipopt", "cma"), default="ipopt", help="IPOPT on the exact gradient (default) or CMA-ES")
     p.add_argument("--freeze", action="extend", nargs="+", metavar="PATTERN",
-                   help="keep these parameters at their start value: globs over names, or @reflex, @cpg, @balance")
+                   help="keep these parameters at their start value: globs over names, or @reflex, @cpg, @balance, @gait")
     p.add_argument("--window", nargs=2, type=float, metavar=("T0", "T1"), help="score the steps from T0 to T1 s (default: all)")
     p.add_argument("--target", choices=("excitation", "activation"), default="excitation",
                    help="the reference's excitations (eq. 12, default) or its activations")

@@ -55,7 +55,10 @@ class Settings:
     init_std: bool = False
 
     def shape(self) -> dict:
-        return {k: v for k, v in asdict(self).items() if k != "generations"}
+        """The settings a resumed run must share. The scenario and --init paths are not among
+        them (a path may be spelled differently from another folder or clone): what they hold is
+        checked instead, through the problem's identity (file hashes, base values)."""
+        return {k: v for k, v in asdict(self).items() if k not in ("generations", "scenario", "init")}
 
 
 def reason_of(failed: str) -> str:
@@ -128,14 +131,16 @@ class Optimization:
                                             Location(str(ck)), "the settings of the run being resumed; only --generations may change")])
             saved = self.state.get("problem")
             now = self._identity()
-            if saved is None:  # a checkpoint from before problems were recorded: adopt this one
-                self.state["problem"] = now
-            elif saved != now:
-                what = [k for k in ("version", "free", "base", "files") if saved.get(k) != now.get(k)]
-                changed = [n for n in now["files"] if saved.get("files", {}).get(n) != now["files"][n]]
-                raise SpecError([Diagnostic("bad-value", f"the problem changed since the checkpoint ({', '.join(what)}"
-                                            + (f": {', '.join(changed)}" if changed else "") + ")", Location(str(ck)),
-                                            "the scenario, network, plant, state and --init files of the run being resumed")])
+            if saved is not None:
+                what = [k for k in ("version", "free", "base") if saved.get(k) != now.get(k)]
+                # files an older checkpoint did not record (mimic references) are not held against it
+                changed = [n for n, h in saved.get("files", {}).items() if now["files"].get(n) != h]
+                if what or changed:
+                    raise SpecError([Diagnostic("bad-value", "the problem changed since the checkpoint ("
+                                                + ", ".join(what + (["files: " + ", ".join(changed)] if changed else [])) + ")",
+                                                Location(str(ck)), "the scenario, network, plant, state, reference and "
+                                                "--init files of the run being resumed")])
+            self.state["problem"] = now
             self.state["settings"].generations = settings.generations
             np.random.set_state(self.state["np_random"])
         else:
@@ -156,7 +161,8 @@ class Optimization:
         x0 = np.clip(x0, [v if v is not None else -np.inf for v in lo], [v if v is not None else np.inf for v in hi])
         # cma samples through opts["randn"]: give it its own generator, seeded here, which is
         # pickled with the strategy (the checkpoint holds its state; nothing shares it). cma's own
-        # "seed" option only seeds numpy's global generator (and 0 there means "from the clock").
+        # "seed" option would only seed numpy's global generator, which nothing here samples from
+        # (and 0 there means "from the clock"); it is set to a fixed non-zero value for tidiness.
         rng = np.random.RandomState(settings.seed)
         opts = {"seed": settings.seed + 1, "randn": rng.randn, "CMA_stds": list(stds), "bounds": [lo, hi], "verbose": -9,
                 "maxiter": 10**9, "tolfun": 0, "tolflatfitness": 10**9, "tolfunhist": 0, "tolstagnation": 10**9}
@@ -175,8 +181,10 @@ class Optimization:
 
         files = {}
         base = self.loop.base
-        for rel in (self.settings_scenario, base / self.loop.spec.plant, base / self.loop.spec.network,
-                    base / self.loop.spec.initial_state.file):
+        paths = [self.settings_scenario, base / self.loop.spec.plant, base / self.loop.spec.network,
+                 base / self.loop.spec.initial_state.file]
+        paths += [base / m.file for m in self.loop.spec.measures if getattr(m, "file", None)]  # mimic references
+        for rel in paths:
             path = Path(rel)
             files[path.name] = hashlib.sha256(path.read_bytes()).hexdigest()[:16]
         return {"version": VERSION, "free": list(self.free), "base": dict(self.problem.base), "files": files}
@@ -242,9 +250,9 @@ class Optimization:
         h = st["history"][-1]
         rate = len(f) / gen_seconds if gen_seconds > 0 else 0.0
         left = (self.settings.generations - st["generation"]) * gen_seconds
-        speed = f"gait speed {h['best_speed']:.2f} m/s" if h["best_speed"] is not None else "-"
-        return (f"gen {st['generation']}/{self.settings.generations}  best {h['best']:.4g} (so far {st['best']['objective']:.4g}, "
-                f"{speed})  median {h['median']:.4g}  falls {h['falls']}/{len(f)}  {rate:.2f} eval/s  "
+        speed = f", gait speed {h['best_speed']:.2f} m/s" if h["best_speed"] is not None else ""
+        return (f"gen {st['generation']}/{self.settings.generations}  best {h['best']:.4g}{speed} (best so far "
+                f"{st['best']['objective']:.4g})  median {h['median']:.4g}  falls {h['falls']}/{len(f)}  {rate:.2f} eval/s  "
                 f"left {_hms(left)}")
 
     # ---------------------------------------------------------------- output

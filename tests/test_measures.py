@@ -113,8 +113,9 @@ def test_gait_measure_counts_the_time_left_after_a_fall(plant):
 
 
 def test_gait_measure_threshold_and_weight(plant):
-    # at 1.10 m/s the paper's measure gives 0.09 / 1.09 = 0.083 (over its maximum of 1.01),
-    # above its 0.05 threshold: the best it allows is 0.08 / 1.09 = 0.073, at 1.09 m/s
+    # at 1.10 m/s the paper's measure gives 0.09 / 1.09 = 0.083 (over its maximum of 1.01), above
+    # its 0.05 threshold; from 1.09 m/s up every step pays at least 0.08 / 1.09 (its window is in
+    # effect 1.04-1.09 m/s, see docs/measures.md)
     m = GaitMeasure(kind="gait", min_velocity=1.09, max_velocity=1.01, weight=100, threshold=0.05)
     r = evaluate(plant, m, gait_run(plant, 1.10, 3.5, True))
     assert r.result == pytest.approx(0.09 / 1.09, rel=1e-6)

@@ -18,7 +18,7 @@ stance_threshold: 0.1
 # The paper's objective (import/measures/measure.scone), term by term
 measures:
   - {kind: gait, name: Gait, weight: 100, threshold: 0.05, min_velocity: 1.09,
-     max_velocity: 1.01}   # as the paper wrote it: max below min, so every speed pays (docs/measures.md)
+     max_velocity: 1.01}   # as the paper wrote it, max below min: in effect 1.04-1.09 m/s (docs/measures.md)
   - kind: effort
     name: Effort
     weight: 1
