@@ -284,7 +284,9 @@ class Optimization:
         buf = io.StringIO()
         hist = self.state["history"]
         if hist:
-            w = csv.DictWriter(buf, fieldnames=list(hist[0]), lineterminator="\n")
+            # every key of every row (a run resumed from an older checkpoint gains columns), in order
+            fields = list(dict.fromkeys(k for h in hist for k in h))
+            w = csv.DictWriter(buf, fieldnames=fields, restval="", lineterminator="\n")
             w.writeheader()
             w.writerows(hist)
         atomic_write_text(self.out / "history.csv", buf.getvalue())

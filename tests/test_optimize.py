@@ -204,3 +204,17 @@ def test_a_crashed_worker_is_replaced_and_its_candidate_evaluated_again(tmp_path
         ex.close()
     assert [r.objective for r in out[:3]] == [1.0, 13.0, 2.0] and out[4].objective == 3.0
     assert out[3].failed == "the worker process died during the evaluation"
+
+
+def test_history_csv_takes_the_columns_later_rows_add(tmp_path):
+    """A run resumed from an older checkpoint gains history columns: the CSV keeps them all."""
+    opt = Optimization(Settings(scenario=SCENARIO, popsize=4, duration=0.1), tmp_path / "o")
+    try:
+        opt.state["best"] = {"objective": 1.0, "x": [float(v) for v in opt.state["es"].mean], "generation": 1, "result": {}}
+        opt.state["history"] = [{"generation": 1, "best": 1.0}, {"generation": 2, "best": 0.5, "seconds": 3.0}]
+        opt.out.mkdir(parents=True)
+        opt._write_artifacts()
+    finally:
+        opt.close()
+    rows = history(tmp_path / "o")
+    assert rows == [{"generation": "1", "best": "1.0", "seconds": ""}, {"generation": "2", "best": "0.5", "seconds": "3.0"}]
