@@ -141,7 +141,7 @@ def sense_function(plant: PlantSpec, pins: dict[str, Pin]) -> ca.Function:
         if foot_side(sph.body):
             force, _, _ = sphere_force_of(kin, qd, sph, hc)
             grf[foot_side(sph.body)] = grf[foot_side(sph.body)] + force[:2]
-    mass = sum(b.mass for b in plant.bodies.values())
+    mass = plant.mass
     com = sum((b.mass * kin.frames[n].point(list(b.com)) for n, b in plant.bodies.items() if b.mass > 0), ca.SX.zeros(3)) / mass
     com_v = ca.mtimes(ca.jacobian(com, q), qd)
     return ca.Function("plant_sense", [q, qd, ms], [ca.vertcat(*sensors), ca.vertcat(grf["r"], grf["l"]), com[:2], com_v[:2]],

@@ -216,7 +216,6 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from compiler.scone_par import apply, read_params
     from netspec.fileio import atomic_write_bytes, atomic_write_text
     from runtime.closed_loop import ClosedLoop
-    from runtime.gait import analyse
 
     loop = ClosedLoop(args.scenario)
     try:
@@ -234,8 +233,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         r = loop.run(table, duration, progress)
         if show:
             print("\r" + " " * 60 + "\r", end="", file=sys.stderr)
-        weight = sum(b.mass for b in loop.plant.bodies.values()) * abs(loop.plant.gravity[1])
-        g = analyse(r.time, r.grf, r.com[:, 0], r.com_velocity[:, 0], weight, loop.spec.stance_threshold)
+        g = loop.gait(r)
         simulated = float(r.time[-1] + loop.spec.dt) if len(r.time) else 0.0
         summary = {
             "scenario": str(args.scenario), "params": args.params, "fell": r.fell, "fall_time": r.fall_time,

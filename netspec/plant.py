@@ -168,6 +168,16 @@ class PlantSpec(Strict):
     limit_forces: dict[str, LimitForce]
     notes: list[str] = Field(default_factory=list)
 
+    @property
+    def mass(self) -> float:
+        """Total body mass, kg."""
+        return sum(b.mass for b in self.bodies.values())
+
+    @property
+    def weight(self) -> float:
+        """Body weight, N: what ground forces are normalized by."""
+        return self.mass * abs(self.gravity[1])
+
 
 def load_plant(path: str | Path) -> PlantSpec:
     """Load and check a plant spec (same diagnostics as network specs).

@@ -45,6 +45,7 @@ from netspec.plant import PlantSpec, load_plant
 from netspec.priors import Prior
 from netspec.registry import GAIT_STATES
 from netspec.scenario import ScenarioSpec, load_scenario
+from runtime.gait import GaitSummary, analyse
 from runtime.initial_state import apply_offsets, read_sto, set_initial_load
 from runtime.measures import Evaluation, Evaluator, trajectory_of
 from runtime.plant import BulletPlant
@@ -110,7 +111,7 @@ def plant_signals(plant: PlantSpec, sense: ca.Function, lay: NetworkLayout, side
     """
     psens, grf, com, com_v = sense(q, qd, ms)
     muscles, names = list(plant.muscles), list(plant.coordinates)
-    weight = sum(b.mass for b in plant.bodies.values()) * abs(plant.gravity[1])
+    weight = plant.weight
     foot = {s: (0 if side.suffix.endswith("r") else 1) for s, side in sides.items()}
     stance = {s: ca.if_else(grf[2 * foot[s] + 1] > stance_threshold * weight, 1.0, 0.0) for s in sides}
     chan = []
@@ -289,7 +290,7 @@ class ClosedLoop:
         first = np.array([a["exc"][list(lay.muscles).index(m)] for m in self.lowered_plant.muscles])
         a["muscles"][0::2] = first
         a["muscles"][1::2] = self.lowered_plant.equilibrium(self.q, first)
-        weight = sum(b.mass for b in self.plant.bodies.values()) * abs(self.plant.gravity[1])
+        weight = self.plant.weight
         if self.machine is not None:
             a["prev"][:] = a["stance"]
         else:
@@ -371,6 +372,10 @@ class ClosedLoop:
             self._evaluator = Evaluator(self.spec.measures, self.plant, self.lowered_plant.pins, self.base,
                                         self.spec._positions, self.spec._source)
         return self._evaluator
+
+    def gait(self, run: RunResult) -> GaitSummary:
+        """The gait analysis of a run (events at the scenario's stance threshold)."""
+        return analyse(run.time, run.grf, run.com[:, 0], run.com_velocity[:, 0], self.plant.weight, self.spec.stance_threshold)
 
     def score(self, run: RunResult, duration: float | None = None) -> Evaluation:
         """The objective of a run: the sum of the scenario's weighted measures."""

@@ -16,32 +16,49 @@ from netspec.errors import Diagnostic, Location, SpecError
 from netspec.plant import PlantSpec
 
 
-def read_sto(path: str | Path, plant: PlantSpec, row: int = 0) -> tuple[np.ndarray, np.ndarray]:
-    """Coordinates and speeds (``<name>`` and ``<name>_u`` columns) of one row of a .sto file.
+def read_sto_rows(path: str | Path, first: int = 0, count: int | None = None, what: str = "the state file"
+                  ) -> tuple[list[str], list[list[float]], bool]:
+    """The column labels of an OpenSim .sto file, ``count`` data rows from row ``first`` (with
+    ``None``: every non-blank row from there), and whether it says ``inDegrees=yes``.
 
-    Coordinates the file lacks keep their default (locked ones always do).
+    Every error is located at its line: no ``endheader``, no such row, a row whose number of
+    values differs from the labels', a value that is not a number.
     """
     file = str(path)
     try:
         lines = Path(path).read_text().splitlines()
     except OSError as exc:
-        raise SpecError([Diagnostic("io-error", f"cannot read the state file: {exc.strerror}", Location(file))]) from None
+        raise SpecError([Diagnostic("io-error", f"cannot read {what}: {exc.strerror}", Location(file))]) from None
     try:
         end = next(i for i, line in enumerate(lines) if line.strip().lower() == "endheader")
     except StopIteration:
         raise SpecError([Diagnostic("bad-model", "no 'endheader' line", Location(file, 1, 1), "an OpenSim .sto file")]) from None
-    if len(lines) < end + 3 + row:
-        raise SpecError([Diagnostic("bad-model", f"no data row {row} after the column labels", Location(file, end + 2, 1))])
+    if len(lines) < end + 3 + first:
+        raise SpecError([Diagnostic("bad-model", f"no data row {first} after the column labels", Location(file, end + 2, 1))])
     header = lines[end + 1].split()
-    cells = lines[end + 2 + row].split()
-    if len(cells) != len(header):
-        raise SpecError([Diagnostic("bad-model", f"{len(cells)} values for {len(header)} column labels", Location(file, end + 3 + row, 1))])
-    try:
-        values = [float(v) for v in cells]
-    except ValueError as exc:
-        raise SpecError([Diagnostic("bad-model", f"not a number: {exc}", Location(file, end + 3 + row, 1))]) from None
-    table = dict(zip(header, values, strict=True))
+    stop = len(lines) if count is None else min(len(lines), end + 2 + first + count)
+    rows = []
+    for i in range(end + 2 + first, stop):
+        cells = lines[i].split()
+        if count is None and not cells:
+            continue
+        if len(cells) != len(header):
+            raise SpecError([Diagnostic("bad-model", f"{len(cells)} values for {len(header)} column labels", Location(file, i + 1, 1))])
+        try:
+            rows.append([float(v) for v in cells])
+        except ValueError as exc:
+            raise SpecError([Diagnostic("bad-model", f"not a number: {exc}", Location(file, i + 1, 1))]) from None
     in_degrees = any(line.strip().lower() == "indegrees=yes" for line in lines[:end])
+    return header, rows, in_degrees
+
+
+def read_sto(path: str | Path, plant: PlantSpec, row: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Coordinates and speeds (``<name>`` and ``<name>_u`` columns) of one row of a .sto file.
+
+    Coordinates the file lacks keep their default (locked ones always do).
+    """
+    header, (values,), in_degrees = read_sto_rows(path, row, 1)
+    table = dict(zip(header, values, strict=True))
     q = np.array([c.default for c in plant.coordinates.values()], float)
     u = np.zeros(len(plant.coordinates))
     for j, (name, c) in enumerate(plant.coordinates.items()):
@@ -109,7 +126,7 @@ def set_initial_load(plant: PlantSpec, q: np.ndarray, u: np.ndarray | None = Non
     """
     f = vertical_load_function(plant, pins, magnitude)
     u = np.zeros(len(q)) if u is None else u
-    target = load * sum(b.mass for b in plant.bodies.values()) * abs(plant.gravity[1])
+    target = load * plant.weight
     j = list(plant.coordinates).index(height)
     q = q.copy()
 

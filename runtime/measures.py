@@ -151,8 +151,7 @@ class Evaluator:
         self.plant = plant
         self.coords = list(plant.coordinates)
         self.muscles = list(plant.muscles)
-        self.mass = sum(b.mass for b in plant.bodies.values())
-        self.weight = self.mass * abs(plant.gravity[1])
+        self.mass, self.weight = plant.mass, plant.weight
         self._pos, self._source, self._base = positions, source, Path(base)
         self._check()
         self._signals = self._signal_function(pins)
@@ -506,19 +505,15 @@ def read_sto_table(path: Path, where: Location) -> dict[str, tuple[np.ndarray, n
     Rotational coordinates in a file marked ``inDegrees=yes`` are not converted: mimic states
     in SCONE's own output are in radians.
     """
-    try:
-        lines = path.read_text().splitlines()
-    except OSError as exc:
-        raise SpecError([Diagnostic("io-error", f"cannot read {path}: {exc.strerror}", where)]) from None
-    try:
-        end = next(i for i, line in enumerate(lines) if line.strip().lower() == "endheader")
-        header = lines[end + 1].split()
-        data = np.array([[float(c) for c in line.split()] for line in lines[end + 2:] if line.strip()])
-    except (StopIteration, IndexError, ValueError) as exc:
-        raise SpecError([Diagnostic("bad-model", f"{path} is not an OpenSim .sto table: {exc}", where,
-                                    "a header, 'endheader', column labels and numbers")]) from None
-    if data.ndim != 2 or data.shape[1] != len(header) or header[0].lower() != "time":
-        raise SpecError([Diagnostic("bad-model", f"{path}: rows do not match the {len(header)} column labels (time first)", where)])
+    from runtime.initial_state import read_sto_rows
+
+    header, rows, _ = read_sto_rows(path, what="the reference trajectory")
+    if not rows:
+        raise SpecError([Diagnostic("bad-model", f"{path}: no data rows", where, "an OpenSim .sto table with rows")])
+    if not header or header[0].lower() != "time":
+        raise SpecError([Diagnostic("bad-model", f"{path}: the first column is not time", where,
+                                    "an OpenSim .sto table with time first")])
+    data = np.array(rows, float)
     return {h: (data[:, 0], data[:, j]) for j, h in enumerate(header) if j > 0}
 
 

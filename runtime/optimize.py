@@ -313,13 +313,10 @@ class Optimization:
 
     def finish(self) -> None:
         """Replay the best candidate: its gait summary goes into summary.json; convergence plot."""
-        from runtime.gait import analyse
-
         if self.state["best"] is None:
             return
         r = self.loop.run(self.best_table(), self.settings.duration)
-        weight = sum(b.mass for b in self.loop.plant.bodies.values()) * abs(self.loop.plant.gravity[1])
-        g = analyse(r.time, r.grf, r.com[:, 0], r.com_velocity[:, 0], weight, self.loop.spec.stance_threshold)
+        g = self.loop.gait(r)
         self.state["final"] = {"objective": self.loop.score(r, self.settings.duration).objective, "fell": r.fell,
                                "fall_time": r.fall_time, "failed": r.failed, "speed": g.speed,
                                "step_length": g.step_length, "step_duration": g.step_duration,

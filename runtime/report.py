@@ -59,7 +59,7 @@ def make_report(summary: dict, data: dict, plant, frames: int = 120) -> str:  # 
 
     t, q, grf = data["time"], data["q"], data["grf"]
     names = list(data["coordinates"])
-    weight = sum(b.mass for b in plant.bodies.values()) * abs(plant.gravity[1])
+    weight = plant.weight
     strikes = summary.get("heel_strikes", {}).get("right", [])
     per_cycle = len(strikes) >= 3
     norms = json.loads((NORMS / "schwartz2008_normative_gait.json").read_text())["schwartz2008_free_speed"]

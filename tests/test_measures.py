@@ -339,3 +339,19 @@ def test_uchida2016_measure_per_muscle_against_the_muscle_model(plant):
     rate = 1.2 * body + per.sum()
     r = evaluate(plant, EffortMeasure(kind="effort", measure_type="uchida2016"), tr)
     assert r.result == pytest.approx(rate, rel=1e-9)
+
+
+def test_a_mimic_sto_reference_is_read_with_located_errors(tmp_path):
+    from netspec.errors import Location
+    from runtime.measures import read_sto_table
+
+    good = tmp_path / "ref.sto"
+    good.write_text("ref\nendheader\ntime\tsoleus_r.activation\n0.0\t0.1\n\n0.1\t0.2\n")
+    t, v = read_sto_table(good, Location("s.yaml"))["soleus_r.activation"]
+    assert list(t) == [0.0, 0.1] and list(v) == [0.1, 0.2]
+    bad = tmp_path / "bad.sto"
+    bad.write_text("ref\nendheader\ntime\tsoleus_r.activation\n0.0\t0.1\n0.1\tx\n")
+    with pytest.raises(SpecError) as err:
+        read_sto_table(bad, Location("s.yaml"))
+    d = err.value.diagnostics[0]
+    assert (d.location.file, d.location.line) == (str(bad), 5) and "not a number" in d.message
