@@ -37,7 +37,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from compiler.scone_par import ParFile, apply, from_table, read_params  # noqa: E402
-from netspec.cli import main as netspec  # noqa: E402
+from runtime.cli import main as netspec  # noqa: E402
 from runtime.imitation import Imitation, Result, best_parameters  # noqa: E402
 
 SCENARIO = ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"

@@ -23,9 +23,9 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from netspec.plant import load_plant  # noqa: E402
+from runtime.backends.pybullet import PlantSimulator  # noqa: E402
 from runtime.initial_state import read_sto, set_initial_load  # noqa: E402
 from runtime.opensim_ref import run  # noqa: E402
-from runtime.plant import PlantSimulator  # noqa: E402
 
 REF = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import"
 

@@ -125,7 +125,7 @@ def _direct_reflexes(circuit: Circuit, sub: nx.MultiDiGraph, muscles: set[str], 
         side = g.nodes[u]["side"]
         suffix = spec.sides.names[side].suffix
         sources = []
-        for channel, *_ in d["terms"]:
+        for channel in (t.channel for t in d["terms"]):
             head, _, signal = channel.rpartition(".")
             if head in mid_muscle:
                 if mid_muscle[head] not in muscles:

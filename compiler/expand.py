@@ -29,7 +29,7 @@ import fnmatch
 from collections import Counter
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import networkx as nx
 
@@ -57,12 +57,33 @@ LAYER = {"rhythm": 0, "pattern": 1, "sensory": 2, "inter": 3, "motor": 4, "balan
 GAIT_DEFAULTS = {"stance_load_threshold": 0.1, "swing_load_threshold": None, "landing_threshold": 0.0,
                  "late_stance_threshold": 0.0}
 #: Per direct-reflex channel: (gain suffix, offset suffix, SCONE's default offset, default allow_negative).
-REFLEX_TERMS = {
-    ("muscle", "length"): ("KL", "L0", 1.0, True, "fiber_length_norm"),
-    ("muscle", "velocity"): ("KV", "V0", 0.0, False, "fiber_velocity_norm"),
-    ("muscle", "force"): ("KF", "F0", 0.0, True, "tendon_force_norm"),
-    ("dof", "position"): ("KP", "P0", 0.0, True, "angle"),
-    ("dof", "velocity"): ("KV", "V0", 0.0, True, "rate"),
+class ReflexChannel(NamedTuple):
+    """A direct reflex's channel as SCONE names and defaults it."""
+
+    gain: str  # the gain parameter's suffix (KL, KV, ...)
+    offset: str  # the offset parameter's suffix (L0, V0, ...)
+    offset_default: float  # the offset when the spec gives none
+    allow_negative: bool  # SCONE's default: whether the term may go below 0
+    signal: str  # the sensor channel's signal
+
+
+class ReflexTerm(NamedTuple):
+    """One term of a direct reflex's edge: ``sign * gain * (signal(channel) - offset)``, cut at 0
+    unless ``allow_negative`` (a typed record, serialized as a plain tuple)."""
+
+    channel: str
+    gain: str  # parameter name
+    offset: str | float  # parameter name, or a constant
+    allow_negative: bool
+    sign: int  # +1: muscle reflexes; -1: DofReflex (P0 - q)
+
+
+REFLEX_TERMS: dict[tuple[str, str], ReflexChannel] = {
+    ("muscle", "length"): ReflexChannel("KL", "L0", 1.0, True, "fiber_length_norm"),
+    ("muscle", "velocity"): ReflexChannel("KV", "V0", 0.0, False, "fiber_velocity_norm"),
+    ("muscle", "force"): ReflexChannel("KF", "F0", 0.0, True, "tendon_force_norm"),
+    ("dof", "position"): ReflexChannel("KP", "P0", 0.0, True, "angle"),
+    ("dof", "velocity"): ReflexChannel("KV", "V0", 0.0, True, "rate"),
 }
 _REMOVABLE_KINDS = {"weight", "offset", "pattern_weight", "balance_gain", "reflex_gain", "reflex_offset", "reflex_constant"}
 
@@ -628,18 +649,18 @@ class _Builder:
             [x for ch in channels for x in (("gain", ch), ("offset", ch))]
         for what, ch in order:
             c = getattr(r, ch)
-            k_name, o_name, o_default, _, _ = REFLEX_TERMS[(kind, ch)]
+            spec = REFLEX_TERMS[(kind, ch)]
             if what == "gain":
-                gains[ch] = param(k_name, c.gain, (ch, "gain"), "reflex_gain", ch)
+                gains[ch] = param(spec.gain, c.gain, (ch, "gain"), "reflex_gain", ch)
             else:
-                offsets[ch] = o_default if c.offset is None else param(o_name, c.offset, (ch, "offset"), "reflex_offset", ch)
+                offsets[ch] = spec.offset_default if c.offset is None else param(spec.offset, c.offset, (ch, "offset"),
+                                                                                  "reflex_offset", ch)
         terms, used = [], []
         for ch in channels:
-            _, _, _, neg_default, signal = REFLEX_TERMS[(kind, ch)]
-            c = getattr(r, ch)
-            channel = f"{self.muscle_id(source, side)}.{signal}" if kind == "muscle" else f"{source}.{signal}"
-            neg = neg_default if c.allow_negative is None else c.allow_negative
-            terms.append((channel, gains[ch], offsets[ch], neg, 1 if kind == "muscle" else -1))
+            spec, c = REFLEX_TERMS[(kind, ch)], getattr(r, ch)
+            channel = f"{self.muscle_id(source, side)}.{spec.signal}" if kind == "muscle" else f"{source}.{spec.signal}"
+            neg = spec.allow_negative if c.allow_negative is None else c.allow_negative
+            terms.append(ReflexTerm(channel, gains[ch], offsets[ch], neg, 1 if kind == "muscle" else -1))
             used += [gains[ch]] + ([offsets[ch]] if isinstance(offsets[ch], str) else [])
         constant = ""
         if r.constant is not None:

@@ -151,7 +151,7 @@ def make_layout(circuit: Circuit, dt: float) -> NetworkLayout:
     for _, _, key, d in g.edges(keys=True, data=True):
         if d["action"] == "reflex":
             n_r = steps_of(d["delay"], dt)
-            reflex_input[key] = tuple((ch, line(ch, n_r)) for ch in (channel(t[0]) for t in d["terms"]))
+            reflex_input[key] = tuple((ch, line(ch, n_r)) for ch in (channel(t.channel) for t in d["terms"]))
     events = [f"{side}.{ev}" for side in spec.sides.names for ev in EVENTS]
     events += [f"{side}.{st}" for side in spec.sides.names for st in GAIT_STATES]
     start = len(neurons) + len(rhythms)

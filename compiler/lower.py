@@ -32,7 +32,7 @@ import casadi as ca
 
 from compiler.expand import Circuit
 from compiler.layout import NetworkLayout, make_layout
-from netspec.registry import ACTIVATIONS, PATTERN_SHAPES, RECEPTORS
+from netspec.registry import ACTIVATIONS, OSCILLATORS, PATTERN_SHAPES, RECEPTORS
 
 MIN_EXCITATION = 0.01
 TWO_PI = 2.0 * math.pi
@@ -103,10 +103,10 @@ def lower(circuit: Circuit, dt: float = 0.001) -> LoweredNetwork:
         action = d["action"]
         if action == "reflex":
             total = p[pidx[d["constant"]]] if d["constant"] else ca.SX(0)
-            for (ch, line), (_, gain, offset, allow_negative, sign) in zip(lay.reflex_input[key], d["terms"], strict=True):
-                ofs = p[pidx[offset]] if isinstance(offset, str) else offset
-                term = p[pidx[gain]] * (delayed(ch, line) - ofs) * sign  # MuscleReflex K (s - s0), DofReflex K (s0 - s)
-                total = total + (term if allow_negative else ca.fmax(term, 0.0))
+            for (ch, line), rt in zip(lay.reflex_input[key], d["terms"], strict=True):
+                ofs = p[pidx[rt.offset]] if isinstance(rt.offset, str) else rt.offset
+                term = p[pidx[rt.gain]] * (delayed(ch, line) - ofs) * rt.sign  # MuscleReflex K (s - s0), DofReflex K (s0 - s)
+                total = total + (term if rt.allow_negative else ca.fmax(term, 0.0))
             lo, hi = d["clamp"]
             if lo is not None:
                 total = ca.fmax(total, lo)
@@ -140,15 +140,14 @@ def lower(circuit: Circuit, dt: float = 0.001) -> LoweredNetwork:
         x_next[i] = a * y[n] + (1.0 - a) * u[n]
     y_next = {n: x_next[i] for i, n in enumerate(lay.neurons)}
 
+    models = {r: OSCILLATORS.get(g.nodes[r]["oscillator"], None, "cpg.oscillator") for r in lay.rhythms}
+
     def f(phis: dict[str, ca.SX]) -> dict[str, ca.SX]:
         rates = {}
         for r in lay.rhythms:
             d = g.nodes[r]
-            coupling = sum(
-                (ca.sin(phis[r] - phis[o] - math.pi) for o in g.successors(r) if g.nodes[o]["kind"] == "rhythm"),
-                ca.SX(0),
-            )
-            rates[r] = p[pidx[d["omega_parameter"]]] - d["coupling"] * coupling
+            others = [phis[o] for o in g.successors(r) if g.nodes[o]["kind"] == "rhythm"]
+            rates[r] = models[r].rate(phis[r], others, p[pidx[d["omega_parameter"]]], d["coupling"], ca)
         return rates
 
     k1 = f(phase)

@@ -8,12 +8,13 @@ as documented in :mod:`compiler.lower`.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from compiler.expand import Circuit
 from compiler.layout import NetworkLayout, make_layout
-from netspec.registry import ACTIVATIONS, PATTERN_SHAPES, RECEPTORS
+from netspec.registry import ACTIVATIONS, OSCILLATORS, PATTERN_SHAPES, RECEPTORS, Oscillator
 
 MIN_EXCITATION = 0.01
 TWO_PI = 2.0 * math.pi
@@ -30,6 +31,20 @@ def pattern_value(shape: str, phase: float, mean: float, half_width: float, peri
         return 0.0
     return 0.5 * (1.0 + math.cos(math.pi * d / half_width))
 
+
+
+@dataclass(frozen=True)
+class _Rhythm:
+    """One oscillator as the reference steps it (indices into x, p and the events)."""
+
+    index: int
+    omega: int
+    coupling: float
+    partners: list[int]
+    reset: int  # event index, -1: none
+    initial_phase: float
+    phase_offset: int
+    model: Oscillator
 
 class ReferenceNetwork:
     """``init(p, sensors) -> x0`` and ``step(x, sensors, events, p) -> (x_next, excitation, probes)``."""
@@ -67,8 +82,9 @@ class ReferenceNetwork:
         for u, v, key, d in g.edges(keys=True, data=True):
             side = g.nodes[v]["side"]
             if d["action"] == "reflex":
-                terms = [(ch, line, pidx[gname], pidx[o] if isinstance(o, str) else None, o, neg, sign)
-                         for (ch, line), (_, gname, o, neg, sign) in zip(lay.reflex_input[key], d["terms"], strict=True)]
+                terms = [(ch, line, pidx[t.gain], pidx[t.offset] if isinstance(t.offset, str) else None, t.offset,
+                          t.allow_negative, t.sign)
+                         for (ch, line), t in zip(lay.reflex_input[key], d["terms"], strict=True)]
                 block = {"feedforward": 0, "muscle": 1, "dof": 2}[d["reflex_kind"]]
                 self.reflexes.append((motors[v], block, d["gain"], [lay.event_index(side, st) for st in d["states"]],
                                       pidx[d["constant"]] if d["constant"] else None, terms, *d["clamp"]))
@@ -92,8 +108,9 @@ class ReferenceNetwork:
             d = g.nodes[r]
             partners = [lay.phase_index(o) for o in g.successors(r) if g.nodes[o]["kind"] == "rhythm"]
             reset = lay.event_index(d["side"], d["reset"]) if d["reset"] else -1
-            self.rhythm.append((lay.phase_index(r), pidx[d["omega_parameter"]], d["coupling"], partners,
-                                reset, d["initial_phase"], pidx[d["phase_offset_parameter"]]))
+            self.rhythm.append(_Rhythm(lay.phase_index(r), pidx[d["omega_parameter"]], d["coupling"], partners,
+                                       reset, d["initial_phase"], pidx[d["phase_offset_parameter"]],
+                                       OSCILLATORS.get(d["oscillator"], None, "cpg.oscillator")))
         self.balance_targets = {b[0] for b in self.balance}
 
     # -------------------------------------------------------------------------
@@ -111,8 +128,8 @@ class ReferenceNetwork:
 
     def init(self, p: np.ndarray, sensors: np.ndarray) -> np.ndarray:
         x = np.zeros(self.layout.n_x)
-        for ix, _, _, _, _, phase0, off in self.rhythm:
-            x[ix] = (phase0 + p[off]) % TWO_PI
+        for r in self.rhythm:
+            x[r.index] = (r.initial_phase + p[r.phase_offset]) % TWO_PI
         for dl in self.layout.delay_lines:
             x[dl.start:dl.start + dl.length] = sensors[dl.channel]
         return x
@@ -158,18 +175,19 @@ class ReferenceNetwork:
         x_next = np.empty_like(x)
         x_next[:n] = self.decay * y + (1.0 - self.decay) * u
         # oscillators: RK4 of eq. 6, wrapped, reset on heel strike
-        idx = [r[0] for r in self.rhythm]
+        idx = [r.index for r in self.rhythm]
 
         def rates(ph: dict[int, float]) -> dict[int, float]:
-            return {ix: p[om] - c * sum(math.sin(ph[ix] - ph[o] - math.pi) for o in partners)
-                    for ix, om, c, partners, *_ in self.rhythm}
+            return {r.index: r.model.rate(ph[r.index], [ph[o] for o in r.partners], p[r.omega], r.coupling, np)
+                    for r in self.rhythm}
 
         ph0 = {ix: float(x[ix]) for ix in idx}
         k1 = rates(ph0)
         k2 = rates({i: ph0[i] + 0.5 * self.dt * k1[i] for i in idx})
         k3 = rates({i: ph0[i] + 0.5 * self.dt * k2[i] for i in idx})
         k4 = rates({i: ph0[i] + self.dt * k3[i] for i in idx})
-        for ix, _, _, _, strike, *_ in self.rhythm:
+        for r in self.rhythm:
+            ix, strike = r.index, r.reset
             new = ph0[ix] + self.dt / 6.0 * (k1[ix] + 2 * k2[ix] + 2 * k3[ix] + k4[ix])
             x_next[ix] = 0.0 if strike >= 0 and e[strike] > 0.5 else new - TWO_PI * math.floor(new / TWO_PI)
         for dl in lay.delay_lines:

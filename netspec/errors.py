@@ -1,6 +1,6 @@
 """Diagnostics: every user mistake becomes one of these, never a traceback.
 
-A diagnostic carries a stable code (documented in ``docs/diagnostics.md``), a location
+A diagnostic carries a stable code (the table below; ``docs/spec-reference.md`` lists it), a location
 (file:line:col, 1-based), what is wrong and what is allowed.
 """
 

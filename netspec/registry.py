@@ -1,19 +1,109 @@
-"""Registered names: activation functions, receptors, gait states, events, balance signals.
+"""Registered names: activation functions, receptors, gait states, events, balance signals,
+oscillators, gait machines (and, in the rooms that implement them, measures and plant backends).
 
 Adding an activation function or a receptor is one entry in one of these tables. Each entry
 carries its formula as a function of an array namespace ``ops`` (numpy, or casadi: both have
 ``fmin``, ``fmax``, ``sqrt``, ``exp``), so the same entry serves the CasADi lowering and the numpy
 reference implementation without this module importing either.
+
+Names whose behaviour needs a room further down the pipeline (a gait machine's CasADi
+expressions, a measure's evaluation, a plant backend) are :class:`Registry` entries: the name and
+its description are registered where the checker can see them, and the behaviour is attached by
+the room that owns it (``@GAIT_MACHINES.implement("scone")``). Asking a registry for a name it
+lacks is a located ``unknown-name`` error listing the registered names; asking for one whose
+behaviour was never attached is a programming error (``tests/test_registry.py`` checks that every
+entry has one).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Generic, TypeVar
+
+from netspec.errors import Diagnostic, Location, SpecError, allowed_list, did_you_mean
 
 Ops = Any  # numpy or casadi, duck-typed
+T = TypeVar("T")
+
+
+@dataclass
+class Entry(Generic[T]):
+    """A registered name: what it is (for checks and docs) and what it does (``impl``)."""
+
+    name: str
+    description: str
+    impl: T | None = None
+
+
+class Registry(Generic[T]):
+    """Names that carry behaviour (Brian2's ``StateUpdateMethod.register``, Nengo's
+    ``Builder.register``).
+
+    ``kind`` names what is registered (``"gait machine"``) in messages. Iterating yields the names
+    in registration order; ``in`` tests a name.
+    """
+
+    def __init__(self, kind: str, code: str = "bad-value") -> None:
+        self.kind, self.code = kind, code
+        self._entries: dict[str, Entry[T]] = {}
+
+    def register(self, name: str, description: str, impl: T | None = None) -> None:
+        """Register ``name`` (once); ``impl`` may come later through :meth:`implement`."""
+        if name in self._entries:
+            raise ValueError(f"{self.kind} {name!r} is registered twice")
+        self._entries[name] = Entry(name, description, impl)
+
+    def implement(self, name: str) -> Callable[[T], T]:
+        """Decorator: attach the behaviour of an already registered ``name``."""
+
+        def attach(impl: T) -> T:
+            if name not in self._entries:
+                raise ValueError(f"{self.kind} {name!r} is implemented but not registered")
+            self._entries[name].impl = impl
+            return impl
+
+        return attach
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._entries
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._entries)
+
+    def __len__(self) -> int:
+        return len(self._entries)
+
+    def items(self) -> list[tuple[str, str]]:
+        """``(name, description)`` pairs, for docs and allowed-lists."""
+        return [(e.name, e.description) for e in self._entries.values()]
+
+    def entries(self) -> list[Entry[T]]:
+        return list(self._entries.values())
+
+    def unknown(self, name: str, where: Location | None, what: str | None = None) -> Diagnostic:
+        """The located diagnostic for a name that is not registered."""
+        label = what or self.kind
+        return Diagnostic(self.code, f"{label} '{name}' is not registered{did_you_mean(name, self._entries)}", where,
+                          allowed_list(self._entries))
+
+    def get(self, name: str, where: Location | None = None, what: str | None = None) -> T:
+        """The behaviour registered under ``name``.
+
+        Raises
+        ------
+        SpecError
+            For a name that is not registered, located at ``where``, listing the registered names.
+        LookupError
+            For a registered name without behaviour (a bug: its room never attached it).
+        """
+        entry = self._entries.get(name)
+        if entry is None:
+            raise SpecError([self.unknown(name, where, what)])
+        if entry.impl is None:
+            raise LookupError(f"{self.kind} {name!r} is registered but has no implementation attached")
+        return entry.impl
 
 
 @dataclass(frozen=True)
@@ -80,14 +170,16 @@ register_receptor(
 #: LateStance give the parameter prefix ``S00011``.
 GAIT_STATES: tuple[str, ...] = ("EarlyStance", "LateStance", "Liftoff", "Swing", "Landing")
 
-#: Gait-state machines: how a leg's state is found from its load and foot position.
-GAIT_MACHINES: dict[str, str] = {
-    "load": "two states: EarlyStance while the leg's vertical ground force exceeds the scenario's "
-            "stance_threshold, Swing otherwise (the default when a network has no gait: block)",
-    "scone": "SCONE's GaitStateController: EarlyStance, LateStance, Liftoff, Swing, Landing from the leg load "
-             "(body weights) and the foot's sagittal position relative to the pelvis (leg lengths), with the "
-             "contralateral leg's load and position",
-}
+#: Gait-state machines: how a leg's state is found from its load and foot position. The
+#: behaviour (CasADi expressions of the plant state) is attached in :mod:`compiler.plant.gait`.
+GAIT_MACHINES: Registry[Any] = Registry("gait machine")
+GAIT_MACHINES.register(
+    "load", "two states: EarlyStance while the leg's vertical ground force exceeds the scenario's "
+    "stance_threshold, Swing otherwise (the default when a network has no gait: block)")
+GAIT_MACHINES.register(
+    "scone", "SCONE's GaitStateController: EarlyStance, LateStance, Liftoff, Swing, Landing from the leg load "
+    "(body weights) and the foot's sagittal position relative to the pelvis (leg lengths), with the "
+    "contralateral leg's load and position")
 
 #: Discrete events that can reset an oscillator.
 EVENTS: dict[str, str] = {
@@ -97,15 +189,34 @@ EVENTS: dict[str, str] = {
                "machine scone: it enters Swing)",
 }
 
-#: Body signals a balance controller can feed back (angle and its rate).
-BALANCE_SIGNALS: dict[str, str] = {
-    "pelvis_tilt": "the pelvis_tilt coordinate (rad, OpenSim's sign: positive tilts backward) and its rate (rad/s)",
-}
+@dataclass(frozen=True)
+class BodySignal:
+    """What a body signal reads: a coordinate's value (the angle) and its speed (the rate)."""
+
+    coordinate: str
+
+
+#: Body signals a balance controller (or a DofReflex) can feed back: the angle and its rate.
+BALANCE_SIGNALS: Registry[BodySignal] = Registry("balance signal")
+BALANCE_SIGNALS.register(
+    "pelvis_tilt", "the pelvis_tilt coordinate (rad, OpenSim's sign: positive tilts backward) and its rate (rad/s)",
+    BodySignal("pelvis_tilt"))
+
+
+@dataclass(frozen=True)
+class Oscillator:
+    """A rhythm generator's phase model: ``rate(phi, others, omega, coupling, ops)`` is
+    ``dphi/dt`` of one oscillator coupled to the phases ``others`` (rad)."""
+
+    rate: Callable[[Any, list, Any, Any, Ops], Any]
+
 
 #: Oscillator models for the rhythm generator.
-OSCILLATORS: dict[str, str] = {
-    "phase": "dphi_i/dt = omega - coupling * sin(phi_i - phi_j - pi) (Aoi; Di Russo 2023 eq. 6)",
-}
+OSCILLATORS: Registry[Oscillator] = Registry("oscillator")
+OSCILLATORS.register(
+    "phase", "dphi_i/dt = omega - coupling * sin(phi_i - phi_j - pi) (Aoi; Di Russo 2023 eq. 6)",
+    Oscillator(lambda phi, others, omega, coupling, ops:
+               omega - coupling * sum((ops.sin(phi - o - math.pi) for o in others), 0.0)))
 
 @dataclass(frozen=True)
 class PatternShape:

@@ -1,5 +1,8 @@
-"""The runtime room: the PyBullet plant, the closed loop, measures, optimization, reports.
+"""The runtime room: the scenario assembly (:mod:`runtime.assembly`), plant backends
+(:mod:`runtime.backends`), the closed loop and its recorder, measures, gait analysis, reports,
+the optimizer and its executors, the imitation stage, ``simulate``, and the command line
+(:mod:`runtime.cli`, the top of the import graph).
 
-Placeholder until the plant and closed-loop issues land. It may import from ``netspec`` and
-``compiler``; nothing to its left imports from it.
+It may import from ``netspec`` and ``compiler``; nothing to its left imports from it
+(``tests/test_design.py``).
 """

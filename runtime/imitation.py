@@ -24,7 +24,6 @@ from __future__ import annotations
 import math
 import os
 import time
-import zipfile
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -32,20 +31,17 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from compiler import compile_spec
 from compiler.batch import rollout_function
 from compiler.build import compile_functions
-from compiler.expand import Circuit
-from compiler.gait_states import scone_machine
-from compiler.lower import LoweredNetwork, lower
+from compiler.lower import LoweredNetwork
 from compiler.params import ParameterTable
-from compiler.plant_step import lower_plant, sense_function
+from compiler.plant.step import sense_function
 from compiler.scone_par import ParFile, apply, complete, format_par, format_yaml_params, read_params
 from netspec.errors import Diagnostic, Location, SpecError
 from netspec.fileio import atomic_write_text
-from netspec.plant import load_plant
-from netspec.scenario import ScenarioSpec, load_scenario
-from runtime.closed_loop import plant_signals
+from netspec.scenario import ScenarioSpec
+from runtime.assembly import assemble
+from runtime.recorder import load_trajectory
 
 #: what a reference trajectory must hold
 REQUIRED = ("time", "q", "qdot", "activation", "fiber_length", "excitation", "coordinates", "muscles", "plant_muscles")
@@ -55,45 +51,6 @@ HESSIANS = ("limited-memory", "exact")
 
 def _bad(msg: str, where: str, allowed: str = "", code: str = "bad-value") -> SpecError:
     return SpecError([Diagnostic(code, msg, Location(where), allowed)])
-
-
-def load_trajectory(path: str | Path) -> tuple[dict[str, np.ndarray], str]:
-    """The arrays of a ``trajectories.npz`` (or of a run folder holding one), and its path.
-
-    Raises
-    ------
-    SpecError
-        ``io-error`` when there is no such file or it is not an npz archive, ``missing-key`` when
-        it lacks an array the imitation needs, ``bad-value`` for arrays of the wrong shape.
-    """
-    p = Path(path)
-    if p.is_dir():
-        p = p / "trajectories.npz"
-    where = str(p)
-    if not p.exists():
-        raise _bad("no such file", where, "a run folder of `netspec simulate` or its trajectories.npz", "io-error")
-    if not zipfile.is_zipfile(p):
-        raise _bad("not an npz archive", where, "trajectories.npz written by `netspec simulate`", "io-error")
-    try:
-        with np.load(p, allow_pickle=False) as z:
-            data = {k: z[k] for k in z.files}
-    except (OSError, ValueError, zipfile.BadZipFile) as exc:
-        raise _bad(f"not a readable npz archive ({exc})", where, "trajectories.npz written by `netspec simulate`", "io-error") from None
-    missing = [k for k in REQUIRED if k not in data]
-    if missing:
-        raise _bad(f"the trajectory lacks {', '.join(missing)}", where,
-                   f"arrays {', '.join(REQUIRED)} (re-run `netspec simulate` to record them)", "missing-key")
-    n = len(data["time"])
-    if n < 2:
-        raise _bad(f"the trajectory has {n} sample(s)", where, "at least 2 control steps")
-    shapes = {"q": len(data["coordinates"]), "qdot": len(data["coordinates"]), "activation": len(data["plant_muscles"]),
-              "fiber_length": len(data["plant_muscles"]), "excitation": len(data["muscles"])}
-    for k, width in shapes.items():
-        if data[k].shape != (n, width):
-            raise _bad(f"{k} has shape {data[k].shape}, expected ({n}, {width})", where, "arrays as `netspec simulate` writes them")
-    if not all(np.all(np.isfinite(data[k])) for k in shapes):
-        raise _bad("the trajectory holds non-finite values", where, "a run without a non-finite state")
-    return data, where
 
 
 @dataclass(frozen=True)
@@ -130,31 +87,21 @@ class Imitation:
 
     def __init__(self, scenario: str | Path) -> None:
         self.scenario = str(scenario)
-        self.spec, base = load_scenario(scenario)
-        spec: ScenarioSpec = self.spec
-        self.plant = load_plant(base / spec.plant)
-        self.circuit: Circuit = compile_spec(base / spec.network)
-        self.lowered: LoweredNetwork = lower(self.circuit, spec.dt)
-        self.layout = lay = self.lowered.layout
-        self.lowered_plant = lp = lower_plant(self.plant, spec.dt, spec.muscle_substeps)  # pins, equilibrium
-        sides = self.circuit.spec.sides.names
+        self.assembly = asm = assemble(scenario)  # as the closed loop assembles it
+        self.spec: ScenarioSpec = asm.spec
+        self.plant, self.circuit, self.lowered, self.machine = asm.plant, asm.circuit, asm.network, asm.machine
+        self.layout = lay = asm.layout
+        self.lowered_plant = lp = asm.lowered_plant  # pins, equilibrium
         n, nm = len(self.plant.coordinates), len(self.plant.muscles)
         q, qd = ca.SX.sym("q", n), ca.SX.sym("qdot", n)
-        ms, prev = ca.SX.sym("muscles", 2 * nm), ca.SX.sym("stance_prev", len(sides))
+        ms, prev = ca.SX.sym("muscles", 2 * nm), ca.SX.sym("stance_prev", len(asm.sides))
         p = ca.SX.sym("p", len(lay.parameters))
-        gait = self.circuit.graph.graph.get("gait")  # as ClosedLoop builds it
-        self.machine = None if gait is None or gait["machine"] == "load" else scone_machine(
-            gait, self.plant, lp.pins, [sd.suffix for sd in sides.values()], lay.parameters, str(base / spec.network))
-        sig = plant_signals(self.plant, sense_function(self.plant, lp.pins), lay, sides, spec.stance_threshold,
-                            q, qd, ms, prev, self.scenario, self.machine, p)
+        psens, grf, _, _ = sense_function(self.plant, lp.pins)(q, qd, ms)
+        sig = asm.inputs(q, qd, psens, grf, prev, p)
         self.signals = ca.Function("plant_signals", [q, qd, ms, prev, p], [sig.sensors, sig.events, sig.stance])
         #: parameters the gait events depend on (a gait machine's thresholds): the events are
         #: computed once, from the start's values, so these are held there
         self.gait_parameters = tuple(n for n, d in zip(lay.parameters, ca.which_depends(sig.events, p, 1, False), strict=True) if d)
-        missing = [m for m in lp.muscles if m not in lay.muscles]
-        if missing:
-            raise _bad(f"the network drives no motoneuron for the plant's muscles {missing}", self.scenario,
-                       "a network whose muscles and sides cover the plant's", "unknown-muscle")
 
     def reference(self, path: str | Path, target: str = "excitation", window: tuple[float, float] | None = None,
                   p: np.ndarray | None = None) -> Reference:
@@ -167,7 +114,7 @@ class Imitation:
         """
         if target not in TARGETS:
             raise _bad(f"unknown target {target!r}", "<command line>", ", ".join(TARGETS), "bad-value")
-        data, where = load_trajectory(path)
+        data, where = load_trajectory(path, REQUIRED)
         lay, plant = self.layout, self.plant
         for key, expected, what, code in (("coordinates", list(plant.coordinates), "the plant's coordinates", "unknown-coordinate"),
                                           ("plant_muscles", list(plant.muscles), "the plant's muscles", "unknown-muscle")):
@@ -203,7 +150,7 @@ class Imitation:
         act0 = self.spec.initial_state.activation
         ms0 = np.empty(2 * nm)
         ms0[0::2], ms0[1::2] = act0, self.lowered_plant.equilibrium(q[:, 0], act0)
-        prev = np.full(len(self.circuit.spec.sides.names), -1.0 if self.machine is not None else 0.0)
+        prev = np.full(len(self.circuit.spec.sides.names), self.machine.start)
         s0, _, state = self.signals(q[:, 0], qd[:, 0], ms0, prev, pv)
         sensors0 = np.array(s0).ravel()
         sensors, events = np.empty((len(lay.sensors), n)), np.empty((len(lay.events), n))

@@ -101,8 +101,8 @@ def vertical_load_function(plant: PlantSpec, pins: dict | None = None, magnitude
 
 
 def _build_load_function(plant: PlantSpec, pins: dict | None, magnitude: bool) -> ca.Function:
-    from compiler.contact import sphere_force_of, spheres
-    from compiler.geometry import Kinematics
+    from compiler.plant.contact import sphere_force_of, spheres
+    from compiler.plant.geometry import Kinematics
 
     q = ca.SX.sym("q", len(plant.coordinates))
     u = ca.SX.sym("u", len(plant.coordinates))

@@ -12,30 +12,39 @@ averages and integrals use the trapezoid rule over the samples, as SCONE's
 
 When a measure ends the scoring early (a fall; a mimic error over its limit), every measure is
 scored on the trajectory up to that sample, as SCONE stops the simulation there.
+
+Each measure kind (the ``kind`` of netspec.scenario's measure models) is one entry of
+:data:`MEASURES`, a :class:`MeasureKind` that carries all its behaviour: how it is checked against
+the plant, the signal rows it needs, data it prepares once, whether it ends the scoring early, and
+its evaluation. Adding a kind is one model in netspec/scenario.py and one entry here.
 """
 
 from __future__ import annotations
 
 import fnmatch
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, Generic, TypeVar
 
 import casadi as ca
 import numpy as np
 
 from compiler.build import compile_functions
-from compiler.contact import limit_generalized_forces
-from compiler.geometry import Kinematics, Pin, mtu_length
-from compiler.muscle import Thelen
+from compiler.plant.contact import limit_generalized_forces
+from compiler.plant.geometry import Kinematics, Pin, mtu_length
+from compiler.plant.muscle import Thelen
 from netspec.errors import Diagnostic, Location, SpecError, allowed_list, did_you_mean
 from netspec.plant import PlantSpec
+from netspec.registry import Registry
 from netspec.scenario import (
     Band,
     BodyMeasure,
     DofLimitMeasure,
     EffortMeasure,
     GaitMeasure,
+    Measure,
     MimicMeasure,
 )
 from netspec.yamlpos import Positions
@@ -142,8 +151,373 @@ def uchida2016(e: np.ndarray, a: np.ndarray, lce_n: np.ndarray, fal: np.ndarray,
     return (heat + w) * mass
 
 
+Where = Callable[..., Location]  # path below one measure (``"file"``, ``"dofs", 0``) -> its location
+M = TypeVar("M", bound=Measure)
+
+
+@dataclass(frozen=True)
+class SignalInputs:
+    """The symbols a measure kind builds its signals from (one sample of the recorded state)."""
+
+    plant: PlantSpec
+    kin: Kinematics
+    q: ca.SX
+    qdot: ca.SX
+    qddot: ca.SX      # finite differences of the recorded qdot
+    muscles: ca.SX    # (2 m,): activation and fibre length of each muscle, interleaved
+    names: list[str]  # the plant's muscles, in order
+
+
+class MeasureKind(Generic[M]):
+    """A measure kind's behaviour, one registered entry of :data:`MEASURES`.
+
+    Subclasses override what their kind needs; the defaults check nothing, prepare nothing,
+    need no signals and never end the scoring early.
+    """
+
+    model: type[Measure] = Measure  # the scenario model it evaluates
+
+    def check(self, m: M, plant: PlantSpec, base: Path, where: Where) -> list[Diagnostic]:
+        """Diagnostics for what measure ``m`` names that the plant (or the disk) lacks."""
+        return []
+
+    def prepare(self, m: M, ev: Evaluator, where: Where) -> Any:
+        """Per-measure data computed once, when the evaluator is built (passed back as ``data``)."""
+        return None
+
+    def signals(self, m: M, x: SignalInputs) -> dict[tuple, ca.SX]:
+        """Rows of the compiled signal function, by key; measures that give the same key share
+        its rows, so a key must name the expression fully."""
+        return {}
+
+    def stop(self, m: M, data: Any, ev: Evaluator, tr: Trajectory) -> int | None:
+        """The sample at which ``m`` ends the scoring of ``tr`` (None: it does not)."""
+        return None
+
+    def evaluate(self, m: M, data: Any, ev: Evaluator, tr: Trajectory,
+                 sig: dict[tuple, np.ndarray]) -> tuple[float, dict]:
+        """The measure's result on ``tr`` and its details; ``sig`` maps the keys of
+        :meth:`signals` to their rows, (rows, N)."""
+        raise NotImplementedError
+
+
+#: Measure kinds, by the ``kind`` of the scenario's measure models (netspec.scenario.AnyMeasure).
+MEASURES: Registry[MeasureKind[Any]] = Registry("measure kind")
+
+
+def _need(name: str, known: list[str], code: str, what: str, where: Location) -> list[Diagnostic]:
+    if name in known:
+        return []
+    return [Diagnostic(code, f"unknown {what} {name!r}{did_you_mean(name, known)}", where, allowed_list(known))]
+
+
+def _bodies(plant: PlantSpec) -> list[str]:
+    return [b for b in plant.bodies if b != "ground"]
+
+
+class Gait(MeasureKind[GaitMeasure]):
+    model = GaitMeasure
+
+    def check(self, m: GaitMeasure, plant: PlantSpec, base: Path, where: Where) -> list[Diagnostic]:
+        return [d for j, b in enumerate(m.base_bodies)
+                for d in _need(b, _bodies(plant), "unknown-body", "body", where("base_bodies", j))]
+
+    def signals(self, m: GaitMeasure, x: SignalInputs) -> dict[tuple, ca.SX]:
+        # the ground x of each base body's centre of mass
+        return {("com_x", b): x.kin.frames[b].point(list(x.plant.bodies[b].com))[0] for b in m.base_bodies}
+
+    def evaluate(self, m: GaitMeasure, data: Any, ev: Evaluator, tr: Trajectory,
+                 sig: dict[tuple, np.ndarray]) -> tuple[float, dict]:
+        """SCONE GaitMeasure: ``1 - sum(dt_i v_i) / (sum dt_i + time left)`` over the scored
+        steps, where ``v_i = clamp(1 - |violation| / min_velocity, -1, 1)``."""
+        N = len(tr.time)
+        if N == 0:
+            return 1.0, {"steps": 0}
+        b0, b1 = (sig[("com_x", b)][0] for b in m.base_bodies)
+        dist = np.sort(np.vstack([tr.com[:, 0], b0, b1]), axis=0)[:2].mean(axis=0)
+        load = np.hypot(tr.grf[:, 0::2], tr.grf[:, 1::2]) / ev.weight  # (N, 2): right, left
+        contact = load >= m.load_threshold
+        steps: list[tuple[float, float]] = []
+        prev = dist[0]
+        new = np.flatnonzero(np.any(contact[1:] & ~contact[:-1], axis=1)) + 1  # samples with a new contact
+        for k in new:
+            since = tr.time[k] - (steps[-1][0] if steps else 0.0)
+            if since > m.min_step_duration:
+                steps.append((float(tr.time[k]), float(dist[k] - prev)))
+                prev = dist[k]
+        t_end = float(tr.time[-1])
+        steps.append((t_end, float(dist[-1] - prev)))  # the final step, as SCONE adds at the end
+        count = len(steps)
+        start = min(max(count - m.initiation_steps, 0), m.initiation_steps)
+        score = step_time = 0.0
+        for s in range(count):
+            dt = steps[s][0] - (steps[s - 1][0] if s > 0 else 0.0)
+            if dt <= 0.0:
+                continue
+            vel = steps[s][1] / dt
+            pen = float(range_violation(vel, m.min_velocity, m.max_velocity))
+            if m.min_velocity > 0:
+                norm = min(max(1.0 - abs(pen) / m.min_velocity, -1.0), 1.0)
+            else:
+                norm = 1.0 if pen == 0.0 else -1.0
+            if s >= start:
+                score += dt * norm
+                step_time += dt
+        left = 0.0 if tr.complete else max(0.0, tr.duration - t_end)
+        step_time += left
+        value = 1.0 - score / step_time if step_time > 0 else 1.0
+        speed = float(dist[-1] - dist[0]) / t_end if t_end > 0 else 0.0
+        return value, {"speed": speed, "steps": count, "time_left": left}
+
+
+@dataclass(frozen=True)
+class _UchidaConstants:
+    """Per-muscle constants of one uchida2016 effort measure, in the plant's muscle order."""
+
+    slow: np.ndarray  # slow-twitch ratios
+    mass: np.ndarray  # kg
+    lopt: np.ndarray  # optimal fibre lengths, m
+    vmax: np.ndarray  # optimal lengths per second
+
+
+class Effort(MeasureKind[EffortMeasure]):
+    model = EffortMeasure
+
+    def check(self, m: EffortMeasure, plant: PlantSpec, base: Path, where: Where) -> list[Diagnostic]:
+        diags = []
+        muscles = list(plant.muscles)
+        for x in muscles:
+            hits = [p for p in m.slow_twitch_ratios if fnmatch.fnmatchcase(x, p)]
+            if len(hits) > 1:  # SCONE refuses this too
+                diags.append(Diagnostic("bad-value", f"the muscle {x!r} matches several slow-twitch patterns: {hits}",
+                                        where("slow_twitch_ratios", hits[1]), "one pattern per muscle"))
+        for pattern in m.slow_twitch_ratios:
+            if not any(fnmatch.fnmatchcase(x, pattern) for x in muscles):
+                diags.append(Diagnostic("unknown-muscle", f"the pattern {pattern!r} matches no muscle of the plant",
+                                        where("slow_twitch_ratios", pattern), allowed_list(muscles)))
+        return diags
+
+    def prepare(self, m: EffortMeasure, ev: Evaluator, where: Where) -> _UchidaConstants | None:
+        if m.measure_type != "uchida2016":
+            return None
+        mus = [ev.plant.muscles[x] for x in ev.muscles]
+        return _UchidaConstants(
+            np.array([self._slow_ratio(m, x) for x in ev.muscles]),
+            np.array([x.max_isometric_force / m.specific_tension * m.muscle_density * x.optimal_fiber_length for x in mus]),
+            np.array([x.optimal_fiber_length for x in mus]), np.array([x.max_contraction_velocity for x in mus]))
+
+    def signals(self, m: EffortMeasure, x: SignalInputs) -> dict[tuple, ca.SX]:
+        if m.measure_type != "uchida2016":
+            return {}
+        per = []
+        for k, name in enumerate(x.names):
+            th = Thelen(x.plant.muscles[name])
+            mm = th.m
+            a, lce, lmt = x.muscles[2 * k], x.muscles[2 * k + 1], mtu_length(x.kin, name)
+            lce_c, cos_phi, tl = th.kinematics(lce, lmt)
+            lce_n = lce_c / mm.optimal_fiber_length
+            f_active = mm.max_isometric_force * (th.fse(tl / mm.tendon_slack_length) / cos_phi - th.fpe(lce_n))
+            per.append(ca.vertcat(lce_n, th.fal(lce_n), th.fiber_velocity(a, lce, lmt), f_active))
+        return {("muscles",): ca.horzcat(*per)}
+
+    def evaluate(self, m: EffortMeasure, data: _UchidaConstants | None, ev: Evaluator, tr: Trajectory,
+                 sig: dict[tuple, np.ndarray]) -> tuple[float, dict]:
+        """SCONE EffortMeasure: the rate's time average, or its integral per kg and metre."""
+        if m.measure_type == "squared_activation":
+            rate = np.sum(tr.activation ** 2, axis=1)
+        elif m.measure_type == "cubed_activation":
+            rate = np.sum(tr.activation ** 3, axis=1)
+        else:
+            nm = len(ev.muscles)
+            block = sig[("muscles",)].reshape(4, nm, -1, order="F")  # (quantity, muscle, N)
+            lce_n, fal, v, f_active = (block[j].T for j in range(4))
+            e = np.clip(tr.excitation, 0.0, 1.0)
+            per = uchida2016(e, tr.activation, lce_n, fal, v, f_active, data.lopt, data.vmax, data.mass, data.slow)
+            rate = UCHIDA_BASAL * ev.mass + per.sum(axis=1)
+        total = trapezoid_total(tr.time, rate)
+        if m.use_cost_of_transport:
+            distance = max(m.min_distance, float(tr.com[-1, 0] - tr.com[0, 0])) if len(tr.time) else m.min_distance
+            return total / (ev.mass * distance), {"total": total, "distance": distance}
+        return time_average(tr.time, rate), {"total": total}
+
+    @staticmethod
+    def _slow_ratio(m: EffortMeasure, muscle: str) -> float:
+        hits = [r for pat, r in m.slow_twitch_ratios.items() if fnmatch.fnmatchcase(muscle, pat)]
+        return hits[0] if hits else m.default_slow_twitch_ratio
+
+
+class DofLimit(MeasureKind[DofLimitMeasure]):
+    model = DofLimitMeasure
+
+    def check(self, m: DofLimitMeasure, plant: PlantSpec, base: Path, where: Where) -> list[Diagnostic]:
+        coords = list(plant.coordinates)
+        return [d for j, c in enumerate(m.dofs)
+                for d in _need(c, coords, "unknown-coordinate", "coordinate", where("dofs", j))]
+
+    def signals(self, m: DofLimitMeasure, x: SignalInputs) -> dict[tuple, ca.SX]:
+        # every coordinate's limit torque: one row set, shared by all dof_limit measures
+        return {("limits",): limit_generalized_forces(x.plant, x.kin, x.qdot)}
+
+    def evaluate(self, m: DofLimitMeasure, data: Any, ev: Evaluator, tr: Trajectory,
+                 sig: dict[tuple, np.ndarray]) -> tuple[float, dict]:
+        """SCONE DofLimitMeasure: per coordinate the time average of its penalties, summed."""
+        total, per = 0.0, {}
+        for d in m.dofs:
+            i = ev.coords.index(d)
+            pen = np.zeros(len(tr.time))
+            if m.squared_force_penalty or m.abs_force_penalty:
+                tau = sig[("limits",)][i]
+                pen = pen + m.squared_force_penalty * tau ** 2 + m.abs_force_penalty * np.abs(tau)
+            if m.squared_range_penalty or m.abs_range_penalty:
+                scale = 180.0 / math.pi if ev.plant.coordinates[d].motion == "rotational" else 1.0
+                r = range_violation(tr.q[:, i] * scale, m.min_deg, m.max_deg)
+                pen = pen + m.squared_range_penalty * r ** 2 + m.abs_range_penalty * np.abs(r)
+            per[d] = time_average(tr.time, pen)
+            total += per[d]
+        return total, per
+
+
+class Body(MeasureKind[BodyMeasure]):
+    model = BodyMeasure
+
+    def check(self, m: BodyMeasure, plant: PlantSpec, base: Path, where: Where) -> list[Diagnostic]:
+        diags = _need(m.body, _bodies(plant), "unknown-body", "body", where("body"))
+        if not (m.position or m.velocity or m.acceleration):
+            diags.append(Diagnostic("bad-value", "a body measure needs a position, velocity or acceleration band",
+                                    where(), "position, velocity, acceleration"))
+        return diags
+
+    @staticmethod
+    def _key(m: BodyMeasure) -> tuple:
+        return ("body", m.body, tuple(m.point), tuple(m.direction))
+
+    def signals(self, m: BodyMeasure, x: SignalInputs) -> dict[tuple, ca.SX]:
+        # the point's position, velocity and acceleration along the direction
+        p = x.kin.frames[m.body].point(list(m.point))
+        jac = ca.jacobian(p, x.q)
+        v = ca.mtimes(jac, x.qdot)
+        acc = ca.mtimes(jac, x.qddot) + ca.mtimes(ca.jacobian(v, x.q), x.qdot)
+        d = ca.DM(m.direction)
+        return {self._key(m): ca.vertcat(ca.dot(d, p), ca.dot(d, v), ca.dot(d, acc))}
+
+    def evaluate(self, m: BodyMeasure, data: Any, ev: Evaluator, tr: Trajectory,
+                 sig: dict[tuple, np.ndarray]) -> tuple[float, dict]:
+        """SCONE BodyMeasure: the sum of the position, velocity and acceleration band penalties."""
+        rows = sig[self._key(m)]
+        total, per = 0.0, {}
+        for j, (label, band) in enumerate((("position", m.position), ("velocity", m.velocity), ("acceleration", m.acceleration))):
+            if band is not None:
+                per[label] = band_penalty(tr.time, rows[j], band)
+                total += per[label]
+        return total, per
+
+
+class Mimic(MeasureKind[MimicMeasure]):
+    """The reference channels are read once (:meth:`prepare`); ``data`` is channel -> (time, values)."""
+
+    model = MimicMeasure
+
+    def check(self, m: MimicMeasure, plant: PlantSpec, base: Path, where: Where) -> list[Diagnostic]:
+        if (base / m.file).exists():
+            return []
+        return [Diagnostic("io-error", f"no reference trajectory {m.file}", where("file"),
+                           "a trajectories.npz of netspec simulate or an OpenSim .sto, relative to the scenario")]
+
+    def prepare(self, m: MimicMeasure, ev: Evaluator, where: Where) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """Channel name -> (time, values) of the reference trajectory."""
+        path = ev.base / m.file
+        if not path.exists():
+            raise SpecError([Diagnostic("io-error", f"no reference trajectory {path}", where("file"),
+                                        "a trajectories.npz or .sto file")])
+        if path.suffix == ".npz":
+            try:
+                z = np.load(path)
+                t = z["time"]
+                out = {}
+                for j, c in enumerate(z["coordinates"]):
+                    out[str(c)] = (t, z["q"][:, j])
+                    out[f"{c}_u"] = (t, z["qdot"][:, j])
+                for j, x in enumerate(z["plant_muscles"]):
+                    out[f"{x}.activation"] = (t, z["activation"][:, j])
+                    if "fiber_length" in z:
+                        out[f"{x}.fiber_length"] = (t, z["fiber_length"][:, j])
+                for j, x in enumerate(z["muscles"]):
+                    out[f"{x}.excitation"] = (t, z["excitation"][:, j])
+            except (KeyError, ValueError, OSError) as exc:
+                raise SpecError([Diagnostic("bad-parameter-file", f"{path} is not a trajectories.npz of netspec simulate: {exc}",
+                                            where("file"), "time, q, qdot, activation, excitation and their names")]) from None
+        else:
+            out = read_sto_table(path, where("file"))
+        chosen = {k: v for k, v in out.items()
+                  if any(fnmatch.fnmatchcase(k, p) for p in m.include) and not any(fnmatch.fnmatchcase(k, p) for p in m.exclude)}
+        known = set(ev.coords) | {f"{c}_u" for c in ev.coords} | {
+            f"{x}.{s}" for x in ev.muscles for s in ("activation", "fiber_length", "excitation")}
+        chosen = {k: v for k, v in chosen.items() if k in known}
+        if not chosen:
+            raise SpecError([Diagnostic("bad-value", f"no channel of {path.name} matches include {m.include} "
+                                        f"and the plant's states", where("include"),
+                                        "<coordinate>, <coordinate>_u, <muscle>.activation|fiber_length|excitation")])
+        return chosen
+
+    @staticmethod
+    def _channel(ev: Evaluator, name: str, tr: Trajectory) -> np.ndarray:
+        if name.endswith("_u") and name[:-2] in ev.coords:
+            return tr.qdot[:, ev.coords.index(name[:-2])]
+        if name in ev.coords:
+            return tr.q[:, ev.coords.index(name)]
+        muscle, _, what = name.rpartition(".")
+        arr = {"activation": tr.activation, "fiber_length": tr.fiber_length, "excitation": tr.excitation}[what]
+        return arr[:, ev.muscles.index(muscle)]
+
+    def errors(self, m: MimicMeasure, ref: dict[str, tuple[np.ndarray, np.ndarray]], ev: Evaluator,
+               tr: Trajectory) -> tuple[np.ndarray, int | None]:
+        """Per-sample error (mean over channels of the squared difference), and the sample at
+        which the measure ends the scoring (None: it does not)."""
+        t_end = min(float(t[-1]) for t, _ in ref.values())
+        inside = tr.time <= t_end
+        err = np.zeros(int(inside.sum()))
+        for name, (t, v) in ref.items():
+            err += (self._channel(ev, name, tr)[inside] - np.interp(tr.time[inside], t, v)) ** 2
+        err /= len(ref)
+        tt = tr.time[inside]
+        if len(err) == 0:
+            return err, None
+        running = np.zeros_like(err)
+        if len(err) > 1:
+            running[1:] = np.cumsum(0.5 * (err[1:] + err[:-1]) * np.diff(tt)) / (tt[1:] - tt[0])
+        running[0] = err[0]
+        over = np.flatnonzero((running > m.average_error_limit) | (err > m.peak_error_limit))
+        return err, (int(over[0]) if len(over) else None)
+
+    def stop(self, m: MimicMeasure, data: dict, ev: Evaluator, tr: Trajectory) -> int | None:
+        return self.errors(m, data, ev, tr)[1]
+
+    def evaluate(self, m: MimicMeasure, data: dict, ev: Evaluator, tr: Trajectory,
+                 sig: dict[tuple, np.ndarray]) -> tuple[float, dict]:
+        """SCONE MimicMeasure: average error, plus ``peak_error_limit`` per second not scored."""
+        err, _ = self.errors(m, data, ev, tr)
+        tt = tr.time[: len(err)]
+        avg = time_average(tt, err) if len(err) else 0.0
+        ref_end = min(float(t[-1]) for t, _ in data.values())
+        end = float(tr.time[-1]) if len(tr.time) else 0.0
+        left = 0.0 if tr.complete else max(0.0, min(tr.duration, ref_end) - end)
+        return avg + m.peak_error_limit * left, {"error": avg, "time_left": left, "channels": len(data)}
+
+
+MEASURES.register("gait", "SCONE's GaitMeasure: the time-weighted share of steps outside the velocity band", Gait())
+MEASURES.register("effort", "muscle effort (uchida2016 metabolics, squared or cubed activation) per time or "
+                  "per kg and metre", Effort())
+MEASURES.register("dof_limit", "coordinate limit-torque and range penalties (SCONE's DofLimitMeasure)", DofLimit())
+MEASURES.register("body", "band penalties on a body point's position, velocity or acceleration (SCONE's "
+                  "BodyMeasure)", Body())
+MEASURES.register("mimic", "mean squared difference to a reference trajectory (SCONE's MimicMeasure)", Mimic())
+
+
 class Evaluator:
-    """The scenario's measures over one plant; :meth:`evaluate` scores a trajectory."""
+    """The scenario's measures over one plant; :meth:`evaluate` scores a trajectory.
+
+    Each measure's behaviour is its kind's entry of :data:`MEASURES`.
+    """
 
     def __init__(self, measures: list, plant: PlantSpec, pins: dict[str, Pin], base: Path,
                  positions: Positions | None = None, source: str = "<scenario>") -> None:
@@ -152,21 +526,23 @@ class Evaluator:
         self.coords = list(plant.coordinates)
         self.muscles = list(plant.muscles)
         self.mass, self.weight = plant.mass, plant.weight
-        self._pos, self._source, self._base = positions, source, Path(base)
+        self.base = Path(base)
+        self._pos, self._source = positions, source
         self._check()
+        # (kind, measure, its prepared data) per measure, in the scenario's order
+        self._bound: list[tuple[MeasureKind[Any], Measure, Any]] = []
+        for i, m in enumerate(self.measures):
+            kind = MEASURES.get(m.kind, self.where(i), "measure kind")
+            self._bound.append((kind, m, kind.prepare(m, self, lambda *path, i=i: self.where(i, *path))))
         self._signals = self._signal_function(pins)
         self._mapped: tuple[int, ca.Function] | None = None
-        self.references = {i: self._reference(base / m.file, i) for i, m in enumerate(self.measures)
-                           if isinstance(m, MimicMeasure)}
-        ms = [plant.muscles[m] for m in self.muscles]
-        self._lopt = np.array([m.optimal_fiber_length for m in ms])
-        self._vmax = np.array([m.max_contraction_velocity for m in ms])
 
-    def _where(self, *path: str | int) -> Location:
+    def where(self, *path: str | int) -> Location:
+        """The location of ``measures/<path>`` in the scenario file."""
         return _where(self._pos, self._source, *path)
 
     def _check(self) -> None:
-        diags = check_measures(self.measures, self.plant, self._base, self._pos, self._source)
+        diags = check_measures(self.measures, self.plant, self.base, self._pos, self._source)
         if diags:
             raise SpecError(diags)
 
@@ -175,38 +551,17 @@ class Evaluator:
         n, nm = len(self.coords), len(self.muscles)
         q, qd, qdd = ca.SX.sym("q", n), ca.SX.sym("qdot", n), ca.SX.sym("qddot", n)
         ms = ca.SX.sym("muscles", 2 * nm)
-        kin = Kinematics(self.plant, q, pins)
+        x = SignalInputs(self.plant, Kinematics(self.plant, q, pins), q, qd, qdd, ms, self.muscles)
         rows: list[ca.SX] = []
         self._rows: dict[tuple, slice] = {}
-
-        def add(key: tuple, expr: ca.SX) -> None:
-            start = sum(int(r.numel()) for r in rows)
-            rows.append(ca.vec(expr))
-            self._rows[key] = slice(start, start + int(expr.numel()))
-
-        for name in {b for m in self.measures if isinstance(m, GaitMeasure) for b in m.base_bodies}:
-            add(("com_x", name), kin.frames[name].point(list(self.plant.bodies[name].com))[0])
-        for i, m in enumerate(self.measures):
-            if isinstance(m, BodyMeasure):
-                p = kin.frames[m.body].point(list(m.point))
-                jac = ca.jacobian(p, q)
-                v = ca.mtimes(jac, qd)
-                acc = ca.mtimes(jac, qdd) + ca.mtimes(ca.jacobian(v, q), qd)
-                d = ca.DM(m.direction)
-                add(("body", i), ca.vertcat(ca.dot(d, p), ca.dot(d, v), ca.dot(d, acc)))
-        if any(isinstance(m, DofLimitMeasure) for m in self.measures):
-            add(("limits",), limit_generalized_forces(self.plant, kin, qd))
-        if any(isinstance(m, EffortMeasure) and m.measure_type == "uchida2016" for m in self.measures):
-            per = []
-            for k, name in enumerate(self.muscles):
-                th = Thelen(self.plant.muscles[name])
-                mm = th.m
-                a, lce, lmt = ms[2 * k], ms[2 * k + 1], mtu_length(kin, name)
-                lce_c, cos_phi, tl = th.kinematics(lce, lmt)
-                lce_n = lce_c / mm.optimal_fiber_length
-                f_active = mm.max_isometric_force * (th.fse(tl / mm.tendon_slack_length) / cos_phi - th.fpe(lce_n))
-                per.append(ca.vertcat(lce_n, th.fal(lce_n), th.fiber_velocity(a, lce, lmt), f_active))
-            add(("muscles",), ca.horzcat(*per))
+        start = 0
+        for kind, m, _ in self._bound:
+            for key, expr in kind.signals(m, x).items():
+                if key in self._rows:  # the same key is the same expression: build it once
+                    continue
+                rows.append(ca.vec(expr))
+                self._rows[key] = slice(start, start + int(expr.numel()))
+                start += int(expr.numel())
         out = ca.vertcat(*rows) if rows else ca.SX.zeros(1)
         fn = ca.Function("measure_signals", [q, qd, qdd, ms], [out])
         funcs, _ = compile_functions([fn])  # cached by content; the VM is 10-20x slower here
@@ -241,28 +596,31 @@ class Evaluator:
 
     # ---------------------------------------------------------------- evaluation
     def evaluate(self, tr: Trajectory) -> Evaluation:
-        """Score a trajectory: every term and their sum."""
+        """Score a trajectory: every term and their sum.
+
+        Parameters
+        ----------
+        tr
+            The recorded run.
+
+        Returns
+        -------
+        Evaluation
+            The objective, every measure's term, and the time scored until (a measure may end
+            the scoring early, as a mimic error over its limit does).
+        """
         stop = len(tr.time)
-        for i, m in enumerate(self.measures):  # a mimic error over its limit ends the scoring there
-            if isinstance(m, MimicMeasure):
-                k = self._mimic_errors(i, tr)[1]
-                if k is not None:
-                    stop = min(stop, k + 1)
+        for kind, m, data in self._bound:
+            k = kind.stop(m, data, self, tr)
+            if k is not None:
+                stop = min(stop, k + 1)
         if stop < len(tr.time):
             tr = tr.cut(stop)
-        sig = self.signals(tr)
+        rows = self.signals(tr)
+        sig = {key: rows[s] for key, s in self._rows.items()}  # views, no copies
         terms = []
-        for i, m in enumerate(self.measures):
-            if isinstance(m, GaitMeasure):
-                value, details = self._gait(m, tr, sig)
-            elif isinstance(m, EffortMeasure):
-                value, details = self._effort(m, tr, sig)
-            elif isinstance(m, DofLimitMeasure):
-                value, details = self._dof_limit(m, tr, sig)
-            elif isinstance(m, BodyMeasure):
-                value, details = self._body(i, m, tr, sig)
-            else:
-                value, details = self._mimic(i, m, tr)
+        for kind, m, data in self._bound:
+            value, details = kind.evaluate(m, data, self, tr, sig)
             if not math.isfinite(value):
                 value = math.inf
             shifted = value + m.offset
@@ -270,179 +628,6 @@ class Evaluator:
             terms.append(MeasureResult(m.name or m.kind, m.kind, float(value), float(weighted), details))
         end = float(tr.time[-1]) if len(tr.time) else 0.0
         return Evaluation(float(sum(t.weighted for t in terms)), terms, end)
-
-    def _gait(self, m: GaitMeasure, tr: Trajectory, sig: np.ndarray) -> tuple[float, dict]:
-        """SCONE GaitMeasure: ``1 - sum(dt_i v_i) / (sum dt_i + time left)`` over the scored
-        steps, where ``v_i = clamp(1 - |violation| / min_velocity, -1, 1)``."""
-        N = len(tr.time)
-        if N == 0:
-            return 1.0, {"steps": 0}
-        b0, b1 = (sig[self._rows[("com_x", b)]][0] for b in m.base_bodies)
-        dist = np.sort(np.vstack([tr.com[:, 0], b0, b1]), axis=0)[:2].mean(axis=0)
-        load = np.hypot(tr.grf[:, 0::2], tr.grf[:, 1::2]) / self.weight  # (N, 2): right, left
-        contact = load >= m.load_threshold
-        steps: list[tuple[float, float]] = []
-        prev = dist[0]
-        new = np.flatnonzero(np.any(contact[1:] & ~contact[:-1], axis=1)) + 1  # samples with a new contact
-        for k in new:
-            since = tr.time[k] - (steps[-1][0] if steps else 0.0)
-            if since > m.min_step_duration:
-                steps.append((float(tr.time[k]), float(dist[k] - prev)))
-                prev = dist[k]
-        t_end = float(tr.time[-1])
-        steps.append((t_end, float(dist[-1] - prev)))  # the final step, as SCONE adds at the end
-        count = len(steps)
-        start = min(max(count - m.initiation_steps, 0), m.initiation_steps)
-        score = step_time = 0.0
-        for s in range(count):
-            dt = steps[s][0] - (steps[s - 1][0] if s > 0 else 0.0)
-            if dt <= 0.0:
-                continue
-            vel = steps[s][1] / dt
-            pen = float(range_violation(vel, m.min_velocity, m.max_velocity))
-            if m.min_velocity > 0:
-                norm = min(max(1.0 - abs(pen) / m.min_velocity, -1.0), 1.0)
-            else:
-                norm = 1.0 if pen == 0.0 else -1.0
-            if s >= start:
-                score += dt * norm
-                step_time += dt
-        left = 0.0 if tr.complete else max(0.0, tr.duration - t_end)
-        step_time += left
-        value = 1.0 - score / step_time if step_time > 0 else 1.0
-        speed = float(dist[-1] - dist[0]) / t_end if t_end > 0 else 0.0
-        return value, {"speed": speed, "steps": count, "time_left": left}
-
-    def _effort(self, m: EffortMeasure, tr: Trajectory, sig: np.ndarray) -> tuple[float, dict]:
-        """SCONE EffortMeasure: the rate's time average, or its integral per kg and metre."""
-        if m.measure_type == "squared_activation":
-            rate = np.sum(tr.activation ** 2, axis=1)
-        elif m.measure_type == "cubed_activation":
-            rate = np.sum(tr.activation ** 3, axis=1)
-        else:
-            nm = len(self.muscles)
-            block = sig[self._rows[("muscles",)]].reshape(4, nm, -1, order="F")  # (quantity, muscle, N)
-            lce_n, fal, v, f_active = (block[j].T for j in range(4))
-            slow = np.array([self._slow_ratio(m, x) for x in self.muscles])
-            mus = [self.plant.muscles[x] for x in self.muscles]
-            mass = np.array([x.max_isometric_force / m.specific_tension * m.muscle_density * x.optimal_fiber_length for x in mus])
-            e = np.clip(tr.excitation, 0.0, 1.0)
-            per = uchida2016(e, tr.activation, lce_n, fal, v, f_active, self._lopt, self._vmax, mass, slow)
-            rate = UCHIDA_BASAL * self.mass + per.sum(axis=1)
-        total = trapezoid_total(tr.time, rate)
-        if m.use_cost_of_transport:
-            distance = max(m.min_distance, float(tr.com[-1, 0] - tr.com[0, 0])) if len(tr.time) else m.min_distance
-            return total / (self.mass * distance), {"total": total, "distance": distance}
-        return time_average(tr.time, rate), {"total": total}
-
-    @staticmethod
-    def _slow_ratio(m: EffortMeasure, muscle: str) -> float:
-        hits = [r for pat, r in m.slow_twitch_ratios.items() if fnmatch.fnmatchcase(muscle, pat)]
-        return hits[0] if hits else m.default_slow_twitch_ratio
-
-    def _dof_limit(self, m: DofLimitMeasure, tr: Trajectory, sig: np.ndarray) -> tuple[float, dict]:
-        """SCONE DofLimitMeasure: per coordinate the time average of its penalties, summed."""
-        total, per = 0.0, {}
-        for d in m.dofs:
-            i = self.coords.index(d)
-            pen = np.zeros(len(tr.time))
-            if m.squared_force_penalty or m.abs_force_penalty:
-                tau = sig[self._rows[("limits",)]][i]
-                pen = pen + m.squared_force_penalty * tau ** 2 + m.abs_force_penalty * np.abs(tau)
-            if m.squared_range_penalty or m.abs_range_penalty:
-                scale = 180.0 / math.pi if self.plant.coordinates[d].motion == "rotational" else 1.0
-                r = range_violation(tr.q[:, i] * scale, m.min_deg, m.max_deg)
-                pen = pen + m.squared_range_penalty * r ** 2 + m.abs_range_penalty * np.abs(r)
-            per[d] = time_average(tr.time, pen)
-            total += per[d]
-        return total, per
-
-    def _body(self, i: int, m: BodyMeasure, tr: Trajectory, sig: np.ndarray) -> tuple[float, dict]:
-        """SCONE BodyMeasure: the sum of the position, velocity and acceleration band penalties."""
-        rows = sig[self._rows[("body", i)]]
-        total, per = 0.0, {}
-        for j, (label, band) in enumerate((("position", m.position), ("velocity", m.velocity), ("acceleration", m.acceleration))):
-            if band is not None:
-                per[label] = band_penalty(tr.time, rows[j], band)
-                total += per[label]
-        return total, per
-
-    # ---------------------------------------------------------------- mimic
-    def _reference(self, path: Path, i: int) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-        """Channel name -> (time, values) of a reference trajectory."""
-        where = self._where(i, "file")
-        if not path.exists():
-            raise SpecError([Diagnostic("io-error", f"no reference trajectory {path}", where, "a trajectories.npz or .sto file")])
-        if path.suffix == ".npz":
-            try:
-                z = np.load(path)
-                t = z["time"]
-                out = {}
-                for j, c in enumerate(z["coordinates"]):
-                    out[str(c)] = (t, z["q"][:, j])
-                    out[f"{c}_u"] = (t, z["qdot"][:, j])
-                for j, x in enumerate(z["plant_muscles"]):
-                    out[f"{x}.activation"] = (t, z["activation"][:, j])
-                    if "fiber_length" in z:
-                        out[f"{x}.fiber_length"] = (t, z["fiber_length"][:, j])
-                for j, x in enumerate(z["muscles"]):
-                    out[f"{x}.excitation"] = (t, z["excitation"][:, j])
-            except (KeyError, ValueError, OSError) as exc:
-                raise SpecError([Diagnostic("bad-parameter-file", f"{path} is not a trajectories.npz of netspec simulate: {exc}",
-                                            where, "time, q, qdot, activation, excitation and their names")]) from None
-        else:
-            out = read_sto_table(path, where)
-        m: MimicMeasure = self.measures[i]
-        chosen = {k: v for k, v in out.items()
-                  if any(fnmatch.fnmatchcase(k, p) for p in m.include) and not any(fnmatch.fnmatchcase(k, p) for p in m.exclude)}
-        known = set(self.coords) | {f"{c}_u" for c in self.coords} | {
-            f"{x}.{s}" for x in self.muscles for s in ("activation", "fiber_length", "excitation")}
-        chosen = {k: v for k, v in chosen.items() if k in known}
-        if not chosen:
-            raise SpecError([Diagnostic("bad-value", f"no channel of {path.name} matches include {m.include} "
-                                        f"and the plant's states", self._where(i, "include"),
-                                        "<coordinate>, <coordinate>_u, <muscle>.activation|fiber_length|excitation")])
-        return chosen
-
-    def _channel(self, name: str, tr: Trajectory) -> np.ndarray:
-        if name.endswith("_u") and name[:-2] in self.coords:
-            return tr.qdot[:, self.coords.index(name[:-2])]
-        if name in self.coords:
-            return tr.q[:, self.coords.index(name)]
-        muscle, _, what = name.rpartition(".")
-        arr = {"activation": tr.activation, "fiber_length": tr.fiber_length, "excitation": tr.excitation}[what]
-        return arr[:, self.muscles.index(muscle)]
-
-    def _mimic_errors(self, i: int, tr: Trajectory) -> tuple[np.ndarray, int | None]:
-        """Per-sample error (mean over channels of the squared difference), and the sample at
-        which the measure ends the scoring (None: it does not)."""
-        m: MimicMeasure = self.measures[i]
-        ref = self.references[i]
-        t_end = min(float(t[-1]) for t, _ in ref.values())
-        inside = tr.time <= t_end
-        err = np.zeros(int(inside.sum()))
-        for name, (t, v) in ref.items():
-            err += (self._channel(name, tr)[inside] - np.interp(tr.time[inside], t, v)) ** 2
-        err /= len(ref)
-        tt = tr.time[inside]
-        if len(err) == 0:
-            return err, None
-        running = np.zeros_like(err)
-        if len(err) > 1:
-            running[1:] = np.cumsum(0.5 * (err[1:] + err[:-1]) * np.diff(tt)) / (tt[1:] - tt[0])
-        running[0] = err[0]
-        over = np.flatnonzero((running > m.average_error_limit) | (err > m.peak_error_limit))
-        return err, (int(over[0]) if len(over) else None)
-
-    def _mimic(self, i: int, m: MimicMeasure, tr: Trajectory) -> tuple[float, dict]:
-        """SCONE MimicMeasure: average error, plus ``peak_error_limit`` per second not scored."""
-        err, _ = self._mimic_errors(i, tr)
-        tt = tr.time[: len(err)]
-        avg = time_average(tt, err) if len(err) else 0.0
-        ref_end = min(float(t[-1]) for t, _ in self.references[i].values())
-        end = float(tr.time[-1]) if len(tr.time) else 0.0
-        left = 0.0 if tr.complete else max(0.0, min(tr.duration, ref_end) - end)
-        return avg + m.peak_error_limit * left, {"error": avg, "time_left": left, "channels": len(self.references[i])}
 
 
 def _where(positions: Positions | None, source: str, *path: str | int) -> Location:
@@ -452,17 +637,26 @@ def _where(positions: Positions | None, source: str, *path: str | int) -> Locati
 
 def check_measures(measures: list, plant: PlantSpec, base: Path, positions: Positions | None = None,
                    source: str = "<scenario>") -> list[Diagnostic]:
-    """Names in the measures that the plant lacks (bodies, coordinates, muscle patterns), and
-    body measures without a band, each located in the scenario file."""
+    """Check the scenario's measures against the plant.
+
+    Parameters
+    ----------
+    measures
+        The scenario's measure models.
+    plant
+        The plant they are scored on.
+    base
+        The scenario's folder (mimic references are relative to it).
+    positions, source
+        Where the measures are in the scenario file, to locate the diagnostics.
+
+    Returns
+    -------
+    list[Diagnostic]
+        Duplicate measure names, then per measure what its kind checks (names the plant lacks,
+        body measures without a band, missing reference files), each located in the scenario file.
+    """
     diags: list[Diagnostic] = []
-    coords, muscles = list(plant.coordinates), list(plant.muscles)
-
-    def need(name: str, known: list[str], code: str, what: str, *path: str | int) -> None:
-        if name not in known:
-            diags.append(Diagnostic(code, f"unknown {what} {name!r}{did_you_mean(name, known)}",
-                                    _where(positions, source, *path), allowed_list(known)))
-
-    bodies = [b for b in plant.bodies if b != "ground"]
     seen: dict[str, int] = {}
     for i, m in enumerate(measures):
         label = m.name or m.kind
@@ -471,31 +665,8 @@ def check_measures(measures: list, plant: PlantSpec, base: Path, positions: Posi
                                     "their terms would be reported as one", _where(positions, source, i),
                                     "a unique name per measure (the default is the kind)"))
         seen.setdefault(label, i)
-        if isinstance(m, GaitMeasure):
-            for j, b in enumerate(m.base_bodies):
-                need(b, bodies, "unknown-body", "body", i, "base_bodies", j)
-        elif isinstance(m, BodyMeasure):
-            need(m.body, bodies, "unknown-body", "body", i, "body")
-            if not (m.position or m.velocity or m.acceleration):
-                diags.append(Diagnostic("bad-value", "a body measure needs a position, velocity or acceleration band",
-                                        _where(positions, source, i), "position, velocity, acceleration"))
-        elif isinstance(m, DofLimitMeasure):
-            for j, d in enumerate(m.dofs):
-                need(d, coords, "unknown-coordinate", "coordinate", i, "dofs", j)
-        elif isinstance(m, EffortMeasure):
-            for x in muscles:
-                hits = [p for p in m.slow_twitch_ratios if fnmatch.fnmatchcase(x, p)]
-                if len(hits) > 1:  # SCONE refuses this too
-                    diags.append(Diagnostic("bad-value", f"the muscle {x!r} matches several slow-twitch patterns: {hits}",
-                                            _where(positions, source, i, "slow_twitch_ratios", hits[1]), "one pattern per muscle"))
-            for pattern in m.slow_twitch_ratios:
-                if not any(fnmatch.fnmatchcase(x, pattern) for x in muscles):
-                    diags.append(Diagnostic("unknown-muscle", f"the pattern {pattern!r} matches no muscle of the plant",
-                                            _where(positions, source, i, "slow_twitch_ratios", pattern), allowed_list(muscles)))
-        elif isinstance(m, MimicMeasure):
-            if not (base / m.file).exists():
-                diags.append(Diagnostic("io-error", f"no reference trajectory {m.file}", _where(positions, source, i, "file"),
-                                        "a trajectories.npz of netspec simulate or an OpenSim .sto, relative to the scenario"))
+        kind = MEASURES.get(m.kind, _where(positions, source, i), "measure kind")
+        diags += kind.check(m, plant, Path(base), lambda *path, i=i: _where(positions, source, i, *path))
     return diags
 
 

@@ -158,8 +158,8 @@ def _fmt(v: object) -> str:
 def _stick_figure(plant, q, t, frames, plt, FuncAnimation, PillowWriter) -> str:  # noqa: ANN001
     import casadi as ca
 
-    from compiler.geometry import Kinematics
-    from compiler.plant_step import default_pins
+    from compiler.plant.geometry import Kinematics
+    from compiler.plant.step import default_pins
 
     qs = ca.SX.sym("q", len(plant.coordinates))
     kin = Kinematics(plant, qs, default_pins(plant))

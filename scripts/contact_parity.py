@@ -21,8 +21,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from compiler.contact import limit_generalized_forces, sphere_force_of, spheres  # noqa: E402
-from compiler.geometry import Kinematics  # noqa: E402
+from compiler.plant.contact import limit_generalized_forces, sphere_force_of, spheres  # noqa: E402
+from compiler.plant.geometry import Kinematics  # noqa: E402
 from netspec.plant import ContactSphere, PlantSpec, load_plant  # noqa: E402
 from runtime.opensim_ref import run  # noqa: E402
 

@@ -19,7 +19,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from compiler.geometry import fit_pin, geometry_function  # noqa: E402
+from compiler.plant.geometry import fit_pin, geometry_function  # noqa: E402
 from netspec.plant import PlantSpec, load_plant  # noqa: E402
 from runtime.opensim_ref import run  # noqa: E402
 

@@ -21,9 +21,9 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from compiler.scone_par import apply, read_params  # noqa: E402
+from runtime.backends.pybullet import PlantSimulator  # noqa: E402
 from runtime.closed_loop import ClosedLoop  # noqa: E402
 from runtime.opensim_ref import run  # noqa: E402
-from runtime.plant import PlantSimulator  # noqa: E402
 
 REF = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import"
 

@@ -9,11 +9,11 @@ import sys
 import pytest
 from conftest import INIT, PAPER_SPEC, ROOT, SPECS, reference_file
 
-from netspec.cli import main
+from runtime.cli import main
 
 
 def run(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "netspec.cli", *args], capture_output=True, text=True, cwd=ROOT, stdin=subprocess.DEVNULL)
+    return subprocess.run([sys.executable, "-m", "runtime.cli", *args], capture_output=True, text=True, cwd=ROOT, stdin=subprocess.DEVNULL)
 
 
 def test_compile_json_counts():

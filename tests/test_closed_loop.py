@@ -41,7 +41,7 @@ def test_replay_runs_and_ends_on_a_fall_or_the_duration(loop):
     from runtime.initial_state import read_sto, vertical_load_function
 
     q0 = np.array(r.info["q0"])
-    _, u0 = read_sto(loop.state_file, loop.plant)
+    _, u0 = read_sto(loop.assembly.state_file, loop.plant)
     u0 = u0 + [table[f"{n}_u.offset"].value if f"{n}_u.offset" in table else 0.0 for n in loop.names]
     load = float(vertical_load_function(loop.plant, loop.lowered_plant.pins, magnitude=True)(q0, u0))
     assert load == pytest.approx(0.5 * 75.1646 * 9.80665, rel=0.1)
@@ -58,7 +58,7 @@ def test_non_finite_state_is_a_failed_evaluation(loop):
 def test_simulate_command_writes_summary_and_trajectories(tmp_path, capsys):
     import json
 
-    from netspec.cli import main
+    from runtime.cli import main
 
     out = tmp_path / "run"
     par = reference_file(INIT / "spinal.par")
@@ -83,14 +83,14 @@ def test_excitations_reach_the_muscles_by_name(loop):
     assert list(loop.layout.muscles) != list(loop.lowered_plant.muscles)  # the orders do differ
     table = apply(loop.table, read_par(INIT / "spinal.par"))
     r = loop.run(table, duration=0.15)
-    act = loop.a["muscles"][0::2]  # plant order
+    act = loop.backend.view.activation  # plant order
     exc = r.excitation[-40:].mean(axis=0)  # network order
     by_name = np.array([exc[list(loop.layout.muscles).index(m)] for m in loop.lowered_plant.muscles])
     assert np.corrcoef(by_name, act)[0, 1] > 0.9
 
 
 def test_report_is_self_contained(tmp_path):
-    from netspec.cli import main
+    from runtime.cli import main
 
     out = tmp_path / "run"
     assert main(["simulate", str(SCENARIO), "--params", str(reference_file(INIT / "spinal.par")), "--out", str(out),
@@ -111,7 +111,7 @@ def test_replay_of_the_papers_solution_does_not_regress(loop):
 
 
 def test_a_network_that_misses_plant_muscles_is_a_clean_error(tmp_path, capsys):
-    from netspec.cli import main
+    from runtime.cli import main
 
     net = tmp_path / "net.yaml"
     net.write_text(f"extends: {ROOT / 'specs' / 'networks' / 'dirusso2023.yaml'}\nname: no_ta\nmuscles:\n  tib_ant: null\n"

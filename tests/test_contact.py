@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from conftest import REFERENCE, ROOT
 
-from compiler.contact import forces_function, smooth_step, sphere_force
-from compiler.geometry import Kinematics
+from compiler.plant.contact import forces_function, smooth_step, sphere_force
+from compiler.plant.geometry import Kinematics
 from netspec.plant import ContactSphere, load_plant
 from runtime.opensim_ref import opensim_available
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from conftest import REFERENCE, ROOT
 
-from compiler.geometry import (
+from compiler.plant.geometry import (
     Kinematics,
     fit_pin,
     function_value,

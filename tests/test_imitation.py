@@ -10,7 +10,7 @@ import pytest
 from conftest import ROOT
 
 from compiler.scone_par import apply, read_params
-from netspec.cli import main
+from runtime.cli import main
 from runtime.closed_loop import ClosedLoop
 from runtime.imitation import Imitation
 
@@ -29,7 +29,7 @@ def recorded(tmp_path_factory):
     loop = ClosedLoop(SCENARIO)
     try:
         run = loop.run(apply(loop.table, read_params(SPINAL)), DURATION)
-        state = {"x": loop.a["x"].copy(), "sensors0": loop.a["sensors0"].copy()}
+        state = {"x": loop.backend.a["x"].copy(), "sensors0": loop.backend.a["sensors0"].copy()}
     finally:
         loop.close()
     return out, run, state

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from compiler.plant_step import default_pins
+from compiler.plant.step import default_pins
 from netspec.errors import SpecError
 from netspec.plant import load_plant
 from netspec.scenario import (
@@ -176,7 +176,7 @@ def test_uchida2016_shortening_by_hand():
 
 
 def test_uchida2016_measure_adds_basal_rate_and_divides_by_mass_and_distance(plant):
-    from compiler.plant_step import lower_plant
+    from compiler.plant.step import lower_plant
 
     tr = still(plant, 1.0, speed=0.5, activation=0.0)
     tr.fiber_length[:] = lower_plant(plant[0], pins=plant[1]).equilibrium(tr.q[0], 0.01)  # fibres at rest
@@ -307,8 +307,8 @@ def test_uchida2016_measure_per_muscle_against_the_muscle_model(plant):
     mapped and reshaped signals against the muscle model evaluated muscle by muscle."""
     import casadi as ca
 
-    from compiler.geometry import Kinematics, mtu_length
-    from compiler.muscle import Thelen
+    from compiler.plant.geometry import Kinematics, mtu_length
+    from compiler.plant.muscle import Thelen
 
     p, pins = plant
     tr = still(plant, 0.2)
@@ -355,3 +355,24 @@ def test_a_mimic_sto_reference_is_read_with_located_errors(tmp_path):
         read_sto_table(bad, Location("s.yaml"))
     d = err.value.diagnostics[0]
     assert (d.location.file, d.location.line) == (str(bad), 5) and "not a number" in d.message
+
+
+def test_every_measure_kind_of_the_scenario_model_has_an_implemented_registry_entry():
+    import typing
+
+    from netspec.scenario import AnyMeasure
+    from runtime.measures import MEASURES, MeasureKind
+
+    union, *_ = typing.get_args(AnyMeasure)  # Annotated[Union[...], Field(discriminator="kind")]
+    models = typing.get_args(union)
+    assert models, AnyMeasure
+    kinds = {}
+    for model in models:
+        (kind,) = typing.get_args(model.model_fields["kind"].annotation)
+        kinds[kind] = model
+    assert set(MEASURES) == set(kinds), (list(MEASURES), sorted(kinds))
+    for kind, model in kinds.items():
+        impl = MEASURES.get(kind)  # raises LookupError for an entry without behaviour
+        assert isinstance(impl, MeasureKind), kind
+        assert impl.model is model, (kind, impl.model, model)
+        assert type(impl).evaluate is not MeasureKind.evaluate, f"{kind} does not implement evaluate"

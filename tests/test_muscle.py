@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from conftest import REFERENCE, ROOT
 
-from compiler.muscle import Thelen, muscle_step
+from compiler.plant.muscle import Thelen, muscle_step
 from netspec.plant import load_plant
 from runtime.opensim_ref import opensim_available
 

@@ -9,8 +9,8 @@ import pytest
 from conftest import INIT, SPECS, reference_file
 
 from compiler import compile_spec
-from compiler.gait_states import THRESHOLDS, scone_events, scone_function
 from compiler.lower import lower
+from compiler.plant.gait import THRESHOLDS, scone_events, scone_function
 from compiler.scone_par import apply, match, read_par
 from netspec.errors import SpecError
 from netspec.registry import GAIT_STATES

@@ -13,7 +13,7 @@ import time
 
 import pytest
 
-from netspec.cli import main
+from runtime.cli import main
 from runtime.executors import EvalResult
 from runtime.optimize import Optimization, Settings, reason_of
 from tests.conftest import ROOT, SPECS
@@ -70,7 +70,7 @@ def test_same_seed_same_result_on_any_executor(serial_run, tmp_path, executor):
 
 def test_sigkill_loses_at_most_a_generation_and_resume_reaches_the_same_result(serial_run, tmp_path):
     out = tmp_path / "killed"
-    cmd = [sys.executable, "-m", "netspec.cli", "optimize", SCENARIO, "--out", str(out), "--generations", "3",
+    cmd = [sys.executable, "-m", "runtime.cli", "optimize", SCENARIO, "--out", str(out), "--generations", "3",
            "--executor", "serial", *SMALL]
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, stdin=subprocess.DEVNULL)
     try:

@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 from conftest import REFERENCE, ROOT
 
-from compiler.geometry import Kinematics
-from compiler.plant_step import default_pins
+from compiler.plant.geometry import Kinematics
+from compiler.plant.step import default_pins
 from netspec.plant import load_plant
+from runtime.backends.pybullet import BulletPlant, PlantSimulator
 from runtime.initial_state import apply_offsets, read_sto, set_initial_load
 from runtime.opensim_ref import opensim_available
-from runtime.plant import BulletPlant, PlantSimulator
 
 PLANT = ROOT / "specs" / "plants" / "gait9dof18musc.yaml"
 STO = REFERENCE / "import" / "initializations" / "f0918_init_walk_20170205.sto"
@@ -117,7 +117,7 @@ def test_release_against_opensim_is_reported():
 @pytest.mark.skipif(not opensim_available(), reason="opensim (OpenSim 4.6) is not installed: pip install -e .[test]")
 @pytest.mark.skipif(not MODEL.exists(), reason="reference model not available")
 def test_fiber_equilibrium_matches_opensim(plant):
-    from compiler.plant_step import lower_plant
+    from compiler.plant.step import lower_plant
     from runtime.opensim_ref import run
 
     q0, u0 = read_sto(STO, plant)

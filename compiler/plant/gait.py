@@ -33,8 +33,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from compiler.plant.layout import vertical_grf
 from netspec.plant import PlantSpec
-from netspec.registry import GAIT_STATES
+from netspec.registry import GAIT_MACHINES, GAIT_STATES
 
 UNKNOWN = -1.0
 EARLY, LATE, LIFTOFF, SWING, LANDING = (float(GAIT_STATES.index(s)) for s in
@@ -116,7 +117,7 @@ def scone_function() -> ca.Function:
 def leg_length(plant: PlantSpec, pins: dict, foot: str, thigh: str) -> float:
     """SCONE's ``Leg::MeasureLength``: the sum of the distances between body origins from ``foot``
     up to ``thigh``, at the plant's default pose."""
-    from compiler.geometry import Kinematics
+    from compiler.plant.geometry import Kinematics
 
     q = ca.SX.sym("q", len(plant.coordinates))
     kin = Kinematics(plant, q, pins)
@@ -127,6 +128,39 @@ def leg_length(plant: PlantSpec, pins: dict, foot: str, thigh: str) -> float:
         body = parent
     q0 = np.array([c.default for c in plant.coordinates.values()])
     return float(ca.Function("leg_length", [q], [total])(q0))
+
+
+@dataclass(frozen=True)
+class Transition:
+    """One update of a machine, per side (the network's sides order): the new state (the next
+    step's ``stance_prev``), the heel-strike and toe-off flags, and the flag of each gait state the
+    machine tells apart (states it does not name read 0)."""
+
+    states: list[ca.SX]
+    heel_strike: list[ca.SX]
+    toe_off: list[ca.SX]
+    flags: list[dict[str, ca.SX]]
+
+
+@dataclass(frozen=True)
+class LoadMachine:
+    """The two-state machine: EarlyStance while the leg's vertical ground force exceeds
+    ``threshold`` body weights, Swing otherwise; its state is a stance flag (1 or 0), so a heel
+    strike is a step in stance after one out of it, a toe-off the reverse."""
+
+    threshold: float
+    #: ``stance_prev`` before the first update (the state found then does not depend on it)
+    start: float = 0.0
+
+    def transition(self, q: ca.SX, grf: ca.SX, feet: list[int], weight: float, prev: ca.SX, p: ca.SX) -> Transition:
+        stance = [ca.if_else(grf[vertical_grf(k)] > self.threshold * weight, 1.0, 0.0) for k in feet]
+        heel = [st * (1.0 - prev[i]) for i, st in enumerate(stance)]
+        toe = [(1.0 - st) * prev[i] for i, st in enumerate(stance)]
+        return Transition(stance, heel, toe, [{"EarlyStance": st, "Swing": 1.0 - st} for st in stance])
+
+    def codes(self, states: np.ndarray) -> np.ndarray:
+        """Recorded states as indices into ``GAIT_STATES`` (EarlyStance or Swing)."""
+        return np.where(states > 0.5, EARLY, SWING)
 
 
 @dataclass(frozen=True)
@@ -145,6 +179,19 @@ class SconeMachine:
         vals = [p[v] if kind == "param" else v for kind, v in (self.thresholds[t] for t in THRESHOLDS)]
         return Thresholds(*vals)
 
+    #: ``stance_prev`` before the first update: SCONE finds each leg's state from Unknown
+    start: float = UNKNOWN
+
+    def transition(self, q: ca.SX, grf: ca.SX, feet: list[int], weight: float, prev: ca.SX, p: ca.SX) -> Transition:
+        new, _ = self.step(q, grf, feet, weight, prev, p)
+        events = [scone_events(prev[i], new[i]) for i in range(len(feet))]
+        flags = [dict(zip(GAIT_STATES, state_flags(n), strict=True)) for n in new]
+        return Transition(new, [h for h, _ in events], [t for _, t in events], flags)
+
+    def codes(self, states: np.ndarray) -> np.ndarray:
+        """Recorded states are indices into ``GAIT_STATES`` already."""
+        return states
+
     def step(self, q: ca.SX, grf: ca.SX, foot_index: list[int], weight: float, prev: ca.SX, p: ca.SX
              ) -> tuple[list[ca.SX], list[ca.SX]]:
         """(new state per side, leg load per side) at plant state ``q`` with ground forces ``grf``
@@ -159,11 +206,23 @@ class SconeMachine:
         return new, load
 
 
+GaitMachine = LoadMachine | SconeMachine
+
+
+@GAIT_MACHINES.implement("load")
+def load_machine(info: dict | None, plant: PlantSpec, pins: dict, suffixes: list[str], parameters: tuple[str, ...],
+                 where: str, stance_threshold: float) -> LoadMachine:
+    """The two-state machine at the scenario's ``stance_threshold``."""
+    return LoadMachine(stance_threshold)
+
+
+@GAIT_MACHINES.implement("scone")
 def scone_machine(info: dict, plant: PlantSpec, pins: dict, suffixes: list[str], parameters: tuple[str, ...],
-                  where: str) -> SconeMachine:
+                  where: str, stance_threshold: float | None = None) -> SconeMachine:
     """Build a circuit's machine (``circuit.graph.graph["gait"]``) for ``plant``; located errors for
-    foot or thigh bodies the plant lacks."""
-    from compiler.geometry import Kinematics
+    foot or thigh bodies the plant lacks. (Its thresholds are the circuit's; the scenario's
+    ``stance_threshold`` is not used.)"""
+    from compiler.plant.geometry import Kinematics
     from netspec.errors import Diagnostic, Location, SpecError, allowed_list
 
     feet = tuple(info["foot"] + s for s in suffixes)
@@ -184,3 +243,12 @@ def scone_machine(info: dict, plant: PlantSpec, pins: dict, suffixes: list[str],
     com_x = {b: kin.frames[b].point(list(plant.bodies[b].com))[0] for b in (*feet, *bases)}
     positions = ca.Function("sagittal_positions", [q], [ca.vertcat(*[com_x[f] - com_x[b] for f, b in zip(feet, bases, strict=True)])])
     return SconeMachine(thresholds, feet, bases, lengths, info["load"], positions)
+
+
+def gait_machine(info: dict | None, plant: PlantSpec, pins: dict, suffixes: list[str], parameters: tuple[str, ...],
+                 where: str, stance_threshold: float) -> GaitMachine:
+    """The machine a circuit's ``gait:`` block names (``load`` without one), built through the
+    :data:`~netspec.registry.GAIT_MACHINES` registry."""
+    name = "load" if info is None else info["machine"]
+    build = GAIT_MACHINES.get(name, None, "gait.machine")
+    return build(info, plant, pins, suffixes, parameters, where, stance_threshold)

@@ -1,22 +1,36 @@
-"""The plant in PyBullet: a planar multibody built from a plant spec, driven by generalized forces.
+"""The PyBullet backend: a planar multibody built from a plant spec, driven by generalized forces.
 
 PyBullet integrates the skeleton (semi-implicit Euler at the control step); muscles, contact and
-joint limits are computed in the compiled plant step (:mod:`compiler.plant_step`) and applied as
+joint limits are computed in the compiled plant step (:mod:`compiler.plant.step`) and applied as
 joint forces, so one control step costs three PyBullet calls: ``getJointStates``,
 ``setJointMotorControlArray`` (torques) and ``stepSimulation``. PyBullet's own collisions,
 motors and damping are off. The knee is a pin at the least-squares axis of the model's
-translating knee (``compiler.geometry.fit_pin``).
+translating knee (``compiler.plant.geometry.fit_pin``).
+
+- :class:`BulletPlant`: the multibody alone;
+- :class:`PlantSimulator`: the plant open loop (excitations in, for parity checks);
+- :class:`PyBulletBackend`: the closed-loop backend, with the network fused into the compiled step.
+
+``plant_substeps`` > 1 steps the skeleton at ``dt / plant_substeps`` with the contact and limit
+forces recomputed each substep and the muscle forces held (the muscles and the network advance
+once per ``dt``): at 1 ms the explicit contact chatters, at 0.5 ms it does not (docs/fidelity.md).
 """
 
 from __future__ import annotations
 
+import time
+from collections.abc import Callable
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 import pybullet as pb
 
-from compiler.geometry import Pin
+from compiler.plant.geometry import Pin
 from netspec.plant import PlantSpec
+from runtime.assembly import Assembly
+from runtime.backends import PLANT_BACKENDS
+from runtime.backends.base import PlantBackend, View
 
 
 class BulletPlant:
@@ -141,6 +155,18 @@ class BulletPlant:
                                      physicsClientId=self.client)
         pb.stepSimulation(physicsClientId=self.client)
 
+    def substeps(self, held: np.ndarray, contact: np.ndarray, limits: np.ndarray, forces: Callable[[], None],
+                 count: int, scratch: np.ndarray) -> None:
+        """``count`` more skeleton steps within a control step: each reads the state, recomputes the
+        contact and limit forces into ``contact`` and ``limits`` (``forces``: a buffered compiled
+        call) and applies them with the muscle forces ``held``."""
+        for _ in range(count):
+            self.read()
+            forces()
+            np.add(held, contact, out=scratch)  # (held + contact) + limits: one order of sums everywhere
+            scratch += limits
+            self.apply(scratch)
+
     def close(self) -> None:
         if pb.isConnected(self.client):
             pb.disconnect(self.client)
@@ -155,17 +181,13 @@ class BulletPlant:
 
 
 class PlantSimulator:
-    """The compiled plant step and the PyBullet skeleton, stepped together at ``dt``.
-
-    ``plant_substeps`` > 1 steps the skeleton at ``dt / plant_substeps`` with the contact and
-    limit forces recomputed each substep and the muscle forces held (the muscles advance once
-    per ``dt``): at 1 ms the explicit contact chatters, at 0.5 ms it does not (docs/fidelity.md).
-    """
+    """The compiled plant step and the PyBullet skeleton, stepped together at ``dt``, open loop:
+    set :attr:`excitation`, call :meth:`step`."""
 
     def __init__(self, plant: PlantSpec, dt: float = 0.001, substeps: int = 1, cache: Path | None = None,
                  plant_substeps: int = 1) -> None:
         from compiler.build import compile_functions
-        from compiler.plant_step import lower_plant, pinned_forces_function
+        from compiler.plant.step import lower_plant, pinned_forces_function
 
         self.plant = plant
         self.plant_substeps = plant_substeps
@@ -177,7 +199,7 @@ class PlantSimulator:
         self.muscles, self.excitation = np.zeros(2 * nm), np.zeros(nm)
         self.tau, self.muscles_next = np.zeros(n), np.zeros(2 * nm)
         self.sensors, self.grf, self.tau_muscles = np.zeros(3 * nm), np.zeros(4), np.zeros(n)
-        self.tau_contact, self.tau_limits = np.zeros(n), np.zeros(n)
+        self.tau_contact, self.tau_limits, self._scratch = np.zeros(n), np.zeros(n), np.zeros(n)
         self._spheres = np.zeros(funcs["plant_forces"].size_out(2), order="F")
         self._buf, self._trigger = funcs["plant_step"].buffer()  # raw pointers: arrays live with self
         for i, a in enumerate((self.q, self.qdot, self.muscles, self.excitation)):
@@ -203,10 +225,124 @@ class PlantSimulator:
         self._trigger()
         np.copyto(self.muscles, self.muscles_next)
         self.bullet.apply(self.tau)
-        for _ in range(self.plant_substeps - 1):
-            self.bullet.read()
-            self._ftrigger()
-            self.bullet.apply(self.tau_muscles + self.tau_contact + self.tau_limits)
+        self.bullet.substeps(self.tau_muscles, self.tau_contact, self.tau_limits, self._ftrigger, self.plant_substeps - 1,
+                             self._scratch)
+
+    def close(self) -> None:
+        self.bullet.close()
+
+
+@PLANT_BACKENDS.implement("pybullet")
+class PyBulletBackend(PlantBackend):
+    """The closed loop's fast path: network, muscles, geometry, contact and limits in one compiled
+    step (``closed_loop_step``), called through buffers bound once to preallocated arrays, then
+    PyBullet's three calls per (sub)step."""
+
+    name = "pybullet"
+
+    def __init__(self, assembly: Assembly, cache: Path | None = None) -> None:
+        from compiler.build import compile_functions
+        from compiler.plant.step import pinned_forces_function, point_force_function, sense_function
+
+        super().__init__(assembly, cache)
+        asm, spec, lay, lp = assembly, assembly.spec, assembly.layout, assembly.lowered_plant
+        plant = asm.plant
+        n, nm, sides = len(asm.coordinates), len(lp.muscles), len(asm.sides)
+        q, qd = ca.SX.sym("q", n), ca.SX.sym("qdot", n)
+        xn, ms = ca.SX.sym("x", lay.n_x), ca.SX.sym("muscles", 2 * nm)
+        prev, p = ca.SX.sym("stance_prev", sides), ca.SX.sym("p", len(lay.parameters))
+        force, noise = ca.SX.sym("perturbation", 2), ca.SX.sym("noise", len(lay.sensors))
+        self.sense = sense_function(plant, lp.pins)
+        push = point_force_function(plant, lp.pins, "pelvis")
+        psens, grf, com, com_v = self.sense(q, qd, ms)
+        sig = asm.inputs(q, qd, psens, grf, prev, p)
+        # the same channels, noise-free, fill the network's delay lines at the start of a run
+        self.channels = ca.Function("sensor_channels", [q, qd, ms], [sig.sensors])
+        xn_next, exc, probes = asm.network.step(xn, sig.sensors * (1.0 + noise), sig.events, p)
+        tau, ms_next, _, _, tau_mus = lp.step(q, qd, ms, asm.to_plant(exc))
+        tau = tau + push(q, force)
+        step = ca.Function(
+            "closed_loop_step", [q, qd, xn, ms, prev, p, force, noise],
+            [tau, xn_next, ms_next, sig.stance, exc, probes, grf, com, com_v, tau_mus + push(q, force)],
+            ["q", "qdot", "x", "muscles", "stance_prev", "p", "perturbation", "noise"],
+            ["tau", "x_next", "muscles_next", "stance", "excitation", "probes", "grf", "com", "com_velocity", "tau_held"])
+        # for plant substeps: contact and limits again at each substep, muscle forces held
+        t0 = time.perf_counter()
+        funcs, info = compile_functions([step, asm.network.init, pinned_forces_function(plant, lp.pins)], cache=cache)
+        self.build_seconds, self.build_backend = time.perf_counter() - t0, info.backend
+        self.step_fn, self.init_fn, self.forces_fn = funcs["closed_loop_step"], funcs["network_init"], funcs["plant_forces"]
+        self.bullet = BulletPlant(plant, spec.dt / spec.plant_substeps, lp.pins)
+        self.substep_count = spec.plant_substeps - 1
+        self._arrays()
+
+    def _arrays(self) -> None:
+        lay, n, nm = self.assembly.layout, len(self.assembly.coordinates), len(self.assembly.lowered_plant.muscles)
+        sides = len(self.assembly.sides)
+        self.q, self.qdot = self.bullet.q, self.bullet.qdot
+        a = self.a = {
+            "x": np.zeros(lay.n_x), "muscles": np.zeros(2 * nm), "prev": np.zeros(sides), "p": np.zeros(len(lay.parameters)),
+            "tau": np.zeros(n), "x_next": np.zeros(lay.n_x), "muscles_next": np.zeros(2 * nm), "stance": np.zeros(sides),
+            "exc": np.zeros(nm), "probes": np.zeros(3 * len(lay.motors)), "grf": np.zeros(4), "com": np.zeros(2),
+            "com_v": np.zeros(2), "sensors0": np.zeros(len(lay.sensors)), "tau_held": np.zeros(n), "tau_c": np.zeros(n),
+            "tau_l": np.zeros(n), "scratch": np.zeros(n),
+        }
+        self._buf, self._trigger = self.step_fn.buffer()  # raw pointers into self.a: keep them alive
+        for i, arr in enumerate((self.q, self.qdot, a["x"], a["muscles"], a["prev"], a["p"], self.perturbation, self.noise)):
+            self._buf.set_arg(i, memoryview(arr))
+        for i, k in enumerate(("tau", "x_next", "muscles_next", "stance", "exc", "probes", "grf", "com", "com_v", "tau_held")):
+            self._buf.set_res(i, memoryview(a[k]))
+        self._fbuf, self._ftrigger = self.forces_fn.buffer()
+        self._fbuf.set_arg(0, memoryview(self.q))
+        self._fbuf.set_arg(1, memoryview(self.qdot))
+        a["spheres"] = np.zeros(self.forces_fn.size_out(2), order="F")
+        for i, k in enumerate(("tau_c", "tau_l", "spheres")):
+            self._fbuf.set_res(i, memoryview(a[k].reshape(-1, order="F")) if k == "spheres" else memoryview(a[k]))
+        self.view = View(self.q, self.qdot, a["grf"], a["com"], a["com_v"], a["exc"], a["probes"], a["muscles"][0::2],
+                         a["muscles"][1::2], a["x"][: len(lay.neurons)], a["stance"])
+        self._first = self.assembly.plant_order()
+
+    def reset(self, p: np.ndarray, q0: np.ndarray, u0: np.ndarray) -> float:
+        a, lp = self.a, self.assembly.lowered_plant
+        a["p"][:] = p
+        self.bullet.set_state(q0, u0)
+        act = self.assembly.spec.initial_state.activation  # SCONE's start: equilibrate at 0.05, ...
+        a["muscles"][0::2] = act
+        a["muscles"][1::2] = lp.equilibrium(self.q, act)
+        _, _, com, _ = (np.array(v).ravel() for v in self.sense(self.q, self.qdot, a["muscles"]))
+        # the network's delay lines start filled with the initial sensor values
+        a["sensors0"][:] = np.array(self.channels(self.q, self.qdot, a["muscles"])).ravel()
+        a["x"][:] = np.array(self.init_fn(a["p"], a["sensors0"])).ravel()
+        # ... then set each activation to the controller's first output and equilibrate again
+        self.perturbation[:] = 0.0
+        self.noise[:] = 0.0  # the first output must not see the previous run's last noise sample
+        a["prev"][:] = self.assembly.machine.start
+        self._trigger()
+        first = a["exc"][self._first]
+        a["muscles"][0::2] = first
+        a["muscles"][1::2] = lp.equilibrium(self.q, first)
+        a["prev"][:] = a["stance"]  # the gait state found at the start
+        return float(com[1])
+
+    def observe(self) -> None:
+        self.bullet.read()
+        self._trigger()
+
+    def finite(self) -> bool:
+        a = self.a
+        # a NaN can hide in the network (the excitation clamp swallows it): check the sums
+        return bool(np.isfinite(a["tau"].sum()) and np.isfinite(a["muscles_next"].sum()) and np.isfinite(a["x_next"].sum()))
+
+    def network_finite(self) -> bool:
+        return bool(np.isfinite(self.a["x"].sum()))
+
+    def advance(self) -> None:
+        a = self.a
+        np.copyto(a["x"], a["x_next"])
+        np.copyto(a["muscles"], a["muscles_next"])
+        np.copyto(a["prev"], a["stance"])
+        self.bullet.apply(a["tau"])
+        if self.substep_count:  # contact and limits again, muscle forces held
+            self.bullet.substeps(a["tau_held"], a["tau_c"], a["tau_l"], self._ftrigger, self.substep_count, a["scratch"])
 
     def close(self) -> None:
         self.bullet.close()

@@ -19,7 +19,7 @@ from collections.abc import Iterator
 
 import casadi as ca
 
-from compiler.geometry import Kinematics
+from compiler.plant.geometry import Kinematics
 from netspec.plant import ContactSphere, HuntCrossley, PlantSpec
 
 

@@ -1,4 +1,6 @@
-"""The ``netspec`` command line.
+"""The ``netspec`` command line: the top of the import graph (it may import every room; nothing
+imports it). Each command parses its options and hands the work to the room that does it
+(``simulate`` to :mod:`runtime.simulate`, ``optimize`` to :mod:`runtime.optimize`, ...).
 
 Every user mistake (a bad spec, a bad parameter file, a bad option value) is printed as
 ``FILE:LINE:COL: error[CODE]: what; allowed: ...`` on stderr and exits with code 2; no
@@ -209,66 +211,22 @@ def cmd_import_osim(args: argparse.Namespace) -> int:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    import io
+    from runtime.simulate import simulate
 
-    import numpy as np
+    show = sys.stderr.isatty()
 
-    from compiler.scone_par import apply, read_params
-    from netspec.fileio import atomic_write_bytes, atomic_write_text
-    from runtime.closed_loop import ClosedLoop
+    def progress(t: float, duration: float) -> None:
+        done = int(30 * t / duration)
+        print(f"\r[{'#' * done}{'.' * (30 - done)}] {t:5.1f}/{duration:g} s", end="", file=sys.stderr, flush=True)
 
-    loop = ClosedLoop(args.scenario)
-    try:
-        table = loop.table
-        if args.params:
-            table = apply(table, read_params(args.params), strict=True, removed=loop.circuit.removed)
-        duration = args.duration or loop.spec.duration
-        show = sys.stderr.isatty()
-
-        def progress(t: float) -> None:
-            if show:
-                done = int(30 * t / duration)
-                print(f"\r[{'#' * done}{'.' * (30 - done)}] {t:5.1f}/{duration:g} s", end="", file=sys.stderr, flush=True)
-
-        r = loop.run(table, duration, progress)
-        if show:
-            print("\r" + " " * 60 + "\r", end="", file=sys.stderr)
-        g = loop.gait(r)
-        simulated = float(r.time[-1] + loop.spec.dt) if len(r.time) else 0.0
-        summary = {
-            "scenario": str(args.scenario), "params": args.params, "fell": r.fell, "fall_time": r.fall_time,
-            "failed": r.failed, "duration": simulated, "requested_duration": duration, "speed": g.speed,
-            "step_length": g.step_length, "step_duration": g.step_duration, "stride_length": g.stride_length,
-            "stride_duration": g.stride_duration, "stance_fraction": g.stance_fraction, "cycles": g.cycles,
-            "heel_strikes": g.heel_strikes, "wall_time": r.wall_time,
-            "realtime_factor": simulated / r.wall_time if r.wall_time else None,
-            "build_seconds": r.info["build_seconds"], "backend": r.info["backend"],
-        }
-        if loop.spec.measures:
-            summary["measures"] = loop.score(r, duration).as_dict()
-        out = Path(args.out)
-        data = {"time": r.time, "q": r.q, "qdot": r.qdot, "grf": r.grf, "com": r.com, "com_velocity": r.com_velocity,
-                "excitation": r.excitation, "probes": r.probes, "activation": r.activation, "fiber_length": r.fiber_length,
-                "neurons": r.neurons, "neuron_names": np.array(loop.layout.neurons),
-                "coordinates": np.array(loop.names), "muscles": np.array(loop.layout.muscles),
-                "plant_muscles": np.array(loop.lowered_plant.muscles), "probe_names": np.array(loop.layout.probes),
-                "gait_state": r.gait_state, "sides": np.array(list(loop.circuit.spec.sides.names))}
-        buf = io.BytesIO()
-        np.savez_compressed(buf, **data)
-        report = None
-        if not args.no_report:
-            from runtime.report import make_report
-
-            report = make_report(summary, data, loop.plant)
-        atomic_write_bytes(out / "trajectories.npz", buf.getvalue())
-        atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
-        if report is not None:
-            atomic_write_text(out / "report.html", report)
-    finally:
-        loop.close()
+    rp = simulate(args.scenario, args.out, args.params, args.duration, args.backend, not args.no_report,
+                  progress if show else None)
+    if show:
+        print("\r" + " " * 60 + "\r", end="", file=sys.stderr)
+    r, s = rp.run, rp.summary
     state = f"fell at {r.fall_time:.2f} s" if r.fell else (r.failed or "did not fall")
-    print(f"wrote {out}/summary.json{'' if args.no_report else ', report.html'}: {state}, {simulated:.2f} s simulated, speed {g.speed:.2f} m/s, "
-          f"{g.cycles} cycles, {summary['realtime_factor']:.0f}x real time")
+    print(f"wrote {rp.out}/summary.json{', report.html' if rp.report else ''}: {state}, {s['duration']:.2f} s simulated "
+          f"on {s['backend']}, speed {s['speed']:.2f} m/s, {s['cycles']} cycles, {s['realtime_factor']:.0f}x real time")
     return 0
 
 
@@ -422,6 +380,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario", help="scenario spec (.yaml)")
     p.add_argument("--params", help="parameter file (.par or .yaml; default: the priors' means)")
     p.add_argument("--out", required=True, help="output folder (summary.json, trajectories.npz)")
+    p.add_argument("--backend", default="pybullet", help="plant backend (registered: "
+                   + ", ".join(_backends()) + "; default pybullet)")
     p.add_argument("--duration", type=float, help="override the scenario's duration (s)")
     p.add_argument("--no-report", action="store_true", help="skip report.html")
     p.set_defaults(func=cmd_simulate)
@@ -478,6 +438,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", required=True)
     p.set_defaults(func=cmd_reference)
     return parser
+
+
+def _backends() -> list[str]:
+    from runtime.backends import PLANT_BACKENDS
+
+    return list(PLANT_BACKENDS)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

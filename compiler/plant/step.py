@@ -1,6 +1,7 @@
 """The plant's compiled step: muscles, geometry, contact and limits in one CasADi function.
 
-``plant_step(q, qdot, muscles, excitation) -> (tau, muscles_next, sensors, grf)``:
+``plant_step(q, qdot, muscles, excitation) -> (tau, muscles_next, sensors, grf, tau_muscles)``
+(the vectors' layouts: :mod:`compiler.plant.layout`):
 
 - ``q``, ``qdot``: every coordinate of the plant spec, in its order (locked ones at their value);
 - ``muscles``: per muscle its activation then its fiber length (``2 n``);
@@ -9,10 +10,11 @@
 - ``sensors``: per muscle the normalized fiber velocity (SCONE's: ``dlce / lopt``, in optimal
   fiber lengths per second, not OpenSim's ``dlce / (vmax lopt)``), the normalized fiber length
   and the normalized tendon force;
-- ``grf``: per side, the ground force on its foot (x, y) in newtons.
+- ``grf``: per foot (right, left), the ground force on it (x, y) in newtons;
+- ``tau_muscles``: the muscles' part of ``tau`` alone (held over plant substeps).
 
 The kinematics are those of the simulated skeleton (a pin knee, see
-:func:`compiler.geometry.fit_pin`), so that muscle and contact forces do virtual work on the
+:func:`compiler.plant.geometry.fit_pin`), so that muscle and contact forces do virtual work on the
 same mechanism that is integrated.
 """
 
@@ -23,9 +25,15 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from compiler.contact import limit_generalized_forces, point_jacobian, sphere_force_of, spheres
-from compiler.geometry import Kinematics, Pin, fit_pin, mtu_length
-from compiler.muscle import Thelen, muscle_step
+from compiler.plant.contact import (
+    limit_generalized_forces,
+    point_jacobian,
+    sphere_force_of,
+    spheres,
+)
+from compiler.plant.geometry import Kinematics, Pin, fit_pin, mtu_length
+from compiler.plant.layout import FEET, foot_side
+from compiler.plant.muscle import Thelen, muscle_step
 from netspec.plant import PlantSpec
 
 
@@ -41,10 +49,6 @@ def muscle_sensors(th: Thelen, a: ca.SX, lce: ca.SX, lmt: ca.SX, force: ca.SX | 
 def default_pins(plant: PlantSpec) -> dict[str, Pin]:
     """A least-squares pin for every custom joint (the knees)."""
     return {c: fit_pin(plant, c)[0] for c, j in plant.joints.items() if j.type == "custom"}
-
-
-def foot_side(body: str) -> str:
-    return "r" if body.endswith("_r") else "l" if body.endswith("_l") else ""
 
 
 @dataclass(frozen=True)
@@ -104,7 +108,7 @@ def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: di
         sensors += muscle_sensors(th, a, lce, lmt_end, f)
     tau = -ca.mtimes(jac.T, ca.vertcat(*forces))
     tau_muscles = tau
-    grf = {"r": ca.SX.zeros(2), "l": ca.SX.zeros(2)}
+    grf = {f: ca.SX.zeros(2) for f in FEET}
     for _, sph, hc in spheres(plant):
         force, point, _ = sphere_force_of(kin, qd, sph, hc)
         tau = tau + ca.mtimes(point_jacobian(kin, sph.body, point).T, force)
@@ -113,7 +117,7 @@ def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: di
             grf[side] = grf[side] + force[:2]
     tau = tau + limit_generalized_forces(plant, kin, qd)
     step = ca.Function("plant_step", [q, qd, ms, u],
-                       [tau, ca.vertcat(*nxt), ca.vertcat(*sensors), ca.vertcat(grf["r"], grf["l"]), tau_muscles],
+                       [tau, ca.vertcat(*nxt), ca.vertcat(*sensors), ca.vertcat(*(grf[f] for f in FEET)), tau_muscles],
                        ["q", "qdot", "muscles", "excitation"], ["tau", "muscles_next", "sensors", "grf", "tau_muscles"])
     # every fiber's velocity at rest (qdot = 0), for the equilibrium
     a_v, l_v = ca.SX.sym("a", nm), ca.SX.sym("lce", nm)
@@ -136,7 +140,7 @@ def sense_function(plant: PlantSpec, pins: dict[str, Pin]) -> ca.Function:
     sensors = []
     for i, name in enumerate(muscles):
         sensors += muscle_sensors(Thelen(plant.muscles[name]), ms[2 * i], ms[2 * i + 1], lengths[i])
-    grf = {"r": ca.SX.zeros(2), "l": ca.SX.zeros(2)}
+    grf = {f: ca.SX.zeros(2) for f in FEET}
     for _, sph, hc in spheres(plant):
         if foot_side(sph.body):
             force, _, _ = sphere_force_of(kin, qd, sph, hc)
@@ -144,7 +148,7 @@ def sense_function(plant: PlantSpec, pins: dict[str, Pin]) -> ca.Function:
     mass = plant.mass
     com = sum((b.mass * kin.frames[n].point(list(b.com)) for n, b in plant.bodies.items() if b.mass > 0), ca.SX.zeros(3)) / mass
     com_v = ca.mtimes(ca.jacobian(com, q), qd)
-    return ca.Function("plant_sense", [q, qd, ms], [ca.vertcat(*sensors), ca.vertcat(grf["r"], grf["l"]), com[:2], com_v[:2]],
+    return ca.Function("plant_sense", [q, qd, ms], [ca.vertcat(*sensors), ca.vertcat(*(grf[f] for f in FEET)), com[:2], com_v[:2]],
                        ["q", "qdot", "muscles"], ["sensors", "grf", "com", "com_velocity"])
 
 
@@ -159,7 +163,7 @@ def point_force_function(plant: PlantSpec, pins: dict[str, Pin], body: str) -> c
 def pinned_forces_function(plant: PlantSpec, pins: dict[str, Pin]) -> ca.Function:
     """``plant_forces(q, qdot) -> (tau_contact, tau_limits, sphere_forces)`` with the skeleton's
     (pinned) kinematics, for substeps within a control step."""
-    from compiler.contact import contact_generalized_forces
+    from compiler.plant.contact import contact_generalized_forces
 
     q = ca.SX.sym("q", len(plant.coordinates))
     qd = ca.SX.sym("qdot", len(plant.coordinates))

@@ -1,0 +1,142 @@
+"""A scenario assembled: every piece a run needs, built once, shared by the closed loop (any plant
+backend), the imitation stage and the optimizer.
+
+:func:`assemble` loads the scenario, its plant and network, builds the parameter table (the
+network's parameters and the initial-state offsets), lowers the network and the plant's
+expressions, and picks the gait machine through its registry. The result is frozen; a backend
+compiles what it needs from it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from compiler import compile_spec
+from compiler.expand import Circuit
+from compiler.layout import NetworkLayout
+from compiler.lower import LoweredNetwork, lower
+from compiler.params import Parameter, ParameterTable
+from compiler.plant.gait import GaitMachine, gait_machine
+from compiler.plant.signals import PlantSignals, network_inputs
+from compiler.plant.step import LoweredPlant, lower_plant
+from netspec.errors import Diagnostic, Location, SpecError
+from netspec.plant import PlantSpec, load_plant
+from netspec.priors import Prior
+from netspec.scenario import ScenarioSpec, load_scenario
+from runtime.initial_state import apply_offsets, read_sto, set_initial_load
+
+
+@dataclass(frozen=True)
+class Assembly:
+    """A scenario's parts. ``source`` is the scenario's path as given (for messages)."""
+
+    spec: ScenarioSpec
+    base: Path
+    source: str
+    plant: PlantSpec
+    circuit: Circuit
+    table: ParameterTable
+    network: LoweredNetwork
+    lowered_plant: LoweredPlant
+    machine: GaitMachine
+
+    @property
+    def layout(self) -> NetworkLayout:
+        return self.network.layout
+
+    @property
+    def sides(self) -> list[str]:
+        return list(self.circuit.spec.sides.names)
+
+    @property
+    def coordinates(self) -> list[str]:
+        return list(self.plant.coordinates)
+
+    @property
+    def state_file(self) -> Path:
+        return self.base / self.spec.initial_state.file
+
+    def parameters(self, table: ParameterTable | None = None) -> np.ndarray:
+        """The network's parameter vector (layout order) from ``table`` (default: the spec's values)."""
+        values = dict(zip((table or self.table).names, (table or self.table).values(), strict=True))
+        return np.array([values[n] for n in self.layout.parameters], float)
+
+    def initial_state(self, table: ParameterTable | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """SCONE's start: the state file's first row, the table's offsets, then the initial load."""
+        table = table or self.table
+        values = dict(zip(table.names, table.values(), strict=True))
+        q, u = read_sto(self.state_file, self.plant)
+        offsets = {k: v for k, v in values.items() if k.endswith(".offset") and k in self.table
+                   and self.table[k].group == "scenario"}
+        q, u = apply_offsets(self.plant, q, u, offsets)
+        init = self.spec.initial_state
+        if init.load is not None:
+            q = set_initial_load(self.plant, q, u, init.load, self.lowered_plant.pins, tolerance=init.load_tolerance,
+                                 magnitude=init.load_force == "magnitude")
+        return q, u
+
+    def inputs(self, q: ca.SX, qd: ca.SX, psens: ca.SX, grf: ca.SX, prev: ca.SX, p: ca.SX) -> PlantSignals:
+        """The network's inputs from the plant's readings (:func:`compiler.plant.signals.network_inputs`)."""
+        return network_inputs(self.plant, self.layout, self.circuit.spec.sides.names, self.machine, q, qd, psens, grf,
+                              prev, p, self.source)
+
+    def to_plant(self, excitation: ca.SX) -> ca.SX:
+        """The network's excitations (its order: side, then muscle) in the plant's muscle order."""
+        lay = self.layout
+        return ca.vertcat(*[excitation[lay.muscles.index(m)] for m in self.lowered_plant.muscles])
+
+    def plant_order(self) -> np.ndarray:
+        """Index into the network's excitations of each plant muscle."""
+        return np.array([self.layout.muscles.index(m) for m in self.lowered_plant.muscles])
+
+
+def _parameter_table(spec: ScenarioSpec, plant: PlantSpec, circuit: Circuit) -> ParameterTable:
+    """The network's parameters plus the initial-state offsets (group ``scenario``)."""
+    init = spec.initial_state
+    rows = list(circuit.parameters)
+    if init.offsets is not None:
+        prior: Prior = init.offsets
+        free = [name for name, c in plant.coordinates.items() if not c.locked]
+        for name in free:
+            if name not in init.exclude:
+                rows.append(Parameter(f"{name}.offset", "scenario", "state_offset", prior, prior.mean, prior.is_constant, (),
+                                      "initial_state"))
+        for name in free:
+            rows.append(Parameter(f"{name}_u.offset", "scenario", "state_offset", prior, prior.mean, prior.is_constant, (),
+                                  "initial_state"))
+    return ParameterTable(rows)
+
+
+def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None) -> Assembly:
+    """Load and lower a scenario. ``overrides`` replace top-level fields of the spec (e.g.
+    ``{"plant_substeps": 1}`` for a benchmark), validated as the spec is.
+
+    Raises
+    ------
+    SpecError
+        Every error in the scenario, its plant or its network, located; ``unknown-muscle`` when the
+        network drives fewer muscles than the plant has.
+    """
+    spec, base = load_scenario(scenario)
+    if overrides:
+        positions, source = spec._positions, spec._source
+        spec = ScenarioSpec.model_validate({**spec.model_dump(), **overrides})
+        spec._positions, spec._source = positions, source
+    plant = load_plant(base / spec.plant)
+    circuit = compile_spec(base / spec.network)
+    network = lower(circuit, spec.dt)
+    lp = lower_plant(plant, spec.dt, spec.muscle_substeps)
+    lay = network.layout
+    missing = [m for m in lp.muscles if m not in lay.muscles]
+    if missing:
+        raise SpecError([Diagnostic("unknown-muscle", f"the network drives no motoneuron for the plant's muscles {missing}",
+                                    Location(str(scenario)), "a network whose muscles and sides cover the plant's")])
+    machine = gait_machine(circuit.graph.graph.get("gait"), plant, lp.pins,
+                           [sd.suffix for sd in circuit.spec.sides.names.values()], lay.parameters, str(base / spec.network),
+                           spec.stance_threshold)
+    return Assembly(spec, base, str(scenario), plant, circuit, _parameter_table(spec, plant, circuit), network, lp, machine)

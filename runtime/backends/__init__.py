@@ -1,0 +1,40 @@
+"""Plant backends: what integrates the skeleton and the muscles under the network's excitations.
+
+Every backend implements :class:`~runtime.backends.base.PlantBackend` (``reset``, ``observe``,
+``advance``, ``close``, and the arrays a run records); the closed loop never names one. They are
+registered by name in :data:`PLANT_BACKENDS` with the class that builds them, so
+``netspec simulate --backend NAME`` and a scenario's choice reach the same entry, and an unknown
+name is a located error listing the registered ones.
+
+- ``pybullet`` (default): the PyBullet skeleton, with network, muscles, geometry, contact and limits
+  in one compiled step (the fused fast path: three PyBullet calls per control step).
+"""
+
+from __future__ import annotations
+
+from importlib import import_module
+
+from netspec.errors import Location
+from netspec.registry import Registry
+
+#: name -> the backend class (``cls(assembly, cache)``)
+PLANT_BACKENDS: Registry[type] = Registry("plant backend")
+PLANT_BACKENDS.register("pybullet", "PyBullet integrates the skeleton; network, muscles, contact and limits in one "
+                        "compiled step (the default)")
+
+#: the module that implements each backend (imported on first use)
+_MODULES = {"pybullet": "runtime.backends.pybullet"}
+
+
+def backend_class(name: str, where: Location | None = None, what: str = "plant backend") -> type:
+    """The class registered under ``name``, importing the module that implements it (so that a
+    backend's engine is imported only when it is used).
+
+    Raises
+    ------
+    SpecError
+        For an unregistered name, located at ``where``, listing the registered backends.
+    """
+    if name in PLANT_BACKENDS:
+        import_module(_MODULES[name])
+    return PLANT_BACKENDS.get(name, where, what)

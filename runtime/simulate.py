@@ -1,0 +1,79 @@
+"""One replay, written: ``netspec simulate``'s work (the command line only parses and prints).
+
+:func:`simulate` builds the closed loop on the chosen plant backend, runs it with a parameter
+file, and writes ``summary.json``, ``trajectories.npz`` (:data:`runtime.recorder.TRAJECTORY`) and
+the self-contained ``report.html``, each atomically, only once the run and its scoring have
+succeeded (a mistake leaves nothing half-written).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from compiler.scone_par import apply, read_params
+from netspec.fileio import atomic_write_bytes, atomic_write_text
+from runtime.closed_loop import ClosedLoop
+from runtime.recorder import TRAJECTORY_FILE, RunResult, npz_bytes, trajectory_arrays
+
+
+@dataclass(frozen=True)
+class Replay:
+    """What :func:`simulate` wrote, and the run itself."""
+
+    out: Path
+    summary: dict
+    run: RunResult
+    report: bool
+
+
+def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = None, duration: float | None = None,
+             backend: str = "pybullet", report: bool = True, progress: Callable[[float, float], None] | None = None
+             ) -> Replay:
+    """Replay ``scenario`` with ``params`` (default: the priors' means) for ``duration`` s (default:
+    the scenario's) on ``backend``; write the run folder ``out``.
+
+    Raises
+    ------
+    SpecError
+        For any mistake in the scenario, its specs or the parameter file (nothing is written).
+    """
+    loop = ClosedLoop(scenario, backend=backend)
+    try:
+        table = loop.table
+        if params:
+            table = apply(table, read_params(params), strict=True, removed=loop.circuit.removed)
+        duration = duration or loop.spec.duration
+        r = loop.run(table, duration, (lambda t: progress(t, duration)) if progress else None)
+        g = loop.gait(r)
+        simulated = float(r.time[-1] + loop.spec.dt) if len(r.time) else 0.0
+        summary = {
+            "scenario": str(scenario), "params": None if params is None else str(params), "backend": backend,
+            "fell": r.fell, "fall_time": r.fall_time,
+            "failed": r.failed, "duration": simulated, "requested_duration": duration, "speed": g.speed,
+            "step_length": g.step_length, "step_duration": g.step_duration, "stride_length": g.stride_length,
+            "stride_duration": g.stride_duration, "stance_fraction": g.stance_fraction, "cycles": g.cycles,
+            "heel_strikes": g.heel_strikes, "wall_time": r.wall_time,
+            "realtime_factor": simulated / r.wall_time if r.wall_time else None,
+            "build_seconds": r.info["build_seconds"], "compiler_backend": r.info["backend"],
+        }
+        if loop.spec.measures:
+            summary["measures"] = loop.score(r, duration).as_dict()
+        lay = loop.layout
+        data = trajectory_arrays(r, loop.names, lay.muscles, loop.lowered_plant.muscles, lay.neurons, lay.probes,
+                                 loop.assembly.sides)
+        html = None
+        if report:
+            from runtime.report import make_report
+
+            html = make_report(summary, data, loop.plant)
+        out = Path(out)
+        atomic_write_bytes(out / TRAJECTORY_FILE, npz_bytes(data))
+        atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+        if html is not None:
+            atomic_write_text(out / "report.html", html)
+    finally:
+        loop.close()
+    return Replay(out, summary, r, report)
