@@ -1,16 +1,23 @@
 """Second pass: names that must refer to something, and values that must agree.
 
 Runs on a structurally valid spec and returns every finding at once.
+
+Each rule of the language is one checker (after NESTML's context conditions, pynestml's
+``cocos/co_co_*.py`` run by its ``CoCosManager``): a small function that takes a
+:class:`Context` and yields the :class:`~netspec.errors.Diagnostic` of every place that breaks
+its rule. Its docstring names the rule and shows a spec it rejects. :data:`CHECKERS` is the table
+that :func:`check_references` runs, in order; adding a rule is one function and one row there.
 """
 
 from __future__ import annotations
 
 import fnmatch
 import string
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Iterator
+from typing import TYPE_CHECKING
 
 from netspec.errors import Diagnostic, Location, allowed_list, did_you_mean
-from netspec.models import NetworkSpec, Rule
+from netspec.models import EdgeSpec, NetworkSpec, Population, Reflex, Rule
 from netspec.priors import Prior
 from netspec.registry import (
     ACTIVATIONS,
@@ -22,6 +29,9 @@ from netspec.registry import (
     PATTERN_SHAPES,
     RECEPTORS,
 )
+
+if TYPE_CHECKING:
+    from netspec.loader import LoadedSpec
 
 #: The fields each parameter-name template may use.
 TEMPLATE_FIELDS: dict[str, set[str]] = {
@@ -68,230 +78,740 @@ def sign_problem(prior: Prior, action: str) -> str | None:
     return None
 
 
-def check_references(loaded: object) -> list[Diagnostic]:
-    """Every reference and consistency error (and warning) of a loaded spec."""
-    spec: NetworkSpec = loaded.spec  # type: ignore[attr-defined]
-    where = loaded.where  # type: ignore[attr-defined]
-    out: list[Diagnostic] = []
+# ---------------------------------------------------------------- what every checker reads
 
-    def err(code: str, msg: str, loc: Location | None, allowed: str | None = None) -> None:
-        out.append(Diagnostic(code, msg, loc, allowed))
+#: A path into the spec: keys and list indices, as ``LoadedSpec.where`` takes it.
+KeyPath = tuple[str | int, ...]
 
-    muscles = list(spec.muscles)
-    pops = spec.populations
 
-    def muscle_globs(globs: Iterable[str], path: tuple) -> None:
+class Context:
+    """What the checkers read: the spec, where its values were written, and shared look-ups.
+
+    Parameters
+    ----------
+    loaded
+        A structurally valid spec with its positions (a :class:`~netspec.loader.LoadedSpec`).
+
+    Attributes
+    ----------
+    spec
+        The validated spec.
+    where
+        ``where(*path, key=False)``: where the value (or, with ``key``, the key) at ``path`` was
+        written, or its nearest written ancestor.
+    muscles
+        The muscle names, in the spec's order.
+    pops
+        The populations by name.
+    """
+
+    def __init__(self, loaded: LoadedSpec) -> None:
+        self.spec: NetworkSpec = loaded.spec
+        self.where: Callable[..., Location | None] = loaded.where
+        self.muscles: list[str] = list(self.spec.muscles)
+        self.pops: dict[str, Population] = self.spec.populations
+
+    def rules(self) -> Iterator[tuple[str, Rule, KeyPath]]:
+        """Every rule with its path: the spec's, then those that ``add`` patches bring, in order."""
+        for name, r in self.spec.rules.items():
+            yield name, r, ("rules", name)
+        for i, patch in enumerate(self.spec.patches):
+            if patch.op == "add":
+                for name, r in (patch.rules or {}).items():
+                    yield name, r, ("patches", i, "rules", name)
+
+    def added_edges(self) -> Iterator[tuple[EdgeSpec, KeyPath]]:
+        """Every edge that ``add`` patches bring, with its path."""
+        for i, patch in enumerate(self.spec.patches):
+            if patch.op == "add":
+                for j, e in enumerate(patch.edges or []):
+                    yield e, ("patches", i, "edges", j)
+
+    def muscle_globs(self, globs: Iterable[str], path: KeyPath) -> Iterator[Diagnostic]:
+        """An ``unknown-muscle`` for each glob of ``globs`` (at ``path``) that matches no muscle."""
         for i, g in enumerate(globs):
-            if not fnmatch.filter(muscles, g):
+            if not fnmatch.filter(self.muscles, g):
                 dotted = ".".join(map(str, path))
-                err("unknown-muscle", f"{dotted}[{i}] '{g}' matches no muscle{did_you_mean(g, muscles)}", where(*path, i), allowed_list(muscles))
+                yield Diagnostic("unknown-muscle", f"{dotted}[{i}] '{g}' matches no muscle{did_you_mean(g, self.muscles)}",
+                                 self.where(*path, i), allowed_list(self.muscles))
 
-    def states(names: Iterable[str], path: tuple) -> None:
+    def states(self, names: Iterable[str], path: KeyPath) -> Iterator[Diagnostic]:
+        """An ``unknown-state`` for each name of ``names`` (at ``path``) that is not a gait state."""
         for i, s in enumerate(names):
             if s not in GAIT_STATES:
-                err("unknown-state", f"gait state '{s}' is not registered", where(*path, i), ", ".join(GAIT_STATES))
+                yield Diagnostic("unknown-state", f"gait state '{s}' is not registered", self.where(*path, i), ", ".join(GAIT_STATES))
 
-    def template(text: str, kind: str, path: tuple) -> None:
+    def template(self, text: str, kind: str, path: KeyPath) -> Iterator[Diagnostic]:
+        """A ``bad-template`` if ``text`` is not a parameter-name template of ``kind``."""
         try:
             used = template_fields(text)
         except ValueError as exc:
-            err("bad-template", f"malformed template '{text}': {exc}", where(*path))
+            yield Diagnostic("bad-template", f"malformed template '{text}': {exc}", self.where(*path))
             return
         bad = used - TEMPLATE_FIELDS[kind]
         if bad:
-            err(
-                "bad-template",
-                f"template '{text}' uses unknown field(s) {', '.join(sorted(bad))}",
-                where(*path),
-                ", ".join(sorted(TEMPLATE_FIELDS[kind])),
-            )
+            yield Diagnostic("bad-template", f"template '{text}' uses unknown field(s) {', '.join(sorted(bad))}",
+                             self.where(*path), ", ".join(sorted(TEMPLATE_FIELDS[kind])))
             return
         try:  # conversions and format specs must work too
             text.format(**dict.fromkeys(TEMPLATE_FIELDS[kind], "x"))
         except (ValueError, KeyError, IndexError, AttributeError) as exc:
-            err("bad-template", f"template '{text}' cannot be filled: {exc}", where(*path), "plain {field} names")
+            yield Diagnostic("bad-template", f"template '{text}' cannot be filled: {exc}", self.where(*path), "plain {field} names")
 
-    # populations
-    motors = [n for n, p in pops.items() if p.kind == "motor"]
+
+#: A checker: one rule of the language, every place in the spec that breaks it.
+Checker = Callable[[Context], Iterable[Diagnostic]]
+
+
+def reflex_source_kind(reflex: Reflex) -> str:
+    """``"dof"`` for a reflex whose source is a balance signal (a DofReflex), else ``"muscle"``."""
+    return "dof" if reflex.source is not None and reflex.source in BALANCE_SIGNALS else "muscle"
+
+
+# ---------------------------------------------------------------- populations
+
+
+def one_motor_population(ctx: Context) -> Iterator[Diagnostic]:
+    """Exactly one population is of kind ``motor`` (``bad-value``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        populations:
+          MN: {kind: motor}
+          MN_gamma: {kind: motor}
+    """
+    motors = [n for n, p in ctx.pops.items() if p.kind == "motor"]
     if len(motors) != 1:
-        err(
+        yield Diagnostic(
             "bad-value",
             f"exactly one population must be of kind motor; found {len(motors)}"
             + (f" ({', '.join(motors)})" if motors else ""),
-            where("populations"),
+            ctx.where("populations"),
         )
-    for name, p in pops.items():
-        if p.activation not in ACTIVATIONS:
-            err(
-                "unknown-activation",
-                f"populations.{name}.activation '{p.activation}' is not registered",
-                where("populations", name, "activation"),
-                allowed_list(ACTIVATIONS),
-            )
-        if p.kind == "sensory" and p.receptor is None:
-            err("receptor-mismatch", f"sensory population {name} has no receptor", where("populations", name, key=True), allowed_list(RECEPTORS))
-        elif p.kind != "sensory" and p.receptor is not None:
-            err("receptor-mismatch", f"{p.kind} population {name} cannot have a receptor", where("populations", name, "receptor"), "receptors on sensory populations only")
-        elif p.receptor is not None and p.receptor not in RECEPTORS:
-            err("unknown-receptor", f"populations.{name}.receptor '{p.receptor}' is not registered", where("populations", name, "receptor"), allowed_list(RECEPTORS))
-        if p.synaptic_input and p.kind != "sensory":
-            err("receptor-mismatch", f"{p.kind} population {name}: synaptic_input is for sensory populations", where("populations", name, "synaptic_input"), "synaptic_input on sensory populations only")
-        if p.offset is not None and p.kind != "sensory":
-            err("receptor-mismatch", f"{p.kind} population {name} cannot have a receptor offset", where("populations", name, "offset"), "offsets on sensory populations only")
 
-    # sides
+
+def activations_registered(ctx: Context) -> Iterator[Diagnostic]:
+    """A population's activation function is registered (``unknown-activation``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        populations:
+          IN_Ia: {kind: inter, activation: rleu}
+    """
+    for name, p in ctx.pops.items():
+        if p.activation not in ACTIVATIONS:
+            yield Diagnostic("unknown-activation", f"populations.{name}.activation '{p.activation}' is not registered",
+                             ctx.where("populations", name, "activation"), allowed_list(ACTIVATIONS))
+
+
+def receptors_on_sensory_only(ctx: Context) -> Iterator[Diagnostic]:
+    """A sensory population has a receptor; other kinds have no receptor, receptor offset or
+    ``synaptic_input`` (``receptor-mismatch``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        populations:
+          SN_II: {kind: sensory}                      # no receptor
+          IN_Ia: {kind: inter, receptor: tendon_force}
+    """
+    for name, p in ctx.pops.items():
+        if p.kind == "sensory" and p.receptor is None:
+            yield Diagnostic("receptor-mismatch", f"sensory population {name} has no receptor",
+                             ctx.where("populations", name, key=True), allowed_list(RECEPTORS))
+        elif p.kind != "sensory" and p.receptor is not None:
+            yield Diagnostic("receptor-mismatch", f"{p.kind} population {name} cannot have a receptor",
+                             ctx.where("populations", name, "receptor"), "receptors on sensory populations only")
+        if p.synaptic_input and p.kind != "sensory":
+            yield Diagnostic("receptor-mismatch", f"{p.kind} population {name}: synaptic_input is for sensory populations",
+                             ctx.where("populations", name, "synaptic_input"), "synaptic_input on sensory populations only")
+        if p.offset is not None and p.kind != "sensory":
+            yield Diagnostic("receptor-mismatch", f"{p.kind} population {name} cannot have a receptor offset",
+                             ctx.where("populations", name, "offset"), "offsets on sensory populations only")
+
+
+def receptors_registered(ctx: Context) -> Iterator[Diagnostic]:
+    """A sensory population's receptor is registered (``unknown-receptor``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        populations:
+          SN_Ia: {kind: sensory, receptor: spindle_vel}
+    """
+    for name, p in ctx.pops.items():
+        if p.kind == "sensory" and p.receptor is not None and p.receptor not in RECEPTORS:
+            yield Diagnostic("unknown-receptor", f"populations.{name}.receptor '{p.receptor}' is not registered",
+                             ctx.where("populations", name, "receptor"), allowed_list(RECEPTORS))
+
+
+# ---------------------------------------------------------------- sides and muscles
+
+
+def side_suffixes_distinct(ctx: Context) -> Iterator[Diagnostic]:
+    """No two sides share a suffix (``duplicate-name``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        sides:
+          names: {right: {suffix: _r}, left: {suffix: _r}}
+    """
     seen_suffix: dict[str, str] = {}
-    for side, sd in spec.sides.names.items():
+    for side, sd in ctx.spec.sides.names.items():
         if sd.suffix in seen_suffix:
-            err("duplicate-name", f"sides {seen_suffix[sd.suffix]} and {side} share the suffix '{sd.suffix}'", where("sides", "names", side, "suffix"), "a distinct suffix per side")
+            yield Diagnostic("duplicate-name", f"sides {seen_suffix[sd.suffix]} and {side} share the suffix '{sd.suffix}'",
+                             ctx.where("sides", "names", side, "suffix"), "a distinct suffix per side")
         seen_suffix[sd.suffix] = side
 
-    # muscles
+
+def muscle_not_own_relation(ctx: Context) -> Iterator[Diagnostic]:
+    """A muscle is not its own antagonist or synergist (``self-antagonist``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        muscles:
+          soleus: {role: extensor, antagonists: [soleus], delay: 0.02}
+    """
+    for name, m in ctx.spec.muscles.items():
+        for field in ("antagonists", "synergists"):
+            for i, other in enumerate(getattr(m, field)):
+                if other == name:
+                    yield Diagnostic("self-antagonist", f"muscles.{name}.{field}[{i}] is the muscle itself",
+                                     ctx.where("muscles", name, field, i), "other muscles")
+
+
+def muscles_exist(ctx: Context) -> Iterator[Diagnostic]:
+    """A muscle named by another muscle's antagonists or synergists, by the balance PD or as a
+    reflex's source is defined (a reflex's source may also be a balance signal) (``unknown-muscle``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        muscles:
+          vasti: {role: extensor, antagonists: [rect_fem], delay: 0.01}
+        reflexes:
+          soleus_stretch: {target: [soleus], source: solues, length: {gain: 1}}
+    """
+    spec, muscles = ctx.spec, ctx.muscles
     for name, m in spec.muscles.items():
         for field in ("antagonists", "synergists"):
             for i, other in enumerate(getattr(m, field)):
-                loc = where("muscles", name, field, i)
-                if other == name:
-                    err("self-antagonist", f"muscles.{name}.{field}[{i}] is the muscle itself", loc, "other muscles")
-                elif other not in spec.muscles:
-                    err("unknown-muscle", f"muscles.{name}.{field}[{i}] '{other}': no such muscle{did_you_mean(other, muscles)}", loc, allowed_list(muscles))
+                if other != name and other not in spec.muscles:
+                    yield Diagnostic("unknown-muscle", f"muscles.{name}.{field}[{i}] '{other}': no such muscle{did_you_mean(other, muscles)}",
+                                     ctx.where("muscles", name, field, i), allowed_list(muscles))
+    if spec.balance is not None:
+        for m in spec.balance.muscles:
+            if m not in spec.muscles:
+                yield Diagnostic("unknown-muscle", f"balance.muscles: '{m}': no such muscle{did_you_mean(m, muscles)}",
+                                 ctx.where("balance", "muscles", m, key=True), allowed_list(muscles))
+    for name, r in spec.reflexes.items():
+        if r.source is not None and r.source not in BALANCE_SIGNALS and r.source not in spec.muscles:
+            yield Diagnostic("unknown-muscle", f"reflexes.{name}.source '{r.source}' is neither a muscle nor a balance signal"
+                             f"{did_you_mean(r.source, [*muscles, *BALANCE_SIGNALS])}", ctx.where("reflexes", name, "source"),
+                             allowed_list([*muscles, *BALANCE_SIGNALS]))
 
-    # rules (the spec's and those added by patches)
-    def rule(name: str, r: Rule, path: tuple) -> None:
+
+def muscle_globs_match(ctx: Context) -> Iterator[Diagnostic]:
+    """Each muscle glob of a rule's ``when.muscles``, of ``cpg.weights.muscles`` and of a reflex's
+    ``target`` matches at least one muscle (``unknown-muscle``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        rules:
+          Ia_mono:
+            when: {muscles: [sol*, gastro*]}   # no muscle gastro...
+    """
+    for _, r, path in ctx.rules():
+        if r.when is not None and r.when.muscles:
+            yield from ctx.muscle_globs(r.when.muscles, (*path, "when", "muscles"))
+    if ctx.spec.cpg is not None:
+        yield from ctx.muscle_globs(ctx.spec.cpg.weights.muscles, ("cpg", "weights", "muscles"))
+    for name, r in ctx.spec.reflexes.items():
+        yield from ctx.muscle_globs(r.target, ("reflexes", name, "target"))
+
+
+# ---------------------------------------------------------------- populations that are referred to
+
+
+def populations_exist(ctx: Context) -> Iterator[Diagnostic]:
+    """The population named by a rule's source or target, by ``cpg.population``,
+    ``cpg.weights.population`` or ``balance.population`` is defined (``unknown-population``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        rules:
+          Ia_mono:
+            source: {role: agonist, population: SN_1a}
+    """
+    spec, pops = ctx.spec, ctx.pops
+    for name, r, path in ctx.rules():
         for end in ("source", "target"):
             pop = getattr(r, end).population
             if pop not in pops:
-                err("unknown-population", f"rule {name}: {end} population '{pop}': no such population{did_you_mean(pop, pops)}", where(*path, end, "population"), allowed_list(pops))
-            elif pops[pop].kind == "pattern":
-                err("bad-value", f"rule {name}: {end} population {pop} is a pattern population; pattern neurons belong to the cpg block",
-                    where(*path, end, "population"), "sensory, inter or motor populations")
-            elif end == "target" and pops[pop].kind == "sensory" and not pops[pop].synaptic_input:
-                err("sensory-target", f"rule {name} targets sensory population {pop}, which its receptor alone drives",
-                    where(*path, end, "population"), f"inter or motor populations, or set populations.{pop}.synaptic_input: true")
+                yield Diagnostic("unknown-population", f"rule {name}: {end} population '{pop}': no such population{did_you_mean(pop, pops)}",
+                                 ctx.where(*path, end, "population"), allowed_list(pops))
+    if spec.cpg is not None:
+        if spec.cpg.population not in pops:
+            yield Diagnostic("unknown-population", f"cpg.population '{spec.cpg.population}': no such population",
+                             ctx.where("cpg", "population"), allowed_list(pops))
+        if spec.cpg.weights.population not in pops:
+            yield Diagnostic("unknown-population", f"cpg.weights.population '{spec.cpg.weights.population}': no such population",
+                             ctx.where("cpg", "weights", "population"), allowed_list(pops))
+    if spec.balance is not None and spec.balance.population not in pops:
+        yield Diagnostic("unknown-population", f"balance.population '{spec.balance.population}': no such population",
+                         ctx.where("balance", "population"), allowed_list(pops))
+
+
+def rules_avoid_pattern_populations(ctx: Context) -> Iterator[Diagnostic]:
+    """A rule neither starts nor ends at a pattern population; pattern neurons belong to the
+    ``cpg`` block (``bad-value``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        rules:
+          pf: {source: {role: agonist, population: PF}, action: excite, target: {role: agonist, population: MN}}
+    """
+    for name, r, path in ctx.rules():
+        for end in ("source", "target"):
+            pop = getattr(r, end).population
+            if pop in ctx.pops and ctx.pops[pop].kind == "pattern":
+                yield Diagnostic("bad-value", f"rule {name}: {end} population {pop} is a pattern population; pattern neurons belong to the cpg block",
+                                 ctx.where(*path, end, "population"), "sensory, inter or motor populations")
+
+
+def sensory_populations_not_targeted(ctx: Context) -> Iterator[Diagnostic]:
+    """Neither a rule nor ``cpg.weights`` targets a sensory population, which its receptor alone
+    drives, unless that population has ``synaptic_input: true`` (``sensory-target``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        rules:
+          Ia_back: {source: {role: agonist, population: MN}, action: excite, target: {role: agonist, population: SN_Ia}}
+    """
+    pops = ctx.pops
+    for name, r, path in ctx.rules():
+        pop = r.target.population
+        if pop in pops and pops[pop].kind == "sensory" and not pops[pop].synaptic_input:
+            yield Diagnostic("sensory-target", f"rule {name} targets sensory population {pop}, which its receptor alone drives",
+                             ctx.where(*path, "target", "population"), f"inter or motor populations, or set populations.{pop}.synaptic_input: true")
+    cpg = ctx.spec.cpg
+    if cpg is not None:
+        pop = cpg.weights.population
+        if pop in pops and pops[pop].kind == "sensory" and not pops[pop].synaptic_input:
+            yield Diagnostic("sensory-target", f"cpg.weights.population {pop} is a sensory population, which its receptor alone drives",
+                             ctx.where("cpg", "weights", "population"), "an inter or motor population")
+
+
+def cpg_population_is_pattern(ctx: Context) -> Iterator[Diagnostic]:
+    """``cpg.population`` is a population of kind ``pattern`` (``bad-value``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        cpg:
+          population: MN
+    """
+    cpg = ctx.spec.cpg
+    if cpg is not None and cpg.population in ctx.pops and ctx.pops[cpg.population].kind != "pattern":
+        yield Diagnostic("bad-value", f"cpg.population {cpg.population} is of kind {ctx.pops[cpg.population].kind}",
+                         ctx.where("cpg", "population"), "a population of kind pattern")
+
+
+def pattern_weights_not_on_patterns(ctx: Context) -> Iterator[Diagnostic]:
+    """``cpg.weights.population`` is an inter, motor or sensory population, not a pattern one
+    (``bad-value``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        cpg:
+          weights: {population: PF, muscles: ["*"], prior: "0.1~0.1<-1,1>"}
+    """
+    cpg = ctx.spec.cpg
+    if cpg is not None:
+        pop = cpg.weights.population
+        if pop in ctx.pops and ctx.pops[pop].kind not in ("inter", "motor", "sensory"):
+            yield Diagnostic("bad-value", f"cpg.weights.population {pop} is of kind {ctx.pops[pop].kind}",
+                             ctx.where("cpg", "weights", "population"), "an inter or motor population")
+
+
+def balance_on_motor_population(ctx: Context) -> Iterator[Diagnostic]:
+    """``balance.population`` is the motor population: the PD is added after the motoneuron's
+    nonlinearity (eq. 4) (``bad-value``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        balance:
+          population: IN_Ia
+    """
+    bal = ctx.spec.balance
+    if bal is not None and bal.population in ctx.pops and ctx.pops[bal.population].kind != "motor":
+        yield Diagnostic("bad-value", f"balance.population {bal.population} is of kind {ctx.pops[bal.population].kind}; the PD is added after the motoneuron's nonlinearity (eq. 4)",
+                         ctx.where("balance", "population"), "the motor population")
+
+
+# ---------------------------------------------------------------- rules, edges and priors
+
+
+def patch_rules_are_new(ctx: Context) -> Iterator[Diagnostic]:
+    """An ``add`` patch does not add a rule under a name the spec already uses (``duplicate-name``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        patches:
+          - op: add
+            rules:
+              Ia_mono: {source: {role: agonist, population: SN_Ia}, action: excite, target: {role: agonist, population: MN}}
+    """
+    for i, patch in enumerate(ctx.spec.patches):
+        if patch.op == "add":
+            for name in patch.rules or {}:
+                if name in ctx.spec.rules:
+                    yield Diagnostic("duplicate-name", f"patch adds rule {name}, which exists already",
+                                     ctx.where("patches", i, "rules", name, key=True), "a new rule name")
+
+
+def weight_signs_match_actions(ctx: Context) -> Iterator[Diagnostic]:
+    """A weight prior (a rule's, an added edge's, or the default one it falls back to) allows
+    only the sign of its action: >= 0 to excite, <= 0 to inhibit (``sign-conflict``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        defaults:
+          excite: 0.5~0.1<-1,1>
+        rules:
+          Ia_recip: {source: {role: agonist, population: IN_Ia}, action: inhibit,
+                     target: {role: antagonist, population: MN}, prior: "0.5~0.1<0,2>"}
+    """
+    spec = ctx.spec
+    for name, r, path in ctx.rules():
         prior = r.prior or (spec.defaults.excite if r.action == "excite" else inhibit_default(spec))
         problem = sign_problem(prior, r.action)
         if problem:
-            err("sign-conflict", f"rule {name} ({r.action}): {problem}", where(*path, "prior") if r.prior else where(*path, "action"))
-        if r.when is not None:
-            if r.when.muscles:
-                muscle_globs(r.when.muscles, (*path, "when", "muscles"))
-            if r.when.states:
-                states(r.when.states, (*path, "when", "states"))
-        if r.parameter is not None:
-            template(r.parameter, "weight", (*path, "parameter"))
-
-    for name, r in spec.rules.items():
-        rule(name, r, ("rules", name))
-    for i, patch in enumerate(spec.patches):
-        if patch.op == "add":
-            for name, r in (patch.rules or {}).items():
-                if name in spec.rules:
-                    err("duplicate-name", f"patch adds rule {name}, which exists already", where("patches", i, "rules", name, key=True), "a new rule name")
-                rule(name, r, ("patches", i, "rules", name))
-            for j, e in enumerate(patch.edges or []):
-                prior = e.prior or (spec.defaults.excite if e.action == "excite" else inhibit_default(spec))
-                problem = sign_problem(prior, e.action)
-                if problem:
-                    err("sign-conflict", f"added edge {e.source}->{e.target}: {problem}",
-                        where("patches", i, "edges", j, "prior") if e.prior else where("patches", i, "edges", j, "action"))
-                if e.states:
-                    states(e.states, ("patches", i, "edges", j, "states"))
-
-    # defaults
+            yield Diagnostic("sign-conflict", f"rule {name} ({r.action}): {problem}",
+                             ctx.where(*path, "prior") if r.prior else ctx.where(*path, "action"))
+    for e, path in ctx.added_edges():
+        prior = e.prior or (spec.defaults.excite if e.action == "excite" else inhibit_default(spec))
+        problem = sign_problem(prior, e.action)
+        if problem:
+            yield Diagnostic("sign-conflict", f"added edge {e.source}->{e.target}: {problem}",
+                             ctx.where(*path, "prior") if e.prior else ctx.where(*path, "action"))
     problem = sign_problem(spec.defaults.excite, "excite")
     if problem:
-        err("sign-conflict", f"defaults.excite: {problem}", where("defaults", "excite"))
+        yield Diagnostic("sign-conflict", f"defaults.excite: {problem}", ctx.where("defaults", "excite"))
     if spec.defaults.inhibit is not None:
         problem = sign_problem(spec.defaults.inhibit, "inhibit")
         if problem:
-            err("sign-conflict", f"defaults.inhibit: {problem}", where("defaults", "inhibit"))
+            yield Diagnostic("sign-conflict", f"defaults.inhibit: {problem}", ctx.where("defaults", "inhibit"))
 
-    # CPG
-    cpg = spec.cpg
+
+def gait_states_registered(ctx: Context) -> Iterator[Diagnostic]:
+    """Every gait state named by a rule's ``when.states``, an added edge's ``states``,
+    ``balance.gate`` or a reflex's ``states`` is registered (``unknown-state``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        balance:
+          gate: [EarlyStance, MidStance]
+    """
+    for _, r, path in ctx.rules():
+        if r.when is not None and r.when.states:
+            yield from ctx.states(r.when.states, (*path, "when", "states"))
+    for e, path in ctx.added_edges():
+        if e.states:
+            yield from ctx.states(e.states, (*path, "states"))
+    if ctx.spec.balance is not None:
+        yield from ctx.states(ctx.spec.balance.gate, ("balance", "gate"))
+    for name, r in ctx.spec.reflexes.items():
+        if not r.states:
+            continue
+        path = ("reflexes", name, "states")
+        if all(isinstance(s, str) for s in r.states):
+            yield from ctx.states(r.states, path)  # type: ignore[arg-type]
+        else:  # one instance per inner list
+            for i, group in enumerate(r.states):
+                yield from ctx.states(group, (*path, i))  # type: ignore[arg-type]
+
+
+# ---------------------------------------------------------------- registered names
+
+
+def oscillator_registered(ctx: Context) -> Iterator[Diagnostic]:
+    """``cpg.oscillator`` is a registered oscillator model (``bad-value``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        cpg:
+          oscillator: matsuoka
+    """
+    cpg = ctx.spec.cpg
+    if cpg is not None and cpg.oscillator not in OSCILLATORS:
+        # not OSCILLATORS.unknown(): its did-you-mean would change the message
+        yield Diagnostic("bad-value", f"cpg.oscillator '{cpg.oscillator}' is not registered",
+                         ctx.where("cpg", "oscillator"), allowed_list(OSCILLATORS))
+
+
+def reset_event_registered(ctx: Context) -> Iterator[Diagnostic]:
+    """``cpg.reset`` is a registered event (``bad-value``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        cpg:
+          reset: heel_contact
+    """
+    cpg = ctx.spec.cpg
+    if cpg is not None and cpg.reset is not None and cpg.reset not in EVENTS:
+        yield Diagnostic("bad-value", f"cpg.reset '{cpg.reset}' is not a registered event",
+                         ctx.where("cpg", "reset"), allowed_list(EVENTS))
+
+
+def pattern_shapes_registered(ctx: Context) -> Iterator[Diagnostic]:
+    """Each CPG pattern's ``shape`` is a registered pattern shape (``bad-value``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        cpg:
+          patterns:
+            P0: {shape: gaussian, mean: 0.25, half_width: 0.2}
+    """
+    cpg = ctx.spec.cpg
     if cpg is not None:
-        if cpg.oscillator not in OSCILLATORS:
-            err("bad-value", f"cpg.oscillator '{cpg.oscillator}' is not registered", where("cpg", "oscillator"), allowed_list(OSCILLATORS))
-        if cpg.reset is not None and cpg.reset not in EVENTS:
-            err("bad-value", f"cpg.reset '{cpg.reset}' is not a registered event", where("cpg", "reset"), allowed_list(EVENTS))
-        if cpg.population not in pops:
-            err("unknown-population", f"cpg.population '{cpg.population}': no such population", where("cpg", "population"), allowed_list(pops))
-        elif pops[cpg.population].kind != "pattern":
-            err("bad-value", f"cpg.population {cpg.population} is of kind {pops[cpg.population].kind}", where("cpg", "population"), "a population of kind pattern")
-        for side in cpg.initial_phase:
-            if side not in spec.sides.names:
-                err("unknown-side", f"cpg.initial_phase: '{side}' is not a side", where("cpg", "initial_phase", side, key=True), allowed_list(spec.sides.names))
-        for side in spec.sides.names:
-            if side not in cpg.initial_phase:
-                err("missing-key", f"cpg.initial_phase: no phase for side {side}", where("cpg", "initial_phase"))
         for pname, pat in cpg.patterns.items():
             if pat.shape not in PATTERN_SHAPES:
-                err("bad-value", f"cpg.patterns.{pname}.shape '{pat.shape}' is not registered", where("cpg", "patterns", pname, "shape"), allowed_list(PATTERN_SHAPES))
-        if cpg.weights.population not in pops:
-            err("unknown-population", f"cpg.weights.population '{cpg.weights.population}': no such population", where("cpg", "weights", "population"), allowed_list(pops))
-        elif pops[cpg.weights.population].kind == "sensory" and not pops[cpg.weights.population].synaptic_input:
-            err("sensory-target", f"cpg.weights.population {cpg.weights.population} is a sensory population, which its receptor alone drives",
-                where("cpg", "weights", "population"), "an inter or motor population")
-        elif pops[cpg.weights.population].kind not in ("inter", "motor", "sensory"):
-            err("bad-value", f"cpg.weights.population {cpg.weights.population} is of kind {pops[cpg.weights.population].kind}", where("cpg", "weights", "population"), "an inter or motor population")
-        muscle_globs(cpg.weights.muscles, ("cpg", "weights", "muscles"))
+                yield Diagnostic("bad-value", f"cpg.patterns.{pname}.shape '{pat.shape}' is not registered",
+                                 ctx.where("cpg", "patterns", pname, "shape"), allowed_list(PATTERN_SHAPES))
 
-    # balance
-    bal = spec.balance
-    if bal is not None:
-        if bal.signal not in BALANCE_SIGNALS:
-            err("bad-value", f"balance.signal '{bal.signal}' is not registered", where("balance", "signal"), allowed_list(BALANCE_SIGNALS))
-        states(bal.gate, ("balance", "gate"))
-        if bal.population not in pops:
-            err("unknown-population", f"balance.population '{bal.population}': no such population", where("balance", "population"), allowed_list(pops))
-        elif pops[bal.population].kind != "motor":
-            err("bad-value", f"balance.population {bal.population} is of kind {pops[bal.population].kind}; the PD is added after the motoneuron's nonlinearity (eq. 4)", where("balance", "population"), "the motor population")
-        for m in bal.muscles:
-            if m not in spec.muscles:
-                err("unknown-muscle", f"balance.muscles: '{m}': no such muscle{did_you_mean(m, muscles)}", where("balance", "muscles", m, key=True), allowed_list(muscles))
 
-    # gait machine
-    if spec.gait is not None and spec.gait.machine not in GAIT_MACHINES:
-        err("bad-value", f"gait.machine '{spec.gait.machine}' is not registered{did_you_mean(spec.gait.machine, GAIT_MACHINES)}",
-            where("gait", "machine"), allowed_list(GAIT_MACHINES))
+def balance_signal_registered(ctx: Context) -> Iterator[Diagnostic]:
+    """``balance.signal`` is a registered balance signal (``bad-value``).
 
-    # direct reflexes
-    for name, r in spec.reflexes.items():
-        path = ("reflexes", name)
-        muscle_globs(r.target, (*path, "target"))
-        kind = "muscle"
-        if r.source is not None:
-            if r.source in BALANCE_SIGNALS:
-                kind = "dof"
-            elif r.source not in spec.muscles:
-                err("unknown-muscle", f"reflexes.{name}.source '{r.source}' is neither a muscle nor a balance signal"
-                    f"{did_you_mean(r.source, [*muscles, *BALANCE_SIGNALS])}", where(*path, "source"),
-                    allowed_list([*muscles, *BALANCE_SIGNALS]))
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        balance:
+          signal: trunk_lean
+    """
+    bal = ctx.spec.balance
+    if bal is not None and bal.signal not in BALANCE_SIGNALS:
+        # not BALANCE_SIGNALS.unknown(): its did-you-mean would change the message
+        yield Diagnostic("bad-value", f"balance.signal '{bal.signal}' is not registered",
+                         ctx.where("balance", "signal"), allowed_list(BALANCE_SIGNALS))
+
+
+def gait_machine_registered(ctx: Context) -> Iterator[Diagnostic]:
+    """``gait.machine`` is a registered gait-state machine (``bad-value``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        gait:
+          machine: scon
+    """
+    gait = ctx.spec.gait
+    if gait is not None and gait.machine not in GAIT_MACHINES:
+        yield GAIT_MACHINES.unknown(gait.machine, ctx.where("gait", "machine"), "gait.machine")
+
+
+# ---------------------------------------------------------------- sides of the CPG, reflexes, names
+
+
+def initial_phase_per_side(ctx: Context) -> Iterator[Diagnostic]:
+    """``cpg.initial_phase`` gives one phase for each side and names no other (``unknown-side``,
+    ``missing-key``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        cpg:
+          initial_phase: {right: 0.0, lft: 3.14}
+    """
+    cpg, sides = ctx.spec.cpg, ctx.spec.sides.names
+    if cpg is None:
+        return
+    for side in cpg.initial_phase:
+        if side not in sides:
+            yield Diagnostic("unknown-side", f"cpg.initial_phase: '{side}' is not a side",
+                             ctx.where("cpg", "initial_phase", side, key=True), allowed_list(sides))
+    for side in sides:
+        if side not in cpg.initial_phase:
+            yield Diagnostic("missing-key", f"cpg.initial_phase: no phase for side {side}", ctx.where("cpg", "initial_phase"))
+
+
+def reflex_channels_fit_source(ctx: Context) -> Iterator[Diagnostic]:
+    """A reflex has only the terms its source provides (length, velocity, force for a muscle;
+    position, velocity for a balance signal), and ``allow_negative`` only on muscle signals
+    (``bad-value``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        reflexes:
+          trunk: {target: [hamstrings], source: pelvis_tilt, length: {gain: 1}}
+    """
+    for name, r in ctx.spec.reflexes.items():
+        kind = reflex_source_kind(r)
         for ch in ("length", "velocity", "force", "position"):
             c = getattr(r, ch)
             if c is None:
                 continue
             if ch not in REFLEX_CHANNELS[kind]:
-                err("bad-value", f"reflexes.{name}.{ch}: a {'DofReflex' if kind == 'dof' else 'MuscleReflex'} has no {ch} term",
-                    where(*path, ch, key=True), ", ".join(REFLEX_CHANNELS[kind]))
+                yield Diagnostic("bad-value", f"reflexes.{name}.{ch}: a {'DofReflex' if kind == 'dof' else 'MuscleReflex'} has no {ch} term",
+                                 ctx.where("reflexes", name, ch, key=True), ", ".join(REFLEX_CHANNELS[kind]))
             elif kind == "dof" and c.allow_negative is not None:
-                err("bad-value", f"reflexes.{name}.{ch}.allow_negative: a DofReflex keeps negative terms",
-                    where(*path, ch, "allow_negative", key=True), "allow_negative on muscle signals only")
-        if not any(getattr(r, ch) is not None for ch in ("length", "velocity", "force", "position", "constant")):
-            err("missing-key", f"reflexes.{name} has no term", where(*path, key=True), "length, velocity, force, position or constant")
-        if r.min is not None and r.max is not None and r.min > r.max:
-            err("bad-value", f"reflexes.{name}: min {r.min:g} is above max {r.max:g}", where(*path, "min"), "min <= max")
-        if r.states:
-            flat = [s for group in reflex_states(r.states) for s in group]
-            nested = not all(isinstance(s, str) for s in r.states)
-            for i, group in enumerate(r.states):
-                if nested:
-                    states(group, (*path, "states", i))
-            if not nested:
-                states(flat, (*path, "states"))
+                yield Diagnostic("bad-value", f"reflexes.{name}.{ch}.allow_negative: a DofReflex keeps negative terms",
+                                 ctx.where("reflexes", name, ch, "allow_negative", key=True), "allow_negative on muscle signals only")
 
-    # naming
+
+def reflex_has_term(ctx: Context) -> Iterator[Diagnostic]:
+    """A reflex has at least one term: length, velocity, force, position or constant
+    (``missing-key``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        reflexes:
+          soleus_stretch: {target: [soleus], states: [Swing]}
+    """
+    for name, r in ctx.spec.reflexes.items():
+        if not any(getattr(r, ch) is not None for ch in ("length", "velocity", "force", "position", "constant")):
+            yield Diagnostic("missing-key", f"reflexes.{name} has no term", ctx.where("reflexes", name, key=True),
+                             "length, velocity, force, position or constant")
+
+
+def reflex_clamp_ordered(ctx: Context) -> Iterator[Diagnostic]:
+    """A reflex's ``min`` is not above its ``max`` (``bad-value``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        reflexes:
+          drive: {target: [soleus], constant: 0.1, min: 0.5, max: 0.2}
+    """
+    for name, r in ctx.spec.reflexes.items():
+        if r.min is not None and r.max is not None and r.min > r.max:
+            yield Diagnostic("bad-value", f"reflexes.{name}: min {r.min:g} is above max {r.max:g}",
+                             ctx.where("reflexes", name, "min"), "min <= max")
+
+
+def templates_valid(ctx: Context) -> Iterator[Diagnostic]:
+    """A parameter-name template (a rule's ``parameter``, each of ``naming``) is well formed and
+    uses only the fields of its kind (:data:`TEMPLATE_FIELDS`) (``bad-template``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        naming:
+          weight: "{src}.{muscle}.w"   # a weight has src and dst, not muscle
+    """
+    for _, r, path in ctx.rules():
+        if r.parameter is not None:
+            yield from ctx.template(r.parameter, "weight", (*path, "parameter"))
     for kind in TEMPLATE_FIELDS:
-        template(getattr(spec.naming, kind), kind, ("naming", kind))
+        yield from ctx.template(getattr(ctx.spec.naming, kind), kind, ("naming", kind))
+
+
+# ---------------------------------------------------------------- the table
+
+#: Every rule of the second pass, in the order :func:`check_references` runs them. The loader
+#: sorts the findings by location, so the order here only decides ties.
+CHECKERS: list[Checker] = [
+    # populations
+    one_motor_population,
+    activations_registered,
+    receptors_on_sensory_only,
+    receptors_registered,
+    # sides and muscles
+    side_suffixes_distinct,
+    muscle_not_own_relation,
+    muscles_exist,
+    muscle_globs_match,
+    # populations that are referred to
+    populations_exist,
+    rules_avoid_pattern_populations,
+    sensory_populations_not_targeted,
+    cpg_population_is_pattern,
+    pattern_weights_not_on_patterns,
+    balance_on_motor_population,
+    # rules, edges and priors
+    patch_rules_are_new,
+    weight_signs_match_actions,
+    gait_states_registered,
+    # registered names
+    oscillator_registered,
+    reset_event_registered,
+    pattern_shapes_registered,
+    balance_signal_registered,
+    gait_machine_registered,
+    # CPG sides, reflexes, parameter names
+    initial_phase_per_side,
+    reflex_channels_fit_source,
+    reflex_has_term,
+    reflex_clamp_ordered,
+    templates_valid,
+]
+
+
+def check_references(loaded: LoadedSpec, checkers: Iterable[Checker] | None = None) -> list[Diagnostic]:
+    """Every reference and consistency error (and warning) of a loaded spec.
+
+    Parameters
+    ----------
+    loaded
+        A structurally valid spec with its positions.
+    checkers
+        The rules to check (default: all of :data:`CHECKERS`), run in order.
+
+    Returns
+    -------
+    list of Diagnostic
+        The findings of every checker, checker by checker (unsorted).
+    """
+    ctx = Context(loaded)
+    out: list[Diagnostic] = []
+    for checker in CHECKERS if checkers is None else checkers:
+        out.extend(checker(ctx))
     return out
 
 

@@ -142,6 +142,7 @@ def spec_reference() -> str:
     lines += ["", "### Gait states", "", "In SCONE's order (bit i of a state mask such as `S00011` is state i): "
               + ", ".join(f"`{s}`" for s in GAIT_STATES) + ".", ""]
     shapes = {k: v.formula for k, v in PATTERN_SHAPES.items()}
+    # dicts of name -> description and registry.Registry objects alike: .items() gives (name, description)
     for title, table in (("Gait-state machines", GAIT_MACHINES), ("Events", EVENTS), ("Balance signals", BALANCE_SIGNALS), ("Oscillators", OSCILLATORS), ("Pattern shapes", shapes)):
         lines += [f"### {title}", ""] + _table([(f"`{k}`", v) for k, v in table.items()], ("name", "meaning")) + [""]
     lines += ["## Diagnostic codes", "", "Printed as `FILE:LINE:COL: error[CODE]: what; allowed: ...`; any error exits with code 2.", ""]

@@ -300,6 +300,44 @@ def load_spec(path: str | Path) -> LoadedSpec:
     return LoadedSpec(spec, pos, files, tuple(_sorted(diags)))
 
 
+# ---------------------------------------------------------------- partial check of an invalid spec
+
+
+def _entry_model(annotation: Any) -> type[BaseModel] | None:
+    """The entry model of a mapping of named entries (``dict[Name, Model]``), else None."""
+    for tp in _unwrap(annotation):
+        if typing.get_origin(tp) is dict:
+            values = _unwrap(typing.get_args(tp)[1])
+            if len(values) == 1 and isinstance(values[0], type) and issubclass(values[0], BaseModel):
+                return values[0]
+    return None
+
+
+def _field_type(section: str) -> Any:
+    """A field's type with its constraints (``Field(min_length=...)``), for a TypeAdapter."""
+    info = NetworkSpec.model_fields[section]
+    return typing.Annotated[(info.annotation, *info.metadata)] if info.metadata else info.annotation
+
+
+#: The sections of a spec that map names to entries (muscles, populations, rules, reflexes), with
+#: their entry model: the partial check keeps their valid entries one by one. Derived from
+#: ``NetworkSpec``, so a new section cannot be forgotten.
+ENTRY_SECTIONS: dict[str, type[BaseModel]] = {
+    name: model for name, info in NetworkSpec.model_fields.items()
+    if (model := _entry_model(info.annotation)) is not None
+}
+
+#: Every other section (single blocks, scalars, lists): the partial check keeps each whole or
+#: leaves it out. A list stays whole: locations name its entries by index.
+BLOCK_SECTIONS: tuple[str, ...] = tuple(n for n in NetworkSpec.model_fields if n not in ENTRY_SECTIONS)
+
+#: Entry sections whose names other parts of a spec refer to: an invalid entry is replaced by a
+#: stand-in (:func:`_placeholder`), so that references to it are not reported as unknown.
+STAND_IN_SECTIONS: tuple[str, ...] = ("muscles", "populations")
+
+#: Stand-ins for the required blocks, used when one is missing or invalid.
+BLOCK_STAND_INS: dict[str, Any] = {"name": "partial", "sides": {"names": {"only": {"suffix": ""}}}}
+
 #: Codes the partial check may report: plain name references that a schema error elsewhere
 #: cannot have caused.
 _PARTIAL_CODES = {
@@ -309,7 +347,8 @@ _PARTIAL_CODES = {
 
 
 def _placeholder(section: str, value: Any) -> dict[str, Any]:
-    """A valid stand-in for an invalid muscle or population, so that its name still exists."""
+    """A valid stand-in for an invalid entry of a :data:`STAND_IN_SECTIONS` section (a muscle or
+    population), so that its name still exists."""
     if section == "muscles":
         return {"role": "flexor", "delay": 0.0}
     kind = value.get("kind") if isinstance(value, dict) else None
@@ -344,9 +383,12 @@ def load_model(path: str | Path, model: type[BaseModel]) -> tuple[Any, Positions
 def _partial_reference_checks(data: dict[str, Any], pos: Positions, files: tuple[str, ...]) -> list[Diagnostic]:
     """Reference checks over the parts of an invalid spec that are valid on their own.
 
-    So that one run reports a typo in a key and a misspelt muscle name together. An invalid
-    muscle or population is replaced by a stand-in (its name still exists; nothing about it is
-    checked); invalid rules and blocks are left out.
+    So that one run reports a typo in a key and a misspelt muscle name together. The sections
+    come from ``NetworkSpec``: in a mapping of named entries (:data:`ENTRY_SECTIONS`) each entry
+    is validated on its own; an invalid muscle or population is replaced by a stand-in (its name
+    still exists; nothing about it is checked), other invalid entries are left out. Any other
+    section (:data:`BLOCK_SECTIONS`) is kept whole or left out; a required one left out is
+    replaced by a stand-in (:data:`BLOCK_STAND_INS`).
     """
     from netspec.checks import check_references
 
@@ -355,12 +397,11 @@ def _partial_reference_checks(data: dict[str, Any], pos: Positions, files: tuple
     # unknown top-level keys are reported by the schema pass; leave them out here
     salvaged = {k: v for k, v in data.items() if k in NetworkSpec.model_fields}
     stand_ins: set[tuple[str, str]] = set()
-    for section in ("muscles", "populations", "rules"):
+    for section, model in ENTRY_SECTIONS.items():
         entries = data.get(section)
         if not isinstance(entries, dict):
             salvaged.pop(section, None)
             continue
-        model = typing.get_args(NetworkSpec.model_fields[section].annotation)[1]
         adapter = pydantic.TypeAdapter(model)
         good = {}
         for name, value in entries.items():
@@ -375,20 +416,21 @@ def _partial_reference_checks(data: dict[str, Any], pos: Positions, files: tuple
                     adapter.validate_python(trimmed)
                     good[name] = trimmed
                 except pydantic.ValidationError:
-                    if section != "rules":
+                    if section in STAND_IN_SECTIONS:
                         good[name] = _placeholder(section, value)
                         stand_ins.add((section, name))
         salvaged[section] = good
-    for section in ("cpg", "balance", "defaults", "naming", "sides", "patches", "name", "netspec", "kind"):
+    for section in BLOCK_SECTIONS:
         if section in salvaged:
             try:
-                pydantic.TypeAdapter(NetworkSpec.model_fields[section].annotation).validate_python(salvaged[section])
+                pydantic.TypeAdapter(_field_type(section)).validate_python(salvaged[section])
             except pydantic.ValidationError:
                 salvaged.pop(section)
-    salvaged.setdefault("name", "partial")
-    if "sides" not in salvaged:  # without valid sides, side names cannot be checked
-        salvaged["sides"] = {"names": {"only": {"suffix": ""}}}
-        salvaged.pop("cpg", None)
+    for section, stand_in in BLOCK_STAND_INS.items():
+        if section not in salvaged:
+            salvaged[section] = copy.deepcopy(stand_in)
+            if section == "sides":  # without valid sides, side names cannot be checked
+                salvaged.pop("cpg", None)
     try:
         spec = NetworkSpec.model_validate(salvaged)
     except pydantic.ValidationError:

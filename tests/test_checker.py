@@ -21,9 +21,9 @@ from pathlib import Path
 import pytest
 
 from compiler.expand import Circuit, expand
-from netspec.cli import main
 from netspec.errors import CODES, Diagnostic, SpecError
 from netspec.loader import load_spec
+from runtime.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
 INVALID = Path(__file__).resolve().parent / "invalid"
@@ -119,6 +119,8 @@ CASES = [
     case("prior_infinite_mean", "bad-prior", 4, 10),
     case("sides_same_suffix", "duplicate-name", 6, 15),
     case("top_typo_hides_references", "unknown-muscle", 6, 31),
+    case("gait_invalid_hides_references", "unknown-muscle", 7, 31),  # gait: was left out of the partial check
+    case("reflex_invalid_hides_references", "unknown-muscle", 14, 31),  # so were reflexes:
 ]
 
 
@@ -255,7 +257,7 @@ def test_cli_check_reports_every_error(capsys: pytest.CaptureFixture[str]) -> No
 
 def test_cli_check_subprocess() -> None:
     proc = subprocess.run(
-        [sys.executable, "-m", "netspec.cli", "check", str(MULTI.relative_to(ROOT))],
+        [sys.executable, "-m", "runtime.cli", "check", str(MULTI.relative_to(ROOT))],
         cwd=ROOT, capture_output=True, text=True, timeout=60,
     )
     assert proc.returncode == 2, proc.stdout + proc.stderr
