@@ -241,6 +241,137 @@ def forward(req: dict) -> dict[str, np.ndarray]:
     return {"q": out, "fiber_lengths": fibers}
 
 
+class Session:
+    """The OpenSim plant of a closed loop, stepped one control step per command (``serve``).
+
+    Readings, one float64 vector: ``q`` and ``qdot`` (the request's coordinate order), per muscle
+    (the request's muscle order) normalized fiber velocity (``dlce / lopt``, SCONE's), fiber
+    length and tendon force (the layout of :mod:`compiler.plant.layout`), then activations, fiber
+    lengths (m), the ground force per foot (right x, y, left x, y: the Hunt-Crossley forces on the
+    bodies named ``*_r`` / ``*_l``), the centre of mass (x, y) and its velocity (x, y).
+    """
+
+    def __init__(self, req: dict) -> None:
+        import opensim as osim
+
+        self.osim = osim
+        model = self.model = _load(req)
+        self.ctrl = osim.PrescribedController()
+        muscles = model.getMuscles()
+        by_name = {muscles.get(i).getName(): i for i in range(muscles.getSize())}
+        self.muscles = [osim.Thelen2003Muscle.safeDownCast(muscles.get(by_name[m])) for m in req["muscles"]]
+        self.functions = []
+        for m in self.muscles:
+            self.ctrl.addActuator(m)
+            fn = osim.Constant(0.01)
+            self.ctrl.prescribeControlForActuator(m.getName(), fn)
+        model.addController(self.ctrl)
+        self.state = model.initSystem()
+        fcs = self.ctrl.get_ControlFunctions()
+        self.functions = [osim.Constant.safeDownCast(fcs.get(i)) for i in range(fcs.getSize())]
+        cs = model.getCoordinateSet()
+        self.coords = [cs.get(n) for n in req["coordinates"]]
+        fs = model.getForceSet()
+        self.contacts = [osim.HuntCrossleyForce.safeDownCast(fs.get(i)) for i in range(fs.getSize())
+                         if fs.get(i).getConcreteClassName() == "HuntCrossleyForce"]
+        self.dt = float(req["dt"])
+        self.method = req.get("integrator", "SemiExplicitEuler2")
+        self.accuracy = float(req.get("accuracy", 1e-3))
+        self.lopt = np.array([m.getOptimalFiberLength() for m in self.muscles])
+        self.fmax = np.array([m.getMaxIsometricForce() for m in self.muscles])
+        self.manager = None
+
+    def _readings(self) -> np.ndarray:
+        model, st = self.model, self.state
+        model.realizeDynamics(st)
+        q = [c.getValue(st) for c in self.coords]
+        u = [c.getSpeedValue(st) for c in self.coords]
+        sens = np.empty((len(self.muscles), 3))
+        act, lce = np.empty(len(self.muscles)), np.empty(len(self.muscles))
+        for i, m in enumerate(self.muscles):
+            lce[i], act[i] = m.getFiberLength(st), m.getActivation(st)
+            sens[i] = m.getFiberVelocity(st) / self.lopt[i], lce[i] / self.lopt[i], m.getTendonForce(st) / self.fmax[i]
+        grf = np.zeros(4)
+        for hc in self.contacts:
+            labels, values = hc.getRecordLabels(), hc.getRecordValues(st)
+            seen = set()
+            for i in range(0, labels.getSize(), 6):
+                b = labels.get(i).split(".")[1]
+                if b == "ground" or b in seen:  # a body's record repeats per geometry: count it once
+                    continue
+                seen.add(b)
+                k = 0 if b.endswith("_r") else 1 if b.endswith("_l") else -1
+                if k >= 0:
+                    grf[2 * k] += values.get(i)
+                    grf[2 * k + 1] += values.get(i + 1)
+        com, vcom = model.calcMassCenterPosition(st), model.calcMassCenterVelocity(st)
+        return np.concatenate([q, u, sens.ravel(), act, lce, grf, [com.get(0), com.get(1)], [vcom.get(0), vcom.get(1)]])
+
+    def _restart(self) -> None:
+        osim = self.osim
+        self.manager = osim.Manager(self.model)
+        self.manager.setIntegratorMethod(getattr(osim.Manager, f"IntegratorMethod_{self.method}"))
+        self.manager.setIntegratorAccuracy(self.accuracy)
+        self.manager.setIntegratorMaximumStepSize(self.dt)
+        self.manager.initialize(self.state)
+
+    def reset(self, x: np.ndarray) -> np.ndarray:
+        """``q0, u0, activation``: the state, every activation, fibers equilibrated (OpenSim's
+        equilibrateMuscles, at the state's speeds)."""
+        n = len(self.coords)
+        self.state = self.model.initializeState()
+        for c, v, w in zip(self.coords, x[:n], x[n:2 * n], strict=True):
+            if not c.getLocked(self.state):
+                c.setValue(self.state, float(v), False)
+                c.setSpeedValue(self.state, float(w))
+        self.model.assemble(self.state)
+        return self.activate(np.full(len(self.muscles), x[2 * n]))
+
+    def activate(self, a: np.ndarray) -> np.ndarray:
+        """Set the activations (and the excitations to them), equilibrate the fibers again."""
+        for m, f, v in zip(self.muscles, self.functions, a, strict=True):
+            m.setActivation(self.state, float(v))
+            f.setValue(float(v))
+        self.model.equilibrateMuscles(self.state)
+        self._restart()
+        return self._readings()
+
+    def step(self, e: np.ndarray) -> np.ndarray:
+        """One control step with excitations ``e`` held over it."""
+        for f, v in zip(self.functions, e, strict=True):
+            f.setValue(float(v))
+        # a fresh integration from the current state, so no control cached at this time is reused
+        # (the integrator is single-step: it keeps no history across control steps to lose)
+        self.manager.initialize(self.state)
+        self.state = self.manager.integrate(self.state.getTime() + self.dt)
+        return self._readings()
+
+
+def serve(req: dict) -> int:
+    """Answer commands on stdin until ``Q`` (``python -m runtime.opensim_worker --serve REQUEST.json``).
+
+    A command is one byte and its float64 payload: ``R`` (q0, u0, activation), ``A``
+    (activations), ``S`` (excitations): each answered by the readings; ``Q`` ends. The first line
+    written is ``ready N`` (N: the readings' length).
+    """
+    session = Session(req)
+    inp, out = sys.stdin.buffer, sys.stdout.buffer
+    nq, nm = len(session.coords), len(session.muscles)
+    sizes = {b"R": 2 * nq + 1, b"A": nm, b"S": nm}
+    width = len(session._readings())
+    out.write(f"ready {width}\n".encode())
+    out.flush()
+    handlers = {b"R": session.reset, b"A": session.activate, b"S": session.step}
+    while True:
+        cmd = inp.read(1)
+        if not cmd or cmd == b"Q":
+            return 0
+        payload = np.frombuffer(inp.read(8 * sizes[cmd]), dtype=np.float64)
+        r = handlers[cmd](payload)
+        out.write(np.ascontiguousarray(r, dtype=np.float64).tobytes())
+        out.flush()
+
+
 TASKS = {"geometry": geometry, "forward": forward, "muscle_states": muscle_states, "muscle_pulse": muscle_pulse, "plant_forces": plant_forces}
 
 
@@ -249,6 +380,9 @@ def main(argv: list[str]) -> int:
 
     osim.Logger.removeFileSink()  # no opensim.log in the working directory
     osim.Logger.setLevelString("error")
+    if len(argv) == 3 and argv[1] == "--serve":
+        with open(argv[2]) as fh:
+            return serve(json.load(fh))
     if len(argv) != 3:
         print("usage: python -m runtime.opensim_worker REQUEST.json OUT.npz", file=sys.stderr)
         return 2

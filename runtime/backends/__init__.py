@@ -7,7 +7,9 @@ registered by name in :data:`PLANT_BACKENDS` with the class that builds them, so
 name is a located error listing the registered ones.
 
 - ``pybullet`` (default): the PyBullet skeleton, with network, muscles, geometry, contact and limits
-  in one compiled step (the fused fast path: three PyBullet calls per control step).
+  in one compiled step (the fused fast path: three PyBullet calls per control step);
+- ``opensim``: the referee, OpenSim 4.6 in its own process stepping the paper's model, the network
+  compiled here (:mod:`runtime.backends.opensim`).
 """
 
 from __future__ import annotations
@@ -21,9 +23,11 @@ from netspec.registry import Registry
 PLANT_BACKENDS: Registry[type] = Registry("plant backend")
 PLANT_BACKENDS.register("pybullet", "PyBullet integrates the skeleton; network, muscles, contact and limits in one "
                         "compiled step (the default)")
+PLANT_BACKENDS.register("opensim", "OpenSim 4.6 integrates the paper's model in its own process (the referee: the "
+                        "model's knee, muscles and contact, SemiExplicitEuler2 at 0.001); the network compiled here")
 
 #: the module that implements each backend (imported on first use)
-_MODULES = {"pybullet": "runtime.backends.pybullet"}
+_MODULES = {"pybullet": "runtime.backends.pybullet", "opensim": "runtime.backends.opensim"}
 
 
 def backend_class(name: str, where: Location | None = None, what: str = "plant backend") -> type:

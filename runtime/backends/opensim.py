@@ -1,0 +1,167 @@
+"""The OpenSim backend: the referee. OpenSim 4.6 integrates the paper's own model (its knee
+splines, its muscles, its contact) in a process of its own; the network runs here, compiled.
+
+casadi and opensim cannot share a process, so the plant is a ``runtime.opensim_worker --serve``
+subprocess answering one command per control step over pipes (float64 vectors): the network
+reads OpenSim's readings (coordinates, speeds, per muscle the normalized fiber velocity, length
+and tendon force, ground forces per foot), the compiled ``controller_step`` gives the
+excitations, OpenSim integrates one control step with them held (``SemiExplicitEuler2`` at
+accuracy 0.001 by default: the paper's ``ModelAndIntegrationSettings.scone``). OpenSim 3.3's
+muscle constants come from the plant spec (``Flen`` 1.8), not OpenSim 4.6's defaults. The start is SCONE's, with OpenSim's own ``equilibrateMuscles`` (which solves the fibers
+for the initial speeds).
+
+Slow (OpenSim runs at about real time); correct is the point. Not yet supported here:
+perturbations (refused with a located error, never ignored).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from netspec.errors import Diagnostic, Location, SpecError
+from runtime.assembly import Assembly
+from runtime.backends import PLANT_BACKENDS
+from runtime.backends.base import PlantBackend, View
+
+ROOT = Path(__file__).resolve().parents[2]
+#: where the paper's model files are looked for, after the plant spec's folder
+MODEL_DIRS = (ROOT.parent / "shared" / "reference" / "dirusso2023" / "import" / "models",)
+
+
+def model_path(asm: Assembly) -> Path:
+    """The OpenSim model the plant spec was imported from (``NETSPEC_OSIM_MODEL`` overrides)."""
+    env = os.environ.get("NETSPEC_OSIM_MODEL")
+    if env:
+        return Path(env)
+    plant_dir = (asm.base / asm.spec.plant).parent
+    for d in (plant_dir, *MODEL_DIRS):
+        if (d / asm.plant.source).exists():
+            return d / asm.plant.source
+    raise SpecError([Diagnostic("io-error", f"the opensim backend needs the model {asm.plant.source}, which is not found",
+                                Location(str(asm.base / asm.spec.plant)),
+                                f"the file beside the plant spec, in {MODEL_DIRS[0]}, or NETSPEC_OSIM_MODEL")])
+
+
+@PLANT_BACKENDS.implement("opensim")
+class OpenSimBackend(PlantBackend):
+    """OpenSim in the loop (see the module's docstring)."""
+
+    name = "opensim"
+
+    def __init__(self, assembly: Assembly, cache: Path | None = None, integrator: str = "SemiExplicitEuler2",
+                 accuracy: float = 1e-3) -> None:
+        from compiler.build import compile_functions
+
+        super().__init__(assembly, cache)
+        asm, spec, lay, plant = assembly, assembly.spec, assembly.layout, assembly.plant
+        if spec.perturbations:
+            raise SpecError([Diagnostic("bad-value", "the opensim backend does not apply perturbations yet",
+                                        Location(asm.source), "a scenario without perturbations, or --backend pybullet")])
+        if spec.plant_substeps != 1 or spec.muscle_substeps != 1:
+            pass  # OpenSim's integrator chooses its own steps within each control step
+        n, nm, sides = len(asm.coordinates), len(plant.muscles), len(asm.sides)
+        self.n, self.nm = n, nm
+        q, qd = ca.SX.sym("q", n), ca.SX.sym("qdot", n)
+        psens, grf = ca.SX.sym("sensors", 3 * nm), ca.SX.sym("grf", 4)
+        xn, prev = ca.SX.sym("x", lay.n_x), ca.SX.sym("stance_prev", sides)
+        p, noise = ca.SX.sym("p", len(lay.parameters)), ca.SX.sym("noise", len(lay.sensors))
+        sig = asm.inputs(q, qd, psens, grf, prev, p)
+        x_next, exc, probes = asm.network.step(xn, sig.sensors * (1.0 + noise), sig.events, p)
+        step = ca.Function("controller_step", [q, qd, psens, grf, xn, prev, p, noise],
+                           [x_next, sig.stance, exc, asm.to_plant(exc), probes, sig.sensors],
+                           ["q", "qdot", "sensors", "grf", "x", "stance_prev", "p", "noise"],
+                           ["x_next", "stance", "excitation", "plant_excitation", "probes", "channels"])
+        import time
+
+        t0 = time.perf_counter()
+        funcs, info = compile_functions([step, asm.network.init], cache=cache)
+        self.build_seconds, self.build_backend = time.perf_counter() - t0, info.backend
+        self.step_fn, self.init_fn = funcs["controller_step"], funcs["network_init"]
+        req = {"model": str(model_path(asm)), "coordinates": asm.coordinates, "muscles": list(plant.muscles),
+               "dt": spec.dt, "integrator": integrator, "accuracy": accuracy,
+               # OpenSim 4.6 refuses min_control below the minimum activation (0.01); the network's
+               # excitations never go below 0.01, so the file's 0 changes nothing here
+               "overrides": {m: {"Flen": mu.Flen} for m, mu in plant.muscles.items()}}
+        self._req = tempfile.NamedTemporaryFile("w", suffix=".json", delete=False)
+        json.dump(req, self._req)
+        self._req.close()
+        env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+        self.proc = subprocess.Popen([sys.executable, "-m", "runtime.opensim_worker", "--serve", self._req.name],
+                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, cwd=str(ROOT), env=env)
+        line = self.proc.stdout.readline().decode().split()
+        if not line or line[0] != "ready":
+            raise RuntimeError("the OpenSim worker did not start")
+        self.width = int(line[1])
+        self._arrays()
+
+    def _arrays(self) -> None:
+        lay, n, nm, sides = self.assembly.layout, self.n, self.nm, len(self.assembly.sides)
+        self.r = np.zeros(self.width)  # the worker's readings (layout: opensim_worker.Session)
+        o = np.cumsum([0, n, n, 3 * nm, nm, nm, 4, 2, 2])
+        self.q, self.qdot, self.psens, act, lce, self.grf, com, com_v = (self.r[o[i]:o[i + 1]] for i in range(8))
+        a = self.a = {"x": np.zeros(lay.n_x), "prev": np.zeros(sides), "p": np.zeros(len(lay.parameters)),
+                      "x_next": np.zeros(lay.n_x), "stance": np.zeros(sides), "exc": np.zeros(nm),
+                      "plant_exc": np.zeros(nm), "probes": np.zeros(3 * len(lay.motors)), "channels": np.zeros(len(lay.sensors))}
+        self._buf, self._trigger = self.step_fn.buffer()  # raw pointers into these arrays: keep them alive
+        for i, arr in enumerate((self.q, self.qdot, self.psens, self.grf, a["x"], a["prev"], a["p"], self.noise)):
+            self._buf.set_arg(i, memoryview(arr))
+        for i, k in enumerate(("x_next", "stance", "exc", "plant_exc", "probes", "channels")):
+            self._buf.set_res(i, memoryview(a[k]))
+        self.view = View(self.q, self.qdot, self.grf, com, com_v, a["exc"], a["probes"], act, lce,
+                         a["x"][: len(lay.neurons)], a["stance"])
+
+    def _call(self, cmd: bytes, payload: np.ndarray) -> None:
+        self.proc.stdin.write(cmd + np.ascontiguousarray(payload, dtype=np.float64).tobytes())
+        self.proc.stdin.flush()
+        data = self.proc.stdout.read(8 * self.width)
+        if len(data) != 8 * self.width:
+            raise RuntimeError(f"the OpenSim worker stopped (exit code {self.proc.poll()})")
+        self.r[:] = np.frombuffer(data, dtype=np.float64)
+
+    def reset(self, p: np.ndarray, q0: np.ndarray, u0: np.ndarray) -> float:
+        a = self.a
+        a["p"][:] = p
+        self._call(b"R", np.concatenate([q0, u0, [self.assembly.spec.initial_state.activation]]))
+        self.noise[:] = 0.0
+        a["prev"][:] = self.assembly.machine.start
+        self._trigger()  # the channels at the start fill the delay lines
+        a["x"][:] = np.array(self.init_fn(a["p"], a["channels"])).ravel()
+        self._trigger()
+        self._call(b"A", a["plant_exc"])  # each activation set to the controller's first output
+        self._trigger()
+        a["prev"][:] = a["stance"]
+        return float(self.view.com[1])
+
+    def observe(self) -> None:
+        self._trigger()
+
+    def finite(self) -> bool:
+        return bool(np.isfinite(self.r.sum()) and np.isfinite(self.a["x_next"].sum()))
+
+    def network_finite(self) -> bool:
+        return bool(np.isfinite(self.a["x"].sum()))
+
+    def advance(self) -> None:
+        a = self.a
+        np.copyto(a["x"], a["x_next"])
+        np.copyto(a["prev"], a["stance"])
+        self._call(b"S", a["plant_exc"])
+
+    def close(self) -> None:
+        if getattr(self, "proc", None) is not None and self.proc.poll() is None:
+            try:
+                self.proc.stdin.write(b"Q")
+                self.proc.stdin.flush()
+                self.proc.wait(timeout=10)
+            except (OSError, subprocess.TimeoutExpired):
+                self.proc.kill()
+        if getattr(self, "_req", None) is not None and os.path.exists(self._req.name):
+            os.unlink(self._req.name)

@@ -1,0 +1,70 @@
+"""The OpenSim backend (the referee): OpenSim 4.6 in its own process, the network compiled here."""
+
+import importlib.util
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENARIO = ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"
+SPINAL = ROOT / "specs" / "params" / "spinal.par"
+MODEL = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
+
+pytestmark = [
+    pytest.mark.skipif(importlib.util.find_spec("opensim") is None, reason="OpenSim is not installed (pip install opensim)"),
+    pytest.mark.skipif(not MODEL.exists(), reason=f"the paper's model {MODEL} is not present (../shared/reference)"),
+]
+
+
+@pytest.fixture(scope="module")
+def runs():
+    from compiler.scone_par import apply, read_params
+    from runtime.closed_loop import ClosedLoop
+
+    out = {}
+    for backend in ("opensim", "pybullet"):
+        loop = ClosedLoop(SCENARIO, backend=backend)
+        try:
+            out[backend] = loop.run(apply(loop.table, read_params(SPINAL), removed=loop.circuit.removed), 0.3)
+        finally:
+            loop.close()
+    return out
+
+
+def test_the_referee_closes_the_loop_through_opensim(runs):
+    r = runs["opensim"]
+    assert r.info["plant_backend"] == "opensim" and len(r.time) == 300 and not r.failed
+    assert np.all(r.excitation >= 0.01) and np.all(r.excitation <= 1.0)
+    # the right foot carries the initial load, the left is in the air (the paper's initial state)
+    assert r.grf[0, 1] > 100.0 and r.grf[0, 3] == 0.0
+
+
+def test_both_backends_start_alike_and_stay_close(runs):
+    """Same start, same network: over 0.1 s the plants agree to a few mm and degrees (the pin knee
+    and the start's fiber velocities differ: docs/fidelity.md)."""
+    a, b = runs["opensim"], runs["pybullet"]
+    np.testing.assert_allclose(a.q[0], b.q[0], atol=1e-9)  # one start for both
+    k = 100
+    names = ["pelvis_tilt", "pelvis_tx", "pelvis_ty", "hip_flexion_r", "knee_angle_r", "ankle_angle_r"]
+    err = np.abs(a.q[:k] - b.q[:k]).max(axis=0)
+    assert err[2] < 0.01  # pelvis height, m
+    assert np.degrees(err[[0, 3, 4, 5]]).max() < 5.0, dict(zip(names, err, strict=False))
+
+
+def test_simulate_writes_the_backend(tmp_path):
+    from runtime.cli import main
+
+    assert main(["simulate", str(SCENARIO), "--params", str(SPINAL), "--out", str(tmp_path), "--duration", "0.05",
+                 "--backend", "opensim", "--no-report"]) == 0
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["backend"] == "opensim" and s["duration"] == pytest.approx(0.05)
+
+
+def test_unknown_backend_exits_2(tmp_path, capsys):
+    from runtime.cli import main
+
+    assert main(["simulate", str(SCENARIO), "--out", str(tmp_path), "--backend", "opensimm"]) == 2
+    assert "did you mean 'opensim'" in capsys.readouterr().err
+    assert not any(tmp_path.iterdir())
