@@ -4,7 +4,7 @@ unknown name is a located error that lists the registered ones."""
 import pytest
 
 import compiler.plant.gait  # noqa: F401 - attaches the gait machines
-import runtime.backends.opensim  # noqa: F401 - attaches the opensim backend (opensim itself runs in its own process)
+import runtime.backends.opensim
 import runtime.backends.pybullet  # noqa: F401 - attaches the pybullet backend
 from netspec.errors import Location, SpecError
 from netspec.registry import BALANCE_SIGNALS, GAIT_MACHINES, OSCILLATORS, Registry
