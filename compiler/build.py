@@ -22,6 +22,7 @@ import subprocess
 import tempfile
 import time
 import warnings
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -148,6 +149,21 @@ def build(
     return CompiledNetwork(lowered, funcs["network_step"], funcs["network_init"], info)
 
 
+def bind(fn: ca.Function, inputs: Sequence[np.ndarray], outputs: Sequence[np.ndarray]) -> tuple[object, Callable[[], None]]:
+    """``fn`` through ``Function.buffer()`` bound once to preallocated arrays (30-60x cheaper than
+    a normal call): ``trigger()`` reads ``inputs`` and writes ``outputs`` in place.
+
+    The buffer holds raw pointers into the arrays: the caller keeps both the returned buffer and
+    the arrays alive (a temporary crashes Python), and never rebinds them.
+    """
+    buf, trigger = fn.buffer()
+    for i, a in enumerate(inputs):
+        buf.set_arg(i, memoryview(a))
+    for i, a in enumerate(outputs):
+        buf.set_res(i, memoryview(a))
+    return buf, trigger
+
+
 class StepFunction:
     """``network_step`` through ``Function.buffer()`` on preallocated arrays.
 
@@ -169,15 +185,9 @@ class StepFunction:
         }
         a = self._arrays
         # the buffer keeps raw pointers into these arrays: they live as long as self does
-        self._buf, self._trigger = net.step.buffer()
-        for i, k in enumerate(("x", "sensors", "events", "p")):
-            self._buf.set_arg(i, memoryview(a[k]))
-        for i, k in enumerate(("x_next", "excitation", "probes")):
-            self._buf.set_res(i, memoryview(a[k]))
-        self._ibuf, self._itrigger = net.init.buffer()
-        self._ibuf.set_arg(0, memoryview(a["p"]))
-        self._ibuf.set_arg(1, memoryview(a["sensors"]))
-        self._ibuf.set_res(0, memoryview(a["x"]))
+        self._buf, self._trigger = bind(net.step, [a[k] for k in ("x", "sensors", "events", "p")],
+                                        [a[k] for k in ("x_next", "excitation", "probes")])
+        self._ibuf, self._itrigger = bind(net.init, [a["p"], a["sensors"]], [a["x"]])
 
     x = property(lambda self: self._arrays["x"], doc="state (write in place)")
     sensors = property(lambda self: self._arrays["sensors"], doc="sensor channels (write in place)")

@@ -31,7 +31,7 @@ from typing import Any, Generic, TypeVar
 import casadi as ca
 import numpy as np
 
-from compiler.build import compile_functions
+from compiler.build import bind, compile_functions
 from compiler.plant.contact import limit_generalized_forces
 from compiler.plant.geometry import Kinematics, Pin, mtu_length
 from compiler.plant.muscle import Thelen
@@ -587,10 +587,7 @@ class Evaluator:
         f = self._mapped[1]
         args = [np.ascontiguousarray(x, float) for x in (tr.q, tr.qdot, qdd, ms)]
         out = np.zeros((N, self._signals.size1_out(0)))
-        buf, trigger = f.buffer()
-        for i, x in enumerate(args):
-            buf.set_arg(i, memoryview(x))
-        buf.set_res(0, memoryview(out))
+        buf, trigger = bind(f, args, (out,))  # buf holds the pointers while trigger runs
         trigger()
         return out.T
 

@@ -151,6 +151,23 @@ def muscle_pulse(req: dict) -> dict[str, np.ndarray]:
     return {"values": out, "columns": np.array(["time", "length", "tendon_force", "fiber_length", "activation"])}
 
 
+def contact_body_forces(contacts: list, state: object) -> list[tuple[str, tuple[float, float, float]]]:
+    """Per contact force and body (not ground): the force on the body (x, y) and the torque z about
+    its origin, in ground. Each HuntCrossleyForce reports one record per contact geometry with that
+    body's total: each body is counted once per force."""
+    out = []
+    for hc in contacts:
+        labels, values = hc.getRecordLabels(), hc.getRecordValues(state)
+        seen = set()
+        for i in range(0, labels.getSize(), 6):
+            b = labels.get(i).split(".")[1]
+            if b == "ground" or b in seen:
+                continue
+            seen.add(b)
+            out.append((b, (values.get(i), values.get(i + 1), values.get(i + 5))))
+    return out
+
+
 def plant_forces(req: dict) -> dict[str, np.ndarray]:
     """Hunt-Crossley body forces (force x, y and torque z about the body origin, in ground, one
     row per contact body) and CoordinateLimitForce generalized forces at given ``(q, u)``."""
@@ -178,15 +195,8 @@ def plant_forces(req: dict) -> dict[str, np.ndarray]:
             c.setValue(state, float(v), False)
             c.setSpeedValue(state, float(w))
         model.realizeDynamics(state)
-        for hc in contacts:
-            labels, values = hc.getRecordLabels(), hc.getRecordValues(state)
-            seen = set()
-            for i in range(0, labels.getSize(), 6):
-                b = labels.get(i).split(".")[1]
-                if b == "ground" or b in seen:  # a body's record repeats per geometry: count it once
-                    continue
-                seen.add(b)
-                body_forces[k, bodies.index(b)] = [values.get(i), values.get(i + 1), values.get(i + 5)]
+        for b, f in contact_body_forces(contacts, state):
+            body_forces[k, bodies.index(b)] = f
         for j, lf in enumerate(limits):
             limit_values[k, j] = lf.getRecordValues(state).get(0)
     return {"bodies": np.array(bodies), "body_forces": body_forces,
@@ -292,18 +302,11 @@ class Session:
             lce[i], act[i] = m.getFiberLength(st), m.getActivation(st)
             sens[i] = m.getFiberVelocity(st) / self.lopt[i], lce[i] / self.lopt[i], m.getTendonForce(st) / self.fmax[i]
         grf = np.zeros(4)
-        for hc in self.contacts:
-            labels, values = hc.getRecordLabels(), hc.getRecordValues(st)
-            seen = set()
-            for i in range(0, labels.getSize(), 6):
-                b = labels.get(i).split(".")[1]
-                if b == "ground" or b in seen:  # a body's record repeats per geometry: count it once
-                    continue
-                seen.add(b)
-                k = 0 if b.endswith("_r") else 1 if b.endswith("_l") else -1
-                if k >= 0:
-                    grf[2 * k] += values.get(i)
-                    grf[2 * k + 1] += values.get(i + 1)
+        for b, (fx, fy, _) in contact_body_forces(self.contacts, st):
+            k = 0 if b.endswith("_r") else 1 if b.endswith("_l") else -1
+            if k >= 0:
+                grf[2 * k] += fx
+                grf[2 * k + 1] += fy
         com, vcom = model.calcMassCenterPosition(st), model.calcMassCenterVelocity(st)
         return np.concatenate([q, u, sens.ravel(), act, lce, grf, [com.get(0), com.get(1)], [vcom.get(0), vcom.get(1)]])
 

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from compiler.build import bind
 from compiler.plant.contact import (
     limit_generalized_forces,
     point_jacobian,
@@ -73,10 +74,7 @@ class LoweredPlant:
         hi = np.array([3.0 * self.plant.muscles[m].optimal_fiber_length for m in self.muscles])
         q = np.ascontiguousarray(q, float)
         mid, v = np.zeros(nm), np.zeros(nm)
-        buf, trigger = self.fiber_rates.buffer()
-        for i, arr in enumerate((q, acts, mid)):
-            buf.set_arg(i, memoryview(arr))
-        buf.set_res(0, memoryview(v))
+        buf, trigger = bind(self.fiber_rates, (q, acts, mid), (v,))  # buf holds the pointers while trigger runs
         for _ in range(100):
             mid[:] = 0.5 * (lo + hi)
             trigger()

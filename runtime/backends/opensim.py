@@ -7,7 +7,8 @@ reads OpenSim's readings (coordinates, speeds, per muscle the normalized fiber v
 and tendon force, ground forces per foot), the compiled ``controller_step`` gives the
 excitations, OpenSim integrates one control step with them held (``SemiExplicitEuler2`` at
 accuracy 0.001 by default: the paper's ``ModelAndIntegrationSettings.scone``). OpenSim 3.3's
-muscle constants come from the plant spec (``Flen`` 1.8), not OpenSim 4.6's defaults. The start is SCONE's, with OpenSim's own ``equilibrateMuscles`` (which solves the fibers
+muscle constants come from the plant spec (``Flen`` 1.8), not OpenSim 4.6's defaults; the scenario's ``plant_substeps`` and ``muscle_substeps`` do not apply (OpenSim's
+integrator chooses its own steps within each control step). The start is SCONE's, with OpenSim's own ``equilibrateMuscles`` (which solves the fibers
 for the initial speeds).
 
 Slow (OpenSim runs at about real time); correct is the point. Not yet supported here:
@@ -21,11 +22,13 @@ import os
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
+from compiler.build import bind
 from netspec.errors import Diagnostic, Location, SpecError
 from runtime.assembly import Assembly
 from runtime.backends import PLANT_BACKENDS
@@ -65,8 +68,6 @@ class OpenSimBackend(PlantBackend):
         if spec.perturbations:
             raise SpecError([Diagnostic("bad-value", "the opensim backend does not apply perturbations yet",
                                         Location(asm.source), "a scenario without perturbations, or --backend pybullet")])
-        if spec.plant_substeps != 1 or spec.muscle_substeps != 1:
-            pass  # OpenSim's integrator chooses its own steps within each control step
         n, nm, sides = len(asm.coordinates), len(plant.muscles), len(asm.sides)
         self.n, self.nm = n, nm
         q, qd = ca.SX.sym("q", n), ca.SX.sym("qdot", n)
@@ -79,8 +80,6 @@ class OpenSimBackend(PlantBackend):
                            [x_next, sig.stance, exc, asm.to_plant(exc), probes, sig.sensors],
                            ["q", "qdot", "sensors", "grf", "x", "stance_prev", "p", "noise"],
                            ["x_next", "stance", "excitation", "plant_excitation", "probes", "channels"])
-        import time
-
         t0 = time.perf_counter()
         funcs, info = compile_functions([step, asm.network.init], cache=cache)
         self.build_seconds, self.build_backend = time.perf_counter() - t0, info.backend
@@ -110,11 +109,10 @@ class OpenSimBackend(PlantBackend):
         a = self.a = {"x": np.zeros(lay.n_x), "prev": np.zeros(sides), "p": np.zeros(len(lay.parameters)),
                       "x_next": np.zeros(lay.n_x), "stance": np.zeros(sides), "exc": np.zeros(nm),
                       "plant_exc": np.zeros(nm), "probes": np.zeros(3 * len(lay.motors)), "channels": np.zeros(len(lay.sensors))}
-        self._buf, self._trigger = self.step_fn.buffer()  # raw pointers into these arrays: keep them alive
-        for i, arr in enumerate((self.q, self.qdot, self.psens, self.grf, a["x"], a["prev"], a["p"], self.noise)):
-            self._buf.set_arg(i, memoryview(arr))
-        for i, k in enumerate(("x_next", "stance", "exc", "plant_exc", "probes", "channels")):
-            self._buf.set_res(i, memoryview(a[k]))
+        # raw pointers into these arrays: keep them alive
+        self._buf, self._trigger = bind(self.step_fn, (self.q, self.qdot, self.psens, self.grf, a["x"], a["prev"], a["p"],
+                                                       self.noise),
+                                        [a[k] for k in ("x_next", "stance", "exc", "plant_exc", "probes", "channels")])
         self.view = View(self.q, self.qdot, self.grf, com, com_v, a["exc"], a["probes"], act, lce,
                          a["x"][: len(lay.neurons)], a["stance"])
 

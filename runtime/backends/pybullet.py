@@ -26,6 +26,7 @@ import casadi as ca
 import numpy as np
 import pybullet as pb
 
+from compiler.build import bind
 from compiler.plant.geometry import Pin
 from netspec.plant import PlantSpec
 from runtime.assembly import Assembly
@@ -201,16 +202,11 @@ class PlantSimulator:
         self.sensors, self.grf, self.tau_muscles = np.zeros(3 * nm), np.zeros(4), np.zeros(n)
         self.tau_contact, self.tau_limits, self._scratch = np.zeros(n), np.zeros(n), np.zeros(n)
         self._spheres = np.zeros(funcs["plant_forces"].size_out(2), order="F")
-        self._buf, self._trigger = funcs["plant_step"].buffer()  # raw pointers: arrays live with self
-        for i, a in enumerate((self.q, self.qdot, self.muscles, self.excitation)):
-            self._buf.set_arg(i, memoryview(a))
-        for i, a in enumerate((self.tau, self.muscles_next, self.sensors, self.grf, self.tau_muscles)):
-            self._buf.set_res(i, memoryview(a))
-        self._fbuf, self._ftrigger = funcs["plant_forces"].buffer()
-        self._fbuf.set_arg(0, memoryview(self.q))
-        self._fbuf.set_arg(1, memoryview(self.qdot))
-        for i, a in enumerate((self.tau_contact, self.tau_limits, self._spheres.reshape(-1, order="F"))):
-            self._fbuf.set_res(i, memoryview(a))
+        # raw pointers: the arrays live with self
+        self._buf, self._trigger = bind(funcs["plant_step"], (self.q, self.qdot, self.muscles, self.excitation),
+                                        (self.tau, self.muscles_next, self.sensors, self.grf, self.tau_muscles))
+        self._fbuf, self._ftrigger = bind(funcs["plant_forces"], (self.q, self.qdot),
+                                          (self.tau_contact, self.tau_limits, self._spheres.reshape(-1, order="F")))
 
     def reset(self, q: np.ndarray, qdot: np.ndarray, activation: float = 0.01, fiber_lengths: np.ndarray | None = None) -> None:
         """Set the skeleton's state and the muscles' (fibers at equilibrium unless given)."""
@@ -286,17 +282,13 @@ class PyBulletBackend(PlantBackend):
             "com_v": np.zeros(2), "sensors0": np.zeros(len(lay.sensors)), "tau_held": np.zeros(n), "tau_c": np.zeros(n),
             "tau_l": np.zeros(n), "scratch": np.zeros(n),
         }
-        self._buf, self._trigger = self.step_fn.buffer()  # raw pointers into self.a: keep them alive
-        for i, arr in enumerate((self.q, self.qdot, a["x"], a["muscles"], a["prev"], a["p"], self.perturbation, self.noise)):
-            self._buf.set_arg(i, memoryview(arr))
-        for i, k in enumerate(("tau", "x_next", "muscles_next", "stance", "exc", "probes", "grf", "com", "com_v", "tau_held")):
-            self._buf.set_res(i, memoryview(a[k]))
-        self._fbuf, self._ftrigger = self.forces_fn.buffer()
-        self._fbuf.set_arg(0, memoryview(self.q))
-        self._fbuf.set_arg(1, memoryview(self.qdot))
+        # raw pointers into self.a: keep them alive
+        self._buf, self._trigger = bind(
+            self.step_fn, (self.q, self.qdot, a["x"], a["muscles"], a["prev"], a["p"], self.perturbation, self.noise),
+            [a[k] for k in ("tau", "x_next", "muscles_next", "stance", "exc", "probes", "grf", "com", "com_v", "tau_held")])
         a["spheres"] = np.zeros(self.forces_fn.size_out(2), order="F")
-        for i, k in enumerate(("tau_c", "tau_l", "spheres")):
-            self._fbuf.set_res(i, memoryview(a[k].reshape(-1, order="F")) if k == "spheres" else memoryview(a[k]))
+        self._fbuf, self._ftrigger = bind(self.forces_fn, (self.q, self.qdot),
+                                          (a["tau_c"], a["tau_l"], a["spheres"].reshape(-1, order="F")))
         self.view = View(self.q, self.qdot, a["grf"], a["com"], a["com_v"], a["exc"], a["probes"], a["muscles"][0::2],
                          a["muscles"][1::2], a["x"][: len(lay.neurons)], a["stance"])
         self._first = self.assembly.plant_order()
