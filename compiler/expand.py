@@ -28,6 +28,7 @@ import difflib
 import fnmatch
 from collections import Counter
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -53,6 +54,10 @@ from netspec.registry import BALANCE_SIGNALS, RECEPTORS, state_mask
 
 SIGN = {"excite": 1, "inhibit": -1}
 LAYER = {"rhythm": 0, "pattern": 1, "sensory": 2, "inter": 3, "motor": 4, "balance": 1, "reflex": 1}
+# What a node that is not a muscle's neuron (rhythm, pattern, balance, reflex) carries for the
+# attributes every node has; a neuron sets them all from its population and muscle.
+NODE_DEFAULTS: dict[str, Any] = {"muscle": "", "muscle_id": "", "segment": "", "activation": "", "tau": 0.0,
+                                 "receptor": "", "signal": "", "delay": 0.0, "offset_parameter": ""}
 #: SCONE's defaults of a gait machine's thresholds (GaitStateController), when a spec leaves one out.
 GAIT_DEFAULTS = {"stance_load_threshold": 0.1, "swing_load_threshold": None, "landing_threshold": 0.0,
                  "late_stance_threshold": 0.0}
@@ -242,6 +247,12 @@ class _Builder:
         self.g.add_node(node, **attrs)
         return node
 
+    def add_node(self, node: str, kind: str, population: str, side: str, label: str, muscle_label: str,
+                 **attrs: Any) -> None:
+        """A node that is not a muscle's neuron: :data:`NODE_DEFAULTS` for what ``attrs`` leaves out."""
+        self.g.add_node(node, kind=kind, population=population, side=side, label=label, muscle_label=muscle_label,
+                        layer=LAYER[kind], **{**NODE_DEFAULTS, **attrs})
+
     def add_edge(self, u: str, v: str, **attrs: Any) -> None:
         attrs.setdefault("gain", 1.0)
         attrs.setdefault("states", ())
@@ -336,11 +347,10 @@ class _Builder:
                 self.spec.naming.phase_offset.format(side=side), ("cpg phase", side), ("cpg", "phase_offset"), side,
                 prior=cpg.phase_offset, group="cpg", kind="phase_offset", origin="cpg.phase_offset",
             )
-            self.g.add_node(
-                node, kind="rhythm", population="RG", muscle="", muscle_id="", side=side, oscillator=cpg.oscillator,
+            self.add_node(
+                node, "rhythm", "RG", side, "RG", "CPG", oscillator=cpg.oscillator,
                 omega_parameter=omega, phase_offset_parameter=off, coupling=cpg.coupling, reset=cpg.reset or "",
-                initial_phase=cpg.initial_phase.get(side, 0.0), label="RG", muscle_label="CPG", layer=LAYER["rhythm"],
-                activation="", tau=0.0, receptor="", signal="", delay=0.0, segment="", offset_parameter="",
+                initial_phase=cpg.initial_phase.get(side, 0.0),
             )
             rgs.append(node)
         for a in rgs:
@@ -357,12 +367,10 @@ class _Builder:
             for side, s in self.spec.sides.names.items():
                 pnode = f"{pname}{s.suffix}.{cpg.population}"
                 if pnode not in self.g:
-                    self.g.add_node(
-                        pnode, kind="pattern", population=cpg.population, muscle="", muscle_id="", side=side,
+                    self.add_node(
+                        pnode, "pattern", cpg.population, side, pname, "CPG",
                         pattern=pname, shape=pat.shape, mean=pat.mean, half_width=pat.half_width, periodic=pat.periodic,
-                        activation=self.spec.populations[cpg.population].activation, label=pname,
-                        muscle_label="CPG", layer=LAYER["pattern"], tau=0.0, receptor="", signal="", delay=0.0,
-                        segment="", offset_parameter="",
+                        activation=self.spec.populations[cpg.population].activation,
                     )
                     self.add_edge(f"cpg{s.suffix}.RG", pnode, rule="cpg", action="phase", sign=0, parameter="")
                 for muscle in targets:
@@ -384,11 +392,8 @@ class _Builder:
         gate = state_mask(bal.gate)
         for side, s in self.spec.sides.names.items():
             node = f"balance{s.suffix}.PD"
-            self.g.add_node(
-                node, kind="balance", population="PD", muscle="", muscle_id="", side=side, signal=bal.signal,
-                delay=bal.delay, gate=",".join(bal.gate), label="PD", muscle_label="balance", layer=LAYER["balance"],
-                activation="", tau=0.0, receptor="", segment="", offset_parameter="",
-            )
+            self.add_node(node, "balance", "PD", side, "PD", "balance", signal=bal.signal, delay=bal.delay,
+                          gate=",".join(bal.gate))
             for muscle, gains in bal.muscles.items():
                 names = []
                 for gain in ("P0", "KP", "KV"):
@@ -616,9 +621,7 @@ class _Builder:
                 for side, sd in self.spec.sides.names.items():
                     node = f"reflex{sd.suffix}.RX"
                     if node not in self.g:
-                        self.g.add_node(node, kind="reflex", population="RX", muscle="", muscle_id="", side=side,
-                                        label="RX", muscle_label="reflex", layer=LAYER["reflex"], activation="",
-                                        tau=0.0, receptor="", signal="", delay=0.0, segment="", offset_parameter="")
+                        self.add_node(node, "reflex", "RX", side, "RX", "reflex")
                     for target in targets:
                         self.reflex_instance(name, r, states, gate, rule, side, node, target)
 
@@ -666,12 +669,14 @@ class _Builder:
         if r.constant is not None:
             constant = param("C0", r.constant, ("constant",), "reflex_constant", "constant")
             used.append(constant)
-        v = self.neuron(target, side, self.motor_population())
+        v = self.neuron(target, side, self.motor_population)
         self.add_edge(node, v, rule=rule, action="reflex", sign=0, parameters=tuple(used), states=tuple(states),
                       terms=tuple(terms), constant=constant, delay=r.delay, clamp=(r.min, r.max),
                       reflex_kind=kind if terms else "feedforward")
 
+    @cached_property
     def motor_population(self) -> str:
+        """The one population of kind ``motor`` (the checker refuses a spec with none or two)."""
         return next(p for p, d in self.spec.populations.items() if d.kind == "motor")
 
     # -- driver ----------------------------------------------------------------------
@@ -688,8 +693,7 @@ class _Builder:
         self.prune()
         for muscle in self.spec.muscles:
             for side in self.spec.sides.names:
-                motor = next(p for p, d in self.spec.populations.items() if d.kind == "motor")
-                self.neuron(muscle, side, motor)
+                self.neuron(muscle, side, self.motor_population)
         used = {p for *_, d in self.g.edges(data=True) for p in d["parameters"]}
         used |= {d.get(k) for _, d in self.g.nodes(data=True) for k in ("offset_parameter", "omega_parameter", "phase_offset_parameter")}
         used |= set(gait_params)

@@ -56,141 +56,191 @@ def _wrap(phi: ca.SX) -> ca.SX:
     return phi - TWO_PI * ca.floor(phi / TWO_PI)
 
 
-def lower(circuit: Circuit, dt: float = 0.001) -> LoweredNetwork:
-    """Build ``network_step`` and ``network_init`` for ``circuit`` at control step ``dt`` (s)."""
-    lay = make_layout(circuit, dt)
-    g = circuit.graph
-    x = ca.SX.sym("x", lay.n_x)
-    s = ca.SX.sym("sensors", len(lay.sensors))
-    e = ca.SX.sym("events", len(lay.events))
-    p = ca.SX.sym("p", len(lay.parameters))
-    pidx = {n: i for i, n in enumerate(lay.parameters)}
+class _Lowering:
+    """The symbols of one lowering and the parts of ``network_step`` built from them, one per method."""
 
-    def delayed(channel: int, line: int) -> ca.SX:
+    def __init__(self, circuit: Circuit, dt: float) -> None:
+        self.lay = lay = make_layout(circuit, dt)
+        self.g, self.dt = circuit.graph, dt
+        self.x = ca.SX.sym("x", lay.n_x)
+        self.s = ca.SX.sym("sensors", len(lay.sensors))
+        self.e = ca.SX.sym("events", len(lay.events))
+        self.p = ca.SX.sym("p", len(lay.parameters))
+        self.pidx = {n: i for i, n in enumerate(lay.parameters)}
+
+    def param(self, name: str) -> ca.SX:
+        return self.p[self.pidx[name]]
+
+    def delayed(self, channel: int, line: int) -> ca.SX:
+        """Sensor ``channel`` as its delay line (``line``, -1 for none) serves it this step."""
         if line < 0:
-            return s[channel]
-        d = lay.delay_lines[line]
-        return x[d.start + d.length - 1]
+            return self.s[channel]
+        d = self.lay.delay_lines[line]
+        return self.x[d.start + d.length - 1]
 
-    def gate(side: str, states: tuple[str, ...] | list[str]) -> ca.SX | float:
+    def gate(self, side: str, states: tuple[str, ...] | list[str]) -> ca.SX | float:
         if not states:
             return 1.0  # conducts when the leg is in any of the states (flags are 0 or 1)
-        return ca.fmin(1.0, ca.sum1(ca.vertcat(*[e[lay.event_index(side, st)] for st in states])))
+        return ca.fmin(1.0, ca.sum1(ca.vertcat(*[self.e[self.lay.event_index(side, st)] for st in states])))
 
-    y = {n: x[i] for i, n in enumerate(lay.neurons)}
-    out: dict[str, ca.SX] = {n: ACTIVATIONS[g.nodes[n]["activation"]].fn(y[n], ca) for n in lay.neurons}
-    phase = {r: x[lay.phase_index(r)] for r in lay.rhythms}
-    for n, d in g.nodes(data=True):
-        if d["kind"] == "pattern":
-            (rg,) = [u for u in g.predecessors(n) if g.nodes[u]["kind"] == "rhythm"]
-            shape = PATTERN_SHAPES[d["shape"]]
-            value = shape.fn(_wrap(phase[rg]) / TWO_PI, d["mean"], d["half_width"], d["periodic"], ca)
-            out[n] = ACTIVATIONS[d["activation"]].fn(value, ca)
+    def outputs(self) -> dict[str, ca.SX]:
+        """Every neuron's and pattern's output at the start of the step."""
+        lay, g, x = self.lay, self.g, self.x
+        out: dict[str, ca.SX] = {n: ACTIVATIONS[g.nodes[n]["activation"]].fn(x[i], ca) for i, n in enumerate(lay.neurons)}
+        for n, d in g.nodes(data=True):
+            if d["kind"] == "pattern":
+                (rg,) = [u for u in g.predecessors(n) if g.nodes[u]["kind"] == "rhythm"]
+                shape = PATTERN_SHAPES[d["shape"]]
+                value = shape.fn(_wrap(x[lay.phase_index(rg)]) / TWO_PI, d["mean"], d["half_width"], d["periodic"], ca)
+                out[n] = ACTIVATIONS[d["activation"]].fn(value, ca)
+        return out
 
-    u: dict[str, ca.SX] = {n: ca.SX(0) for n in lay.neurons}
-    for n, (ch, line) in lay.sensor_input.items():
-        d = g.nodes[n]
-        u[n] = RECEPTORS[d["receptor"]].fn(delayed(ch, line), ca)
-        if d["offset_parameter"]:
-            u[n] = u[n] + p[pidx[d["offset_parameter"]]]
-    motors = set(lay.motors)
-    u_cpg = {m: ca.SX(0) for m in lay.motors}
-    u_ref = {m: ca.SX(0) for m in lay.motors}
-    u_bal = {m: ca.SX(0) for m in lay.motors}
-    balance_targets: set[str] = set()
-    u_direct: dict[str, ca.SX] = {}  # direct reflexes, added to the motoneuron's output
-    for src, dst, key, d in g.edges(keys=True, data=True):
-        action = d["action"]
-        if action == "reflex":
-            total = p[pidx[d["constant"]]] if d["constant"] else ca.SX(0)
-            for (ch, line), rt in zip(lay.reflex_input[key], d["terms"], strict=True):
-                ofs = p[pidx[rt.offset]] if isinstance(rt.offset, str) else rt.offset
-                term = p[pidx[rt.gain]] * (delayed(ch, line) - ofs) * rt.sign  # MuscleReflex K (s - s0), DofReflex K (s0 - s)
-                total = total + (term if rt.allow_negative else ca.fmax(term, 0.0))
-            lo, hi = d["clamp"]
-            if lo is not None:
-                total = ca.fmax(total, lo)
-            if hi is not None:
-                total = ca.fmin(total, hi)
-            term = d["gain"] * gate(g.nodes[dst]["side"], d["states"]) * total
-            u_direct[dst] = u_direct.get(dst, ca.SX(0)) + term
-            probe = u_cpg if d["reflex_kind"] == "feedforward" else u_bal if d["reflex_kind"] == "dof" else u_ref
-            probe[dst] = probe[dst] + term
-            continue
-        if action in ("excite", "inhibit", "pattern"):
-            w = d["gain"] * p[pidx[d["parameter"]]] * gate(g.nodes[dst]["side"], d["states"])
-            term = w * out[src]
-            u[dst] = u[dst] + term
-            if dst in motors:
-                if action == "pattern":
-                    u_cpg[dst] = u_cpg[dst] + term
-                else:
-                    u_ref[dst] = u_ref[dst] + term
-        elif action == "balance":
-            assert lay.balance_input is not None
-            (a_ch, a_line), (r_ch, r_line) = lay.balance_input
-            p0, kp, kv = (p[pidx[n]] for n in d["parameters"])
-            pd = kp * (p0 - delayed(a_ch, a_line)) - kv * delayed(r_ch, r_line)  # SCONE's DofReflex
-            u_bal[dst] = u_bal[dst] + d["gain"] * gate(g.nodes[src]["side"], g.nodes[src]["gate"].split(",")) * pd
-            balance_targets.add(dst)
+    def reflex(self, key: str, d: dict) -> ca.SX:
+        """A direct reflex's output (SCONE's MuscleReflex, DofReflex or feed-forward), clamped, ungated."""
+        total = self.param(d["constant"]) if d["constant"] else ca.SX(0)
+        for (ch, line), rt in zip(self.lay.reflex_input[key], d["terms"], strict=True):
+            ofs = self.param(rt.offset) if isinstance(rt.offset, str) else rt.offset
+            term = self.param(rt.gain) * (self.delayed(ch, line) - ofs) * rt.sign  # MuscleReflex K (s - s0), DofReflex K (s0 - s)
+            total = total + (term if rt.allow_negative else ca.fmax(term, 0.0))
+        lo, hi = d["clamp"]
+        if lo is not None:
+            total = ca.fmax(total, lo)
+        if hi is not None:
+            total = ca.fmin(total, hi)
+        return total
 
-    x_next = [None] * lay.n_x
-    for i, n in enumerate(lay.neurons):
-        a = math.exp(-dt / g.nodes[n]["tau"])
-        x_next[i] = a * y[n] + (1.0 - a) * u[n]
-    y_next = {n: x_next[i] for i, n in enumerate(lay.neurons)}
+    def balance(self, d: dict, src: str) -> ca.SX:
+        """The stance-gated pelvis PD on the delayed tilt (SCONE's DofReflex), gain included."""
+        assert self.lay.balance_input is not None
+        (a_ch, a_line), (r_ch, r_line) = self.lay.balance_input
+        p0, kp, kv = (self.param(n) for n in d["parameters"])
+        pd = kp * (p0 - self.delayed(a_ch, a_line)) - kv * self.delayed(r_ch, r_line)
+        return d["gain"] * self.gate(self.g.nodes[src]["side"], self.g.nodes[src]["gate"].split(",")) * pd
 
-    models = {r: OSCILLATORS.get(g.nodes[r]["oscillator"], None, "cpg.oscillator") for r in lay.rhythms}
+    def inputs(self, out: dict[str, ca.SX]) -> _Inputs:
+        """Each neuron's input, and the motoneurons' CPG, reflex, balance and direct parts."""
+        lay, g = self.lay, self.g
+        u: dict[str, ca.SX] = {n: ca.SX(0) for n in lay.neurons}
+        for n, (ch, line) in lay.sensor_input.items():
+            d = g.nodes[n]
+            u[n] = RECEPTORS[d["receptor"]].fn(self.delayed(ch, line), ca)
+            if d["offset_parameter"]:
+                u[n] = u[n] + self.param(d["offset_parameter"])
+        motors = set(lay.motors)
+        res = _Inputs(u, {m: ca.SX(0) for m in lay.motors}, {m: ca.SX(0) for m in lay.motors},
+                      {m: ca.SX(0) for m in lay.motors}, set(), {})
+        for src, dst, key, d in g.edges(keys=True, data=True):
+            action = d["action"]
+            if action == "reflex":
+                term = d["gain"] * self.gate(g.nodes[dst]["side"], d["states"]) * self.reflex(key, d)
+                res.direct[dst] = res.direct.get(dst, ca.SX(0)) + term
+                probe = res.cpg if d["reflex_kind"] == "feedforward" else res.bal if d["reflex_kind"] == "dof" else res.ref
+                probe[dst] = probe[dst] + term
+            elif action in ("excite", "inhibit", "pattern"):
+                term = d["gain"] * self.param(d["parameter"]) * self.gate(g.nodes[dst]["side"], d["states"]) * out[src]
+                u[dst] = u[dst] + term
+                if dst in motors:
+                    part = res.cpg if action == "pattern" else res.ref
+                    part[dst] = part[dst] + term
+            elif action == "balance":
+                res.bal[dst] = res.bal[dst] + self.balance(d, src)
+                res.balance_targets.add(dst)
+        return res
 
-    def f(phis: dict[str, ca.SX]) -> dict[str, ca.SX]:
-        rates = {}
+    def neurons(self, u: dict[str, ca.SX]) -> list[ca.SX]:
+        """The neurons' states after the step: the exact step of ``tau dy/dt = -y + u`` for ``u`` held."""
+        out = []
+        for i, n in enumerate(self.lay.neurons):
+            a = math.exp(-self.dt / self.g.nodes[n]["tau"])
+            out.append(a * self.x[i] + (1.0 - a) * u[n])
+        return out
+
+    def phases(self) -> dict[int, ca.SX]:
+        """The oscillators' phases after the step (one RK4 step, wrapped, reset by the CPG's event)."""
+        lay, g, dt, x = self.lay, self.g, self.dt, self.x
+        phase = {r: x[lay.phase_index(r)] for r in lay.rhythms}
+        models = {r: OSCILLATORS.get(g.nodes[r]["oscillator"], None, "cpg.oscillator") for r in lay.rhythms}
+
+        def f(phis: dict[str, ca.SX]) -> dict[str, ca.SX]:
+            rates = {}
+            for r in lay.rhythms:
+                d = g.nodes[r]
+                others = [phis[o] for o in g.successors(r) if g.nodes[o]["kind"] == "rhythm"]
+                rates[r] = models[r].rate(phis[r], others, self.param(d["omega_parameter"]), d["coupling"], ca)
+            return rates
+
+        k1 = f(phase)
+        k2 = f({r: phase[r] + 0.5 * dt * k1[r] for r in lay.rhythms})
+        k3 = f({r: phase[r] + 0.5 * dt * k2[r] for r in lay.rhythms})
+        k4 = f({r: phase[r] + dt * k3[r] for r in lay.rhythms})
+        nxt = {}
+        for r in lay.rhythms:
+            advanced = _wrap(phase[r] + dt / 6.0 * (k1[r] + 2 * k2[r] + 2 * k3[r] + k4[r]))
+            reset = g.nodes[r]["reset"]
+            if reset:
+                event = self.e[lay.event_index(g.nodes[r]["side"], reset)]
+                advanced = ca.if_else(event > 0.5, 0.0, advanced)
+            nxt[lay.phase_index(r)] = advanced
+        return nxt
+
+    def excitation(self, y_next: dict[str, ca.SX], inp: _Inputs) -> list[ca.SX]:
+        """The motoneurons' outputs after the step, plus balance (eq. 4) and direct reflexes, clamped."""
+        excitation = []
+        for m in self.lay.motors:
+            out_m = ACTIVATIONS[self.g.nodes[m]["activation"]].fn(y_next[m], ca)
+            if m in inp.balance_targets:
+                out_m = ca.fmax(0.0, inp.bal[m] + out_m)
+            if m in inp.direct:  # SCONE adds every controller's output to the actuator's input
+                out_m = out_m + inp.direct[m]
+            excitation.append(ca.fmin(ca.fmax(out_m, MIN_EXCITATION), 1.0))
+        return excitation
+
+    def step(self) -> ca.Function:
+        lay = self.lay
+        inp = self.inputs(self.outputs())
+        x_next: list[ca.SX] = self.neurons(inp.u) + [None] * (lay.n_x - len(lay.neurons))
+        y_next = {n: x_next[i] for i, n in enumerate(lay.neurons)}
+        for i, v in self.phases().items():
+            x_next[i] = v
+        for dl in lay.delay_lines:
+            x_next[dl.start] = self.s[dl.channel]
+            for k in range(1, dl.length):
+                x_next[dl.start + k] = self.x[dl.start + k - 1]
+        excitation = self.excitation(y_next, inp)
+        probes = [inp.cpg[m] for m in lay.motors] + [inp.ref[m] for m in lay.motors] + [inp.bal[m] for m in lay.motors]
+        return ca.Function(
+            "network_step",
+            [self.x, self.s, self.e, self.p],
+            [ca.vertcat(*x_next), ca.vertcat(*excitation), ca.vertcat(*probes)],
+            ["x", "sensors", "events", "p"],
+            ["x_next", "excitation", "probes"],
+        )
+
+    def init(self) -> ca.Function:
+        lay, g, s = self.lay, self.g, self.s
+        x0 = [ca.SX(0)] * lay.n_x
         for r in lay.rhythms:
             d = g.nodes[r]
-            others = [phis[o] for o in g.successors(r) if g.nodes[o]["kind"] == "rhythm"]
-            rates[r] = models[r].rate(phis[r], others, p[pidx[d["omega_parameter"]]], d["coupling"], ca)
-        return rates
+            x0[lay.phase_index(r)] = _wrap(d["initial_phase"] + self.param(d["phase_offset_parameter"]))
+        for dl in lay.delay_lines:  # as if each signal had held its initial value
+            for k in range(dl.length):
+                x0[dl.start + k] = s[dl.channel]
+        return ca.Function("network_init", [self.p, s], [ca.vertcat(*x0)], ["p", "sensors"], ["x0"])
 
-    k1 = f(phase)
-    k2 = f({r: phase[r] + 0.5 * dt * k1[r] for r in lay.rhythms})
-    k3 = f({r: phase[r] + 0.5 * dt * k2[r] for r in lay.rhythms})
-    k4 = f({r: phase[r] + dt * k3[r] for r in lay.rhythms})
-    for r in lay.rhythms:
-        advanced = _wrap(phase[r] + dt / 6.0 * (k1[r] + 2 * k2[r] + 2 * k3[r] + k4[r]))
-        reset = g.nodes[r]["reset"]
-        if reset:
-            event = e[lay.event_index(g.nodes[r]["side"], reset)]
-            x_next[lay.phase_index(r)] = ca.if_else(event > 0.5, 0.0, advanced)
-        else:
-            x_next[lay.phase_index(r)] = advanced
-    for dl in lay.delay_lines:
-        x_next[dl.start] = s[dl.channel]
-        for k in range(1, dl.length):
-            x_next[dl.start + k] = x[dl.start + k - 1]
 
-    excitation = []
-    for m in lay.motors:
-        out_m = ACTIVATIONS[g.nodes[m]["activation"]].fn(y_next[m], ca)
-        if m in balance_targets:
-            out_m = ca.fmax(0.0, u_bal[m] + out_m)
-        if m in u_direct:  # SCONE adds every controller's output to the actuator's input
-            out_m = out_m + u_direct[m]
-        excitation.append(ca.fmin(ca.fmax(out_m, MIN_EXCITATION), 1.0))
-    probes = [u_cpg[m] for m in lay.motors] + [u_ref[m] for m in lay.motors] + [u_bal[m] for m in lay.motors]
+@dataclass
+class _Inputs:
+    """One step's neuron inputs and the parts of the motoneurons' drive (probed and summed)."""
 
-    step = ca.Function(
-        "network_step",
-        [x, s, e, p],
-        [ca.vertcat(*x_next), ca.vertcat(*excitation), ca.vertcat(*probes)],
-        ["x", "sensors", "events", "p"],
-        ["x_next", "excitation", "probes"],
-    )
+    u: dict[str, ca.SX]
+    cpg: dict[str, ca.SX]
+    ref: dict[str, ca.SX]
+    bal: dict[str, ca.SX]
+    balance_targets: set[str]
+    direct: dict[str, ca.SX]  # direct reflexes, added to the motoneuron's output
 
-    x0 = [ca.SX(0)] * lay.n_x
-    for r in lay.rhythms:
-        d = g.nodes[r]
-        x0[lay.phase_index(r)] = _wrap(d["initial_phase"] + p[pidx[d["phase_offset_parameter"]]])
-    for dl in lay.delay_lines:  # as if each signal had held its initial value
-        for k in range(dl.length):
-            x0[dl.start + k] = s[dl.channel]
-    init = ca.Function("network_init", [p, s], [ca.vertcat(*x0)], ["p", "sensors"], ["x0"])
-    return LoweredNetwork(circuit.name, lay, step, init)
+
+def lower(circuit: Circuit, dt: float = 0.001) -> LoweredNetwork:
+    """Build ``network_step`` and ``network_init`` for ``circuit`` at control step ``dt`` (s)."""
+    b = _Lowering(circuit, dt)
+    return LoweredNetwork(circuit.name, b.lay, b.step(), b.init())

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Annotated, Literal
 
 from pydantic import Field, PrivateAttr
 
+from netspec.errors import Location
 from netspec.models import Strict
 from netspec.priors import PriorField
 
@@ -161,6 +163,22 @@ class ScenarioSpec(Strict):
     _positions: object = PrivateAttr(None)  # where each value was written (for located errors)
     _source: str = PrivateAttr("<scenario>")
     measures: list[AnyMeasure] = Field(default_factory=list, description="the objective: a sum of weighted terms")
+
+    @property
+    def source(self) -> str:
+        """The file this scenario was loaded from (``<scenario>`` when built in code)."""
+        return self._source
+
+    def where(self, *path: str | int) -> Location:
+        """Where the value at ``path`` (keys and indices) was written; the file itself when unknown."""
+        loc = self._positions.lookup(tuple(path)) if self._positions is not None else None
+        return loc or Location(self._source)
+
+    def replace(self, overrides: Mapping[str, object]) -> ScenarioSpec:
+        """A copy with top-level fields replaced, validated as the spec is; locations are kept."""
+        new = ScenarioSpec.model_validate({**self.model_dump(), **overrides})
+        new._positions, new._source = self._positions, self._source
+        return new
 
 
 def load_scenario(path: str | Path) -> tuple[ScenarioSpec, Path]:

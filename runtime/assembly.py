@@ -124,9 +124,7 @@ def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None
     """
     spec, base = load_scenario(scenario)
     if overrides:
-        positions, source = spec._positions, spec._source
-        spec = ScenarioSpec.model_validate({**spec.model_dump(), **overrides})
-        spec._positions, spec._source = positions, source
+        spec = spec.replace(overrides)
     plant = load_plant(base / spec.plant)
     circuit = compile_spec(base / spec.network)
     network = lower(circuit, spec.dt)

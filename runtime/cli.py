@@ -80,7 +80,7 @@ def cmd_check(args: argparse.Namespace) -> int:
                 read_sto(base / scenario.initial_state.file, plant)
                 from runtime.measures import check_measures
 
-                bad = check_measures(scenario.measures, plant, base, scenario._positions, scenario._source)
+                bad = check_measures(scenario.measures, plant, base, scenario.where)
                 if bad:
                     raise SpecError(bad)
                 print(f"{path}: ok (scenario: {scenario.duration:g} s at {scenario.dt * 1e3:g} ms, {len(scenario.measures)} measures)")

@@ -112,7 +112,7 @@ class ClosedLoop:
         """The scenario's measures over this plant (built once, on first use)."""
         if getattr(self, "_evaluator", None) is None:
             self._evaluator = Evaluator(self.spec.measures, self.plant, self.lowered_plant.pins, self.base,
-                                        self.spec._positions, self.spec._source)
+                                        self.spec.where)
         return self._evaluator
 
     def gait(self, run: RunResult) -> GaitSummary:

@@ -47,7 +47,7 @@ from netspec.scenario import (
     Measure,
     MimicMeasure,
 )
-from netspec.yamlpos import Positions
+from runtime.recorder import load_trajectory
 
 UCHIDA_BASAL = 1.2  # W/kg of body mass (Uchida 2016; SCONE's basal rate)
 AEROBIC = 1.5       # Umberger's aerobic scaling factor (SCONE: aerobic conditions)
@@ -151,6 +151,7 @@ def uchida2016(e: np.ndarray, a: np.ndarray, lce_n: np.ndarray, fal: np.ndarray,
     return (heat + w) * mass
 
 
+Locate = Callable[..., Location]  # a path in the scenario file (``"measures", 0, "file"``) -> its location
 Where = Callable[..., Location]  # path below one measure (``"file"``, ``"dofs", 0``) -> its location
 M = TypeVar("M", bound=Measure)
 
@@ -431,21 +432,22 @@ class Mimic(MeasureKind[MimicMeasure]):
                                         "a trajectories.npz or .sto file")])
         if path.suffix == ".npz":
             try:
-                z = np.load(path)
-                t = z["time"]
-                out = {}
-                for j, c in enumerate(z["coordinates"]):
-                    out[str(c)] = (t, z["q"][:, j])
-                    out[f"{c}_u"] = (t, z["qdot"][:, j])
-                for j, x in enumerate(z["plant_muscles"]):
-                    out[f"{x}.activation"] = (t, z["activation"][:, j])
-                    if "fiber_length" in z:
-                        out[f"{x}.fiber_length"] = (t, z["fiber_length"][:, j])
-                for j, x in enumerate(z["muscles"]):
-                    out[f"{x}.excitation"] = (t, z["excitation"][:, j])
-            except (KeyError, ValueError, OSError) as exc:
-                raise SpecError([Diagnostic("bad-parameter-file", f"{path} is not a trajectories.npz of netspec simulate: {exc}",
-                                            where("file"), "time, q, qdot, activation, excitation and their names")]) from None
+                z, _ = load_trajectory(path, ("time", "coordinates", "q", "qdot", "plant_muscles", "activation",
+                                              "muscles", "excitation"))
+            except SpecError as exc:  # located at the scenario's reference entry, naming the file
+                raise SpecError([Diagnostic(d.code, f"{path}: {d.message}", where("file"), d.allowed)
+                                 for d in exc.diagnostics]) from None
+            t = z["time"]
+            out = {}
+            for j, c in enumerate(z["coordinates"]):
+                out[str(c)] = (t, z["q"][:, j])
+                out[f"{c}_u"] = (t, z["qdot"][:, j])
+            for j, x in enumerate(z["plant_muscles"]):
+                out[f"{x}.activation"] = (t, z["activation"][:, j])
+                if "fiber_length" in z:
+                    out[f"{x}.fiber_length"] = (t, z["fiber_length"][:, j])
+            for j, x in enumerate(z["muscles"]):
+                out[f"{x}.excitation"] = (t, z["excitation"][:, j])
         else:
             out = read_sto_table(path, where("file"))
         chosen = {k: v for k, v in out.items()
@@ -520,14 +522,14 @@ class Evaluator:
     """
 
     def __init__(self, measures: list, plant: PlantSpec, pins: dict[str, Pin], base: Path,
-                 positions: Positions | None = None, source: str = "<scenario>") -> None:
+                 where: Locate | None = None) -> None:
         self.measures = list(measures)
         self.plant = plant
         self.coords = list(plant.coordinates)
         self.muscles = list(plant.muscles)
         self.mass, self.weight = plant.mass, plant.weight
         self.base = Path(base)
-        self._pos, self._source = positions, source
+        self._locate = where
         self._check()
         # (kind, measure, its prepared data) per measure, in the scenario's order
         self._bound: list[tuple[MeasureKind[Any], Measure, Any]] = []
@@ -539,10 +541,10 @@ class Evaluator:
 
     def where(self, *path: str | int) -> Location:
         """The location of ``measures/<path>`` in the scenario file."""
-        return _where(self._pos, self._source, *path)
+        return _where(self._locate, *path)
 
     def _check(self) -> None:
-        diags = check_measures(self.measures, self.plant, self.base, self._pos, self._source)
+        diags = check_measures(self.measures, self.plant, self.base, self._locate)
         if diags:
             raise SpecError(diags)
 
@@ -627,13 +629,11 @@ class Evaluator:
         return Evaluation(float(sum(t.weighted for t in terms)), terms, end)
 
 
-def _where(positions: Positions | None, source: str, *path: str | int) -> Location:
-    loc = positions.lookup(("measures", *path)) if positions is not None else None
-    return loc or Location(source)
+def _where(locate: Locate | None, *path: str | int) -> Location:
+    return locate("measures", *path) if locate is not None else Location("<scenario>")
 
 
-def check_measures(measures: list, plant: PlantSpec, base: Path, positions: Positions | None = None,
-                   source: str = "<scenario>") -> list[Diagnostic]:
+def check_measures(measures: list, plant: PlantSpec, base: Path, where: Locate | None = None) -> list[Diagnostic]:
     """Check the scenario's measures against the plant.
 
     Parameters
@@ -644,8 +644,9 @@ def check_measures(measures: list, plant: PlantSpec, base: Path, positions: Posi
         The plant they are scored on.
     base
         The scenario's folder (mimic references are relative to it).
-    positions, source
-        Where the measures are in the scenario file, to locate the diagnostics.
+    where
+        Where a path of the scenario was written (:meth:`ScenarioSpec.where`), to locate the
+        diagnostics; without it they name ``<scenario>``.
 
     Returns
     -------
@@ -659,11 +660,11 @@ def check_measures(measures: list, plant: PlantSpec, base: Path, positions: Posi
         label = m.name or m.kind
         if label in seen:
             diags.append(Diagnostic("duplicate-name", f"two measures are named {label!r} (measures {seen[label]} and {i}): "
-                                    "their terms would be reported as one", _where(positions, source, i),
+                                    "their terms would be reported as one", _where(where, i),
                                     "a unique name per measure (the default is the kind)"))
         seen.setdefault(label, i)
-        kind = MEASURES.get(m.kind, _where(positions, source, i), "measure kind")
-        diags += kind.check(m, plant, Path(base), lambda *path, i=i: _where(positions, source, i, *path))
+        kind = MEASURES.get(m.kind, _where(where, i), "measure kind")
+        diags += kind.check(m, plant, Path(base), lambda *path, i=i: _where(where, i, *path))
     return diags
 
 

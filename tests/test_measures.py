@@ -239,6 +239,27 @@ def test_mimic_error_by_hand(plant, tmp_path):
     assert r.result == pytest.approx(0.01 / 18, rel=1e-9)
 
 
+def test_a_mimic_npz_reference_is_read_as_the_recorder_reads_it(plant, tmp_path):
+    """An npz without the recorder's arrays is the recorder's located error, at the scenario's entry."""
+    ref = still(plant, 1.0, activation=0.3)
+    p = plant[0]
+    np.savez(tmp_path / "ref.npz", time=ref.time, q=ref.q, qdot=ref.qdot, activation=ref.activation,
+             coordinates=np.array(list(p.coordinates)), plant_muscles=np.array(list(p.muscles)),
+             muscles=np.array(list(p.muscles)))  # no excitation
+    m = MimicMeasure(kind="mimic", file="ref.npz", include=["*.activation"])
+    with pytest.raises(SpecError) as err:
+        evaluate(plant, m, ref, tmp_path)
+    (d,) = err.value.diagnostics
+    assert d.code == "missing-key" and "excitation" in d.message and str(tmp_path / "ref.npz") in d.message
+    write_reference(tmp_path, plant, ref)
+    bad = dict(np.load(tmp_path / "ref.npz"))
+    bad["q"] = bad["q"][:, :3]
+    np.savez(tmp_path / "ref.npz", **bad)
+    with pytest.raises(SpecError) as err:
+        evaluate(plant, m, ref, tmp_path)
+    assert err.value.diagnostics[0].code == "bad-value" and "shape" in err.value.diagnostics[0].message
+
+
 def test_mimic_ends_the_scoring_past_its_peak_limit(plant, tmp_path):
     ref = still(plant, 1.0, activation=0.3)
     write_reference(tmp_path, plant, ref)
@@ -270,7 +291,7 @@ def test_unknown_names_are_located_errors(plant, tmp_path):
     f.write_text(text)
     spec, base = load_scenario(f)
     with pytest.raises(SpecError) as err:
-        Evaluator(spec.measures, plant[0], plant[1], base, spec._positions, spec._source)
+        Evaluator(spec.measures, plant[0], plant[1], base, spec.where)
     msgs = [d.format() for d in err.value.diagnostics]
     assert any("unknown body 'haed'" in s and "did you mean 'head'" in s for s in msgs), msgs
     assert any("knee_angel_r" in s and "knee_angle_r" in s for s in msgs), msgs
