@@ -26,6 +26,9 @@ class InitialState(Strict):
                             description="what carries the load: SCONE sums contact-force magnitudes")
     activation: float = Field(0.05, gt=0, le=1, description="muscle activation while the fibers are first equilibrated "
                               "(SCONE: 0.05; then activations are set to the controller's first output)")
+    fibers: Literal["moving", "rest"] = Field(
+        "moving", description="moving: each fiber's velocity consistent with its MTU's lengthening speed at the initial "
+        "joint speeds, as OpenSim's equilibrateMuscles (SCONE's start); rest: every fiber at rest (qdot = 0)")
 
 
 class Perturbation(Strict):

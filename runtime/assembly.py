@@ -30,6 +30,8 @@ from netspec.priors import Prior
 from netspec.scenario import ScenarioSpec, load_scenario
 from runtime.initial_state import apply_offsets, read_sto, set_initial_load
 
+EXACT_KNEES: dict = {}  # no pins: the geometry's own knee splines (one object, so the load function is cached once)
+
 
 @dataclass(frozen=True)
 class Assembly:
@@ -76,7 +78,9 @@ class Assembly:
         q, u = apply_offsets(self.plant, q, u, offsets)
         init = self.spec.initial_state
         if init.load is not None:
-            q = set_initial_load(self.plant, q, u, init.load, self.lowered_plant.pins, tolerance=init.load_tolerance,
+            # on the model's own kinematics (the spline knee), whatever the backend's skeleton, so
+            # that every backend starts where SCONE does
+            q = set_initial_load(self.plant, q, u, init.load, EXACT_KNEES, tolerance=init.load_tolerance,
                                  magnitude=init.load_force == "magnitude")
         return q, u
 

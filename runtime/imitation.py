@@ -149,7 +149,8 @@ class Imitation:
         # no event fires on it; then each step's state is the next one's previous state
         act0 = self.spec.initial_state.activation
         ms0 = np.empty(2 * nm)
-        ms0[0::2], ms0[1::2] = act0, self.lowered_plant.equilibrium(q[:, 0], act0)
+        moving = qd[:, 0] if self.spec.initial_state.fibers == "moving" else None
+        ms0[0::2], ms0[1::2] = act0, self.lowered_plant.equilibrium(q[:, 0], act0, moving)
         prev = np.full(len(self.circuit.spec.sides.names), self.machine.start)
         s0, _, state = self.signals(q[:, 0], qd[:, 0], ms0, prev, pv)
         sensors0 = np.array(s0).ravel()

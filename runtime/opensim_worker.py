@@ -319,9 +319,11 @@ class Session:
         self.manager.initialize(self.state)
 
     def reset(self, x: np.ndarray) -> np.ndarray:
-        """``q0, u0, activation``: the state, every activation, fibers equilibrated (OpenSim's
-        equilibrateMuscles, at the state's speeds)."""
+        """``q0, u0, activation, moving``: the state, every activation, fibers equilibrated by
+        OpenSim's equilibrateMuscles, at the state's speeds when ``moving`` is 1, else at rest (the
+        speeds zeroed for the equilibrium and then restored)."""
         n = len(self.coords)
+        self.moving = bool(x[2 * n + 1])
         self.state = self.model.initializeState()
         for c, v, w in zip(self.coords, x[:n], x[n:2 * n], strict=True):
             if not c.getLocked(self.state):
@@ -335,7 +337,13 @@ class Session:
         for m, f, v in zip(self.muscles, self.functions, a, strict=True):
             m.setActivation(self.state, float(v))
             f.setValue(float(v))
-        self.model.equilibrateMuscles(self.state)
+        if self.moving:
+            self.model.equilibrateMuscles(self.state)
+        else:
+            speeds = self.osim.Vector(self.state.getU())
+            self.state.setU(self.osim.Vector(speeds.size(), 0.0))
+            self.model.equilibrateMuscles(self.state)
+            self.state.setU(speeds)
         self._restart()
         return self._readings()
 
@@ -360,7 +368,7 @@ def serve(req: dict) -> int:
     session = Session(req)
     inp, out = sys.stdin.buffer, sys.stdout.buffer
     nq, nm = len(session.coords), len(session.muscles)
-    sizes = {b"R": 2 * nq + 1, b"A": nm, b"S": nm}
+    sizes = {b"R": 2 * nq + 2, b"A": nm, b"S": nm}
     width = len(session._readings())
     out.write(f"ready {width}\n".encode())
     out.flush()

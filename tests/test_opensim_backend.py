@@ -53,6 +53,26 @@ def test_both_backends_start_alike_and_stay_close(runs):
     assert np.degrees(err[[0, 3, 4, 5]]).max() < 5.0, dict(zip(names, err, strict=False))
 
 
+def test_both_backends_start_with_the_fibers_moving(runs):
+    """SCONE's start: fibers equilibrated for the initial joint speeds (OpenSim's own
+    equilibrateMuscles on the referee, ours on PyBullet); with ``fibers: rest`` the referee's
+    fibers differ by most of a millimetre."""
+    from compiler.scone_par import apply, read_params
+    from netspec.scenario import load_scenario
+    from runtime.closed_loop import ClosedLoop
+
+    a, b = runs["opensim"], runs["pybullet"]
+    assert np.abs(a.fiber_length[0] - b.fiber_length[0]).max() < 2e-3  # m; the pin knee's geometry differs
+    spec, _ = load_scenario(SCENARIO)
+    rest = {"initial_state": {**spec.initial_state.model_dump(), "fibers": "rest"}}
+    loop = ClosedLoop(SCENARIO, backend="opensim", overrides=rest)
+    try:
+        r = loop.run(apply(loop.table, read_params(SPINAL), removed=loop.circuit.removed), 0.002)
+    finally:
+        loop.close()
+    assert np.abs(r.fiber_length[0] - a.fiber_length[0]).max() > 5e-4  # 0.88 mm at the first output
+
+
 def test_simulate_writes_the_backend(tmp_path):
     from runtime.cli import main
 

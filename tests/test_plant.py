@@ -128,6 +128,25 @@ def test_fiber_equilibrium_matches_opensim(plant):
     assert np.abs(ours - ref["fiber_lengths"]).max() < 1e-6  # m
 
 
+@pytest.mark.skipif(not opensim_available(), reason="opensim (OpenSim 4.6) is not installed: pip install -e .[test]")
+@pytest.mark.skipif(not MODEL.exists(), reason="reference model not available")
+@pytest.mark.parametrize("activation", [0.05, 0.3])
+def test_moving_fiber_equilibrium_matches_opensims_equilibrate_muscles(plant, activation):
+    """At the paper's initial joint speeds, the fibers move: OpenSim's equilibrateMuscles shares
+    each MTU's lengthening speed between tendon and fiber; ours solves the same condition."""
+    from compiler.plant.step import lower_plant
+    from runtime.opensim_ref import run
+
+    q0, u0 = read_sto(STO, plant)
+    ref = run({"task": "forward", "model": str(MODEL), "coordinates": list(plant.coordinates), "q0": q0.tolist(),
+               "u0": u0.tolist(), "excitation": activation, "activation": activation, "dt": 0.001, "duration": 0.0,
+               "overrides": {m: {"Flen": plant.muscles[m].Flen} for m in plant.muscles}})
+    lp = lower_plant(plant, pins={})  # exact (spline-knee) geometry
+    moving, rest = lp.equilibrium(q0, activation, u0), lp.equilibrium(q0, activation)
+    assert np.abs(moving - ref["fiber_lengths"]).max() < 1e-6  # m
+    assert np.abs(rest - ref["fiber_lengths"]).max() > 1e-3  # the speeds matter: at rest up to 2-2.5 mm off
+
+
 def test_bullet_mass_matrix_matches_the_lagrangian(plant, pins):
     """M(q) = sum over bodies of m Jv^T Jv + Jw^T I Jw (COM Jacobians, inertia about the COM)
     from the CasADi kinematics, against PyBullet's, at random postures."""

@@ -34,7 +34,7 @@ from compiler.plant.contact import (
 )
 from compiler.plant.geometry import Kinematics, Pin, fit_pin, mtu_length
 from compiler.plant.layout import FEET, foot_side
-from compiler.plant.muscle import Thelen, muscle_step
+from compiler.plant.muscle import SIGNIFICANT, Thelen, muscle_step
 from netspec.plant import PlantSpec
 
 
@@ -61,11 +61,15 @@ class LoweredPlant:
     fiber_rates: ca.Function
     coordinates: tuple[str, ...]
     muscles: tuple[str, ...]
+    fiber_mismatch: ca.Function | None = None
 
-    def equilibrium(self, q: np.ndarray, activation: float | np.ndarray) -> np.ndarray:
-        """Fiber lengths at which every fiber is at rest (force equilibrium) at posture ``q``.
+    def equilibrium(self, q: np.ndarray, activation: float | np.ndarray, qdot: np.ndarray | None = None) -> np.ndarray:
+        """Fiber lengths at force equilibrium at posture ``q``: at rest without ``qdot``; with it,
+        moving as OpenSim's ``equilibrateMuscles`` has them (Thelen2003Muscle's initial
+        equilibrium): the MTU's lengthening speed is shared between tendon and fiber in proportion
+        to their stiffnesses, and the fiber's velocity from force equilibrium must equal its share.
 
-        The fiber velocity falls as the fiber lengthens, so each muscle's root is bisected, all
+        Either condition falls as the fiber lengthens, so each muscle's root is bisected, all
         muscles at once: 100 halvings of [minimum length, 3 optimal lengths].
         """
         nm = len(self.muscles)
@@ -74,7 +78,12 @@ class LoweredPlant:
         hi = np.array([3.0 * self.plant.muscles[m].optimal_fiber_length for m in self.muscles])
         q = np.ascontiguousarray(q, float)
         mid, v = np.zeros(nm), np.zeros(nm)
-        buf, trigger = bind(self.fiber_rates, (q, acts, mid), (v,))  # buf holds the pointers while trigger runs
+        if qdot is None:
+            buf, trigger = bind(self.fiber_rates, (q, acts, mid), (v,))  # buf holds the pointers while trigger runs
+        else:
+            assert self.fiber_mismatch is not None
+            qd = np.ascontiguousarray(qdot, float)
+            buf, trigger = bind(self.fiber_mismatch, (q, qd, acts, mid), (v,))
         for _ in range(100):
             mid[:] = 0.5 * (lo + hi)
             trigger()
@@ -121,7 +130,32 @@ def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: di
     a_v, l_v = ca.SX.sym("a", nm), ca.SX.sym("lce", nm)
     rates = ca.vertcat(*(Thelen(plant.muscles[m]).fiber_velocity(a_v[k], l_v[k], lengths[k]) for k, m in enumerate(muscles)))
     fiber_rates = ca.Function("fiber_rates", [q, a_v, l_v], [rates])
-    return LoweredPlant(plant, dt, pins, step, fiber_rates, tuple(names), tuple(muscles))
+    shares = ca.vertcat(*(fiber_share(Thelen(plant.muscles[m]), a_v[k], l_v[k], lengths[k], speeds[k])
+                          for k, m in enumerate(muscles)))
+    mismatch = ca.Function("fiber_mismatch", [q, qd, a_v, l_v], [rates - shares])
+    return LoweredPlant(plant, dt, pins, step, fiber_rates, tuple(names), tuple(muscles), mismatch)
+
+
+def fiber_share(th: Thelen, a: ca.SX, lce: ca.SX, lmt: ca.SX, vmt: ca.SX) -> ca.SX:
+    """The fiber's share of the MTU lengthening speed ``vmt`` (m/s), as Thelen2003Muscle's initial
+    equilibrium estimates it: tendon and fiber (along the tendon) as springs in series, the
+    tendon taking ``K_fiber / (K_fiber + K_tendon)`` of the speed (all of it when slack), the fiber
+    the rest, divided by cos(pennation). The stiffnesses are taken at the force-velocity
+    multiplier that force equilibrium gives at this state."""
+    m = th.m
+    a_c = ca.fmin(ca.fmax(a, m.minimum_activation), 1.0)
+    lce_c, cos_phi, tl = th.kinematics(lce, lmt)
+    lopt, fiso, tsl = m.optimal_fiber_length, m.max_isometric_force, m.tendon_slack_length
+    x, t = ca.SX.sym("lce"), ca.SX.sym("tl")
+    fal, fpe = th.fal(lce_c / lopt), th.fpe(lce_c / lopt)
+    fv = (th.fse(tl / tsl) / cos_phi - fpe) / ca.fmax(a_c * fal, SIGNIFICANT)  # equilibrium's multiplier
+    h = th.height
+    fm_at = (a_c * th.fal(x / lopt) * fv + th.fpe(x / lopt)) * fiso * ca.sqrt(1.0 - (h / x) ** 2)
+    k_fiber = ca.substitute(ca.jacobian(fm_at, x), x, lce_c) * cos_phi  # d(F_m cos phi)/d(l_ce cos phi)
+    k_tendon = ca.substitute(ca.jacobian(th.fse(t / tsl) * fiso, t), t, tl)
+    split = ca.logic_and(ca.fabs(k_fiber + k_tendon) > SIGNIFICANT, tl > tsl)
+    dtl = ca.if_else(split, k_fiber / (k_fiber + k_tendon) * vmt, vmt)
+    return (vmt - dtl) * cos_phi
 
 
 def sense_function(plant: PlantSpec, pins: dict[str, Pin]) -> ca.Function:

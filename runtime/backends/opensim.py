@@ -127,7 +127,8 @@ class OpenSimBackend(PlantBackend):
     def reset(self, p: np.ndarray, q0: np.ndarray, u0: np.ndarray) -> float:
         a = self.a
         a["p"][:] = p
-        self._call(b"R", np.concatenate([q0, u0, [self.assembly.spec.initial_state.activation]]))
+        init = self.assembly.spec.initial_state
+        self._call(b"R", np.concatenate([q0, u0, [init.activation, float(init.fibers == "moving")]]))
         self.noise[:] = 0.0
         a["prev"][:] = self.assembly.machine.start
         self._trigger()  # the channels at the start fill the delay lines

@@ -297,9 +297,10 @@ class PyBulletBackend(PlantBackend):
         a, lp = self.a, self.assembly.lowered_plant
         a["p"][:] = p
         self.bullet.set_state(q0, u0)
-        act = self.assembly.spec.initial_state.activation  # SCONE's start: equilibrate at 0.05, ...
-        a["muscles"][0::2] = act
-        a["muscles"][1::2] = lp.equilibrium(self.q, act)
+        init = self.assembly.spec.initial_state
+        act, qd = init.activation, (self.qdot if init.fibers == "moving" else None)
+        a["muscles"][0::2] = act  # SCONE's start: equilibrate at 0.05, ...
+        a["muscles"][1::2] = lp.equilibrium(self.q, act, qd)
         _, _, com, _ = (np.array(v).ravel() for v in self.sense(self.q, self.qdot, a["muscles"]))
         # the network's delay lines start filled with the initial sensor values
         a["sensors0"][:] = np.array(self.channels(self.q, self.qdot, a["muscles"])).ravel()
@@ -311,7 +312,7 @@ class PyBulletBackend(PlantBackend):
         self._trigger()
         first = a["exc"][self._first]
         a["muscles"][0::2] = first
-        a["muscles"][1::2] = lp.equilibrium(self.q, first)
+        a["muscles"][1::2] = lp.equilibrium(self.q, first, qd)
         a["prev"][:] = a["stance"]  # the gait state found at the start
         return float(com[1])
 

@@ -11,6 +11,7 @@ initial_state:
   offsets: 0~0.01<-0.5,0.5>        # SCONE initial_state_offset
   exclude: [pelvis_tx, pelvis_ty]  # SCONE initial_state_offset_exclude = "*_tx;*_ty;lumbar*"
   load: 0.5                        # SCONE initial_load
+  fibers: rest   # as the committed results in results/ were optimized; SCONE's start is "moving" (docs/fidelity.md)
 duration: 10
 dt: 0.001
 plant_substeps: 2    # skeleton and contact at 0.5 ms: at 1 ms the contact chatters (docs/fidelity.md)
