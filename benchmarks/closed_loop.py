@@ -1,9 +1,11 @@
 """Cost of the closed loop (network + plant, one compiled step, three PyBullet calls) per step.
 
-Runs the paper's scenario with its published parameters (spinal.par) for 10 s of simulated
-time without stopping at a fall (the cost per step is what is measured; whether it walks is
-reported alongside), with the scenario's plant substeps (2: contact at 0.5 ms) and, side by side
-in the same run, with 1 (1 ms steps). Goal (issue 5): at least 20x real time on one core (10 s in
+Runs the paper's scenario with a solution that walks its 10 s in our plant (the committed
+re-optimization ``results/spinal_stability/generation89_best.par``: 1.17 m/s, no fall; the paper's
+spinal.par falls at 1.4 s, and a fallen model lying on the floor is cheaper to step, which would
+flatter the figure), with the scenario's plant substeps (2: contact at 0.5 ms) and, side by side
+in the same run, with 1 (1 ms steps). A run that falls is still timed to its end but reported
+with ``"walks": false`` and a warning on standard error. Goal (issue 5): at least 20x real time on one core (10 s in
 0.5 s).
 
     python benchmarks/closed_loop.py [--json] [--duration S] [--scenario FILE --params FILE.par]
@@ -39,7 +41,7 @@ def measure(scenario: str, params: str, duration: float, substeps: int | None) -
     rtf = steps * loop.spec.dt / r.wall_time
     return {"plant_substeps": loop.spec.plant_substeps, "simulated_s": round(steps * loop.spec.dt, 3),
             "wall_s": round(r.wall_time, 3), "step_us": round(r.wall_time / steps * 1e6, 1), "realtime_factor": round(rtf, 1),
-            "meets_goal": bool(rtf >= 20.0), "setup_s (build or cache)": round(setup, 2), "fell": r.fell, "fall_time": r.fall_time}
+            "meets_goal": bool(rtf >= 20.0), "setup_s (build or cache)": round(setup, 2), "walks": not r.fell, "fell": r.fell, "fall_time": r.fall_time}
 
 
 def main() -> int:
@@ -47,7 +49,7 @@ def main() -> int:
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--duration", type=float, default=10.0)
     ap.add_argument("--scenario", default=str(ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"))
-    ap.add_argument("--params", default=str(ROOT / "specs" / "params" / "spinal.par"))
+    ap.add_argument("--params", default=str(ROOT / "results" / "spinal_stability" / "generation89_best.par"))
     ap.add_argument("--repeats", type=int, default=3, help="runs per configuration, alternated; the fastest is reported")
     args = ap.parse_args()
     configs = {"scenario": None, "one_substep": 1}  # the scenario as written (2 substeps), and 1 ms steps
@@ -56,9 +58,13 @@ def main() -> int:
         for name, sub in configs.items():
             runs[name].append(measure(args.scenario, args.params, args.duration, sub))
     best = {k: min(v, key=lambda r: r["wall_s"]) for k, v in runs.items()}
+    for k, r in best.items():
+        if r["fell"]:
+            print(f"warning: the {k} run fell at {r['fall_time']:.2f} s: its figure times a fallen model",
+                  file=sys.stderr)
     out = {"goal_realtime_factor": 20.0, **best,
            "note": "the paper's scenario uses 2 plant substeps (contact at 0.5 ms) because at 1 ms the ground "
-                   "force chatters (docs/fidelity.md); compare the fall times"}
+                   "force chatters (docs/fidelity.md)"}
     print(json.dumps(out) if args.json else json.dumps(out, indent=2))
     return 0
 

@@ -350,6 +350,7 @@ class _Builder:
             self.add_node(
                 node, "rhythm", "RG", side, "RG", "CPG", oscillator=cpg.oscillator,
                 omega_parameter=omega, phase_offset_parameter=off, coupling=cpg.coupling, reset=cpg.reset or "",
+                reset_delay=cpg.reset_delay, reset_threshold=cpg.reset_threshold,
                 initial_phase=cpg.initial_phase.get(side, 0.0),
             )
             rgs.append(node)

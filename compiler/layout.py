@@ -27,7 +27,7 @@ import warnings
 from dataclasses import dataclass, field
 
 from compiler.expand import Circuit
-from netspec.registry import EVENTS, GAIT_STATES, RECEPTORS
+from netspec.registry import GAIT_STATES, MACHINE_EVENTS, RECEPTORS
 
 
 @dataclass(frozen=True)
@@ -60,6 +60,9 @@ class NetworkLayout:
     parameters: tuple[str, ...]
     #: per direct-reflex edge (its key): per term (index into sensors, delay line index or -1)
     reflex_input: dict[str, tuple[tuple[int, int], ...]] = field(default_factory=dict)
+    #: per rhythm reset by ``load_onset``: (its leg-load channel, a delay line one step longer than
+    #: the reset delay, so that it holds the delayed load and the step before it)
+    reset_input: dict[str, tuple[int, int]] = field(default_factory=dict)
 
     @property
     def n_x(self) -> int:
@@ -152,7 +155,13 @@ def make_layout(circuit: Circuit, dt: float) -> NetworkLayout:
         if d["action"] == "reflex":
             n_r = steps_of(d["delay"], dt)
             reflex_input[key] = tuple((ch, line(ch, n_r)) for ch in (channel(t.channel) for t in d["terms"]))
-    events = [f"{side}.{ev}" for side in spec.sides.names for ev in EVENTS]
+    reset_input: dict[str, tuple[int, int]] = {}
+    for r in rhythms:
+        d = g.nodes[r]
+        if d["reset"] == "load_onset":
+            ch = channel(f"{d['side']}.leg_load")
+            reset_input[r] = (ch, line(ch, steps_of(d["reset_delay"], dt) + 1))
+    events = [f"{side}.{ev}" for side in spec.sides.names for ev in MACHINE_EVENTS]
     events += [f"{side}.{st}" for side in spec.sides.names for st in GAIT_STATES]
     start = len(neurons) + len(rhythms)
     delay_lines = []
@@ -172,4 +181,5 @@ def make_layout(circuit: Circuit, dt: float) -> NetworkLayout:
         balance_input=balance_input,
         parameters=circuit.parameters.names,
         reflex_input=reflex_input,
+        reset_input=reset_input,
     )

@@ -177,11 +177,22 @@ class _Lowering:
         for r in lay.rhythms:
             advanced = _wrap(phase[r] + dt / 6.0 * (k1[r] + 2 * k2[r] + 2 * k3[r] + k4[r]))
             reset = g.nodes[r]["reset"]
-            if reset:
+            if reset == "load_onset":
+                advanced = ca.if_else(self.load_onset(r), 0.0, advanced)
+            elif reset:
                 event = self.e[lay.event_index(g.nodes[r]["side"], reset)]
                 advanced = ca.if_else(event > 0.5, 0.0, advanced)
             nxt[lay.phase_index(r)] = advanced
         return nxt
+
+    def load_onset(self, rhythm: str) -> ca.SX:
+        """1 when the leg load, ``reset_delay`` late, has just risen through ``reset_threshold``."""
+        ch, line = self.lay.reset_input[rhythm]
+        d = self.lay.delay_lines[line]
+        now = self.s[ch] if d.length == 1 else self.x[d.start + d.length - 2]  # load(t - delay)
+        before = self.x[d.start + d.length - 1]  # load(t - delay - dt)
+        th = self.g.nodes[rhythm]["reset_threshold"]
+        return ca.logic_and(now > th, before <= th)
 
     def excitation(self, y_next: dict[str, ca.SX], inp: _Inputs) -> list[ca.SX]:
         """The motoneurons' outputs after the step, plus balance (eq. 4) and direct reflexes, clamped."""

@@ -45,6 +45,7 @@ class _Rhythm:
     initial_phase: float
     phase_offset: int
     model: Oscillator
+    onset: tuple[int, int, float] | None = None  # load_onset: (channel, delay line, threshold)
 
 class ReferenceNetwork:
     """``init(p, sensors) -> x0`` and ``step(x, sensors, events, p) -> (x_next, excitation, probes)``."""
@@ -107,10 +108,11 @@ class ReferenceNetwork:
         for r in lay.rhythms:
             d = g.nodes[r]
             partners = [lay.phase_index(o) for o in g.successors(r) if g.nodes[o]["kind"] == "rhythm"]
-            reset = lay.event_index(d["side"], d["reset"]) if d["reset"] else -1
+            onset = (*lay.reset_input[r], d["reset_threshold"]) if d["reset"] == "load_onset" else None
+            reset = lay.event_index(d["side"], d["reset"]) if d["reset"] and onset is None else -1
             self.rhythm.append(_Rhythm(lay.phase_index(r), pidx[d["omega_parameter"]], d["coupling"], partners,
                                        reset, d["initial_phase"], pidx[d["phase_offset_parameter"]],
-                                       OSCILLATORS.get(d["oscillator"], None, "cpg.oscillator")))
+                                       OSCILLATORS.get(d["oscillator"], None, "cpg.oscillator"), onset))
         self.balance_targets = {b[0] for b in self.balance}
 
     # -------------------------------------------------------------------------
@@ -189,7 +191,13 @@ class ReferenceNetwork:
         for r in self.rhythm:
             ix, strike = r.index, r.reset
             new = ph0[ix] + self.dt / 6.0 * (k1[ix] + 2 * k2[ix] + 2 * k3[ix] + k4[ix])
-            x_next[ix] = 0.0 if strike >= 0 and e[strike] > 0.5 else new - TWO_PI * math.floor(new / TWO_PI)
+            hit = strike >= 0 and e[strike] > 0.5
+            if r.onset is not None:  # the delayed leg load rising through the threshold (see lower.py)
+                ch, line, th = r.onset
+                dl = lay.delay_lines[line]
+                now = s[ch] if dl.length == 1 else x[dl.start + dl.length - 2]
+                hit = now > th and x[dl.start + dl.length - 1] <= th
+            x_next[ix] = 0.0 if hit else new - TWO_PI * math.floor(new / TWO_PI)
         for dl in lay.delay_lines:
             x_next[dl.start] = s[dl.channel]
             x_next[dl.start + 1:dl.start + dl.length] = x[dl.start:dl.start + dl.length - 1]

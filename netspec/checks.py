@@ -598,6 +598,28 @@ def reset_event_registered(ctx: Context) -> Iterator[Diagnostic]:
                          ctx.where("cpg", "reset"), allowed_list(EVENTS))
 
 
+def reset_options_used(ctx: Context) -> Iterator[Diagnostic]:
+    """``cpg.reset_delay`` and ``cpg.reset_threshold`` are given only with ``reset: load_onset``,
+    the one event that reads them (``bad-value``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        cpg:
+          reset: heel_strike
+          reset_delay: 0.05
+    """
+    cpg = ctx.spec.cpg
+    if cpg is None or cpg.reset == "load_onset":
+        return
+    for key in ("reset_delay", "reset_threshold"):
+        if key in cpg.model_fields_set:
+            yield Diagnostic("bad-value", f"cpg.{key} is read only by reset: load_onset (this CPG resets on "
+                             f"{cpg.reset or 'nothing'}): it would be ignored", ctx.where("cpg", key, key=True),
+                             "reset: load_onset with it, or no " + key)
+
+
 def pattern_shapes_registered(ctx: Context) -> Iterator[Diagnostic]:
     """Each CPG pattern's ``shape`` is a registered pattern shape (``bad-value``).
 
@@ -781,6 +803,7 @@ CHECKERS: list[Checker] = [
     # registered names
     oscillator_registered,
     reset_event_registered,
+    reset_options_used,
     pattern_shapes_registered,
     balance_signal_registered,
     gait_machine_registered,

@@ -149,6 +149,9 @@ class CPG(Strict):
     omega: PriorField = Field(description="angular frequency (rad/s) prior")
     coupling: float = Field(ge=0, description="coupling constant gamma (rad/s)")
     reset: str | None = Field("heel_strike", description="event that resets a leg's phase to 0")
+    reset_delay: float = Field(0.0, ge=0, description="s; reset load_onset: the leg load is seen this much later "
+                               "(the paper's SCONE fork: 0.05)")
+    reset_threshold: float = Field(0.1, gt=0, description="body weights; reset load_onset: the load the onset crosses")
     initial_phase: dict[Name, float] = Field(description="side name -> initial phase in rad")
     phase_offset: PriorField = Field(description="prior of the free offset on each initial phase")
     patterns: dict[Name, Pattern] = Field(min_length=1)

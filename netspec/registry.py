@@ -187,7 +187,12 @@ EVENTS: dict[str, str] = {
                    "machine scone: it enters EarlyStance from Swing or Landing)",
     "toe_off": "the leg leaves stance (machine load: its vertical ground force falls through the threshold; "
                "machine scone: it enters Swing)",
+    "load_onset": "the leg load (|contact force| / body weight, as SCONE's LegLoadSensor), seen cpg.reset_delay "
+                  "late, rises through cpg.reset_threshold, whatever the gait state (the paper's SCONE fork's "
+                  "PhaseOscillator: 50 ms, 0.1)",
 }
+#: The events a gait machine emits (the others are computed by the network from its own signals).
+MACHINE_EVENTS: tuple[str, ...] = ("heel_strike", "toe_off")
 
 @dataclass(frozen=True)
 class BodySignal:

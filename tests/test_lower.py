@@ -14,6 +14,7 @@ from compiler.batch import imitation_function, rollout_function
 from compiler.build import build
 from compiler.lower import lower
 from compiler.reference import ReferenceNetwork
+from netspec.errors import SpecError
 
 DT = 0.001
 
@@ -431,3 +432,46 @@ def test_imitation_gradient_matches_finite_differences(paper_net):
         assert abs(g[i]) > 1e-6, c.parameters.names[i]  # every checked path is active
         assert g[i] == pytest.approx(fd, rel=1e-4, abs=1e-6), c.parameters.names[i]
     assert np.count_nonzero(g) > 100
+
+
+# ---------------------------------------------------------------- the fork's reset: delayed load onset
+ONSET = OSC.replace("COUPLING", "0.0").replace("  initial_phase:", "  reset: load_onset\n  reset_delay: 0.005\n"
+                                                "  reset_threshold: 0.1\n  initial_phase:")
+
+
+def test_load_onset_resets_the_phase_the_delay_after_the_load_rises(tmp_path):
+    """The leg load crosses 0.1 upward at step 10: the phase resets at the step that sees it 5 ms
+    late (step 15) and at no other; a machine heel strike does nothing to it."""
+    c = circuit_from(tmp_path, ONSET)
+    net = compiled(c, tmp_path)
+    lay = net.layout
+    ch = lay.sensors.index("right.leg_load")
+    sf = net.stepper()
+    p = c.parameters.values()
+    s = np.zeros(len(lay.sensors))
+    sf.reset(p, s)
+    ix = lay.phase_index("cpg_r.RG")
+    resets = []
+    for k in range(40):
+        s[ch] = 0.5 if k >= 10 else 0.05
+        sf.sensors[:] = s
+        sf.events[:] = 0.0
+        sf.events[lay.event_index("right", "heel_strike")] = 1.0 if k == 3 else 0.0
+        before = float(sf.x[ix])
+        sf.step()
+        if sf.x[ix] == 0.0 and before != 0.0:
+            resets.append(k)
+    assert resets == [15]
+
+
+def test_load_onset_parity_with_the_reference(tmp_path):
+    c = circuit_from(tmp_path, ONSET)
+    assert run_both(c, compiled(c, tmp_path), steps=2000) < 1e-9
+
+
+def test_reset_options_without_load_onset_are_refused(tmp_path):
+    text = OSC.replace("COUPLING", "1.0").replace("  initial_phase:", "  reset_delay: 0.05\n  initial_phase:")
+    with pytest.raises(SpecError) as err:
+        circuit_from(tmp_path, text)
+    (d,) = [d for d in err.value.diagnostics if "reset_delay" in d.message]
+    assert d.location is not None and d.location.line > 0 and "load_onset" in d.allowed

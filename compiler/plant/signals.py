@@ -68,10 +68,13 @@ def network_inputs(plant: PlantSpec, lay: NetworkLayout, sides: Mapping[str, Sid
             chan.append(q[coordinate] if signal == "angle" else qd[coordinate])
         elif signal == "foot_contact_force_norm":
             chan.append(grf[vertical_grf(foot[head])] / weight)
+        elif signal == "leg_load" and head in foot:  # SCONE's LegLoadSensor: |contact force| / BW
+            k = foot[head]
+            chan.append(ca.sqrt(grf[2 * k] ** 2 + grf[2 * k + 1] ** 2) / weight)
         else:
             raise SpecError([Diagnostic("bad-value", f"the plant has no signal for the network's sensor channel {name}",
                                         Location(where), "muscle signals of the plant's muscles, "
-                                        f"{', '.join(BALANCE_SIGNALS)} (angle, rate), foot contact")])
+                                        f"{', '.join(BALANCE_SIGNALS)} (angle, rate), foot contact, leg load")])
     ev = [ca.SX(0)] * len(lay.events)
     tr = machine.transition(q, grf, [foot[s] for s in sides], weight, prev, p)
     for i, s in enumerate(sides):
