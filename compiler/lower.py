@@ -12,7 +12,8 @@ Integration scheme (one step, inputs held over the step):
   tests compare with ``I (1 - exp(-t/tau))`` to rounding), stable for any ``dt``, and costs one
   multiply-add; ``u`` is computed from every neuron's output at the start of the step;
 - oscillator phases: one classical Runge-Kutta 4 step of eq. 6, then wrapped to [0, 2 pi); the
-  CPG's reset event (a heel strike) in the step sets the leg's phase to 0 (eq. 7); with more
+  CPG's reset event (a heel strike from the gait machine, or ``load_onset``: the leg load read
+  from a delay line rising through its threshold) in the step sets the leg's phase to 0 (eq. 7); with more
   than two sides each oscillator is coupled to every other one;
 - delays: shift registers in the state, one slot per control step, so the function is pure.
 
