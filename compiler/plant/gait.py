@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from compiler.plant.layout import vertical_grf
+from compiler.plant.layout import leg_load, vertical_grf
 from netspec.plant import PlantSpec
 from netspec.registry import GAIT_MACHINES, GAIT_STATES
 
@@ -196,10 +196,7 @@ class SconeMachine:
              ) -> tuple[list[ca.SX], list[ca.SX]]:
         """(new state per side, leg load per side) at plant state ``q`` with ground forces ``grf``
         (per foot x, y; ``foot_index`` gives each side's foot)."""
-        load = []
-        for k in foot_index:
-            fx, fy = grf[2 * k], grf[2 * k + 1]
-            load.append((ca.sqrt(fx * fx + fy * fy) if self.load == "magnitude" else fy) / weight)
+        load = [leg_load(grf, k, weight, self.load) for k in foot_index]
         pos = self.positions(q)
         new = scone_transitions([prev[i] for i in range(len(foot_index))], load, [pos[i] for i in range(len(foot_index))],
                                 self.threshold_values(p), list(self.leg_lengths))

@@ -12,6 +12,10 @@
 
 from __future__ import annotations
 
+from typing import Any
+
+import casadi as ca
+
 #: the muscle signals a plant reports, in their order within a muscle's three sensor entries
 MUSCLE_SIGNALS: tuple[str, ...] = ("fiber_velocity_norm", "fiber_length_norm", "tendon_force_norm")
 
@@ -41,3 +45,10 @@ def foot_index(suffix: str) -> int:
 def vertical_grf(foot: int) -> int:
     """Index in ``grf`` of a foot's vertical force."""
     return 2 * foot + 1
+
+
+def leg_load(grf: Any, foot: int, weight: float, kind: str = "magnitude") -> Any:
+    """A foot's load in body weights from ``grf`` (per foot x, y): the force's magnitude, as SCONE's
+    LegLoadSensor (``kind="magnitude"``), or its vertical component (``"vertical"``)."""
+    fx, fy = grf[2 * foot], grf[vertical_grf(foot)]
+    return (ca.sqrt(fx * fx + fy * fy) if kind == "magnitude" else fy) / weight

@@ -15,7 +15,13 @@ import casadi as ca
 
 from compiler.layout import NetworkLayout
 from compiler.plant.gait import GaitMachine
-from compiler.plant.layout import MUSCLE_SIGNALS, foot_index, muscle_sensor_index, vertical_grf
+from compiler.plant.layout import (
+    MUSCLE_SIGNALS,
+    foot_index,
+    leg_load,
+    muscle_sensor_index,
+    vertical_grf,
+)
 from netspec.errors import Diagnostic, Location, SpecError
 from netspec.models import Side
 from netspec.plant import PlantSpec
@@ -69,8 +75,7 @@ def network_inputs(plant: PlantSpec, lay: NetworkLayout, sides: Mapping[str, Sid
         elif signal == "foot_contact_force_norm":
             chan.append(grf[vertical_grf(foot[head])] / weight)
         elif signal == "leg_load" and head in foot:  # SCONE's LegLoadSensor: |contact force| / BW
-            k = foot[head]
-            chan.append(ca.sqrt(grf[2 * k] ** 2 + grf[2 * k + 1] ** 2) / weight)
+            chan.append(leg_load(grf, foot[head], weight))
         else:
             raise SpecError([Diagnostic("bad-value", f"the plant has no signal for the network's sensor channel {name}",
                                         Location(where), "muscle signals of the plant's muscles, "

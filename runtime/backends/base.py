@@ -62,6 +62,9 @@ class PlantBackend(ABC):
         self.build_backend = ""
 
     view: View
+    #: the arrays bound to the compiled step (kept alive for its buffers); ``a["x"]`` is the
+    #: network's state (neurons, phases, delay lines)
+    a: dict[str, np.ndarray]
 
     @abstractmethod
     def reset(self, p: np.ndarray, q0: np.ndarray, u0: np.ndarray) -> float:
@@ -84,8 +87,8 @@ class PlantBackend(ABC):
         """Take the network's and muscles' updates; integrate the plant over one control step."""
 
     def network_finite(self) -> bool:
-        """Whether the network's current state is finite."""
-        return bool(np.isfinite(self.view.neurons.sum()))
+        """Whether the network's current state (neurons, phases, delay lines) is finite."""
+        return bool(np.isfinite(self.a["x"].sum()))
 
     @abstractmethod
     def close(self) -> None:

@@ -145,9 +145,6 @@ class OpenSimBackend(PlantBackend):
     def finite(self) -> bool:
         return bool(np.isfinite(self.r.sum()) and np.isfinite(self.a["x_next"].sum()))
 
-    def network_finite(self) -> bool:
-        return bool(np.isfinite(self.a["x"].sum()))
-
     def advance(self) -> None:
         a = self.a
         np.copyto(a["x"], a["x_next"])

@@ -325,9 +325,6 @@ class PyBulletBackend(PlantBackend):
         # a NaN can hide in the network (the excitation clamp swallows it): check the sums
         return bool(np.isfinite(a["tau"].sum()) and np.isfinite(a["muscles_next"].sum()) and np.isfinite(a["x_next"].sum()))
 
-    def network_finite(self) -> bool:
-        return bool(np.isfinite(self.a["x"].sum()))
-
     def advance(self) -> None:
         a = self.a
         np.copyto(a["x"], a["x_next"])
