@@ -58,10 +58,11 @@ class LoweredPlant:
     dt: float
     pins: dict[str, Pin]
     step: ca.Function
-    fiber_rates: ca.Function
+    #: ``(q, qdot, a, lce) ->`` each fiber's velocity from force equilibrium minus its share of the
+    #: MTU's lengthening speed (:func:`fiber_share`); its root is the fiber's equilibrium
+    fiber_mismatch: ca.Function
     coordinates: tuple[str, ...]
     muscles: tuple[str, ...]
-    fiber_mismatch: ca.Function | None = None
 
     def equilibrium(self, q: np.ndarray, activation: float | np.ndarray, qdot: np.ndarray | None = None) -> np.ndarray:
         """Fiber lengths at force equilibrium at posture ``q``: at rest without ``qdot``; with it,
@@ -77,13 +78,9 @@ class LoweredPlant:
         lo = np.array([Thelen(self.plant.muscles[m]).min_fiber_length for m in self.muscles])
         hi = np.array([3.0 * self.plant.muscles[m].optimal_fiber_length for m in self.muscles])
         q = np.ascontiguousarray(q, float)
+        qd = np.zeros(len(q)) if qdot is None else np.ascontiguousarray(qdot, float)  # at rest: no share to take
         mid, v = np.zeros(nm), np.zeros(nm)
-        if qdot is None:
-            buf, trigger = bind(self.fiber_rates, (q, acts, mid), (v,))  # buf holds the pointers while trigger runs
-        else:
-            assert self.fiber_mismatch is not None
-            qd = np.ascontiguousarray(qdot, float)
-            buf, trigger = bind(self.fiber_mismatch, (q, qd, acts, mid), (v,))
+        buf, trigger = bind(self.fiber_mismatch, (q, qd, acts, mid), (v,))  # buf holds the pointers while trigger runs
         for _ in range(100):
             mid[:] = 0.5 * (lo + hi)
             trigger()
@@ -126,14 +123,13 @@ def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: di
     step = ca.Function("plant_step", [q, qd, ms, u],
                        [tau, ca.vertcat(*nxt), ca.vertcat(*sensors), ca.vertcat(*(grf[f] for f in FEET)), tau_muscles],
                        ["q", "qdot", "muscles", "excitation"], ["tau", "muscles_next", "sensors", "grf", "tau_muscles"])
-    # every fiber's velocity at rest (qdot = 0), for the equilibrium
+    # every fiber's velocity from force equilibrium against its share of the MTU speed, for the equilibrium
     a_v, l_v = ca.SX.sym("a", nm), ca.SX.sym("lce", nm)
-    rates = ca.vertcat(*(Thelen(plant.muscles[m]).fiber_velocity(a_v[k], l_v[k], lengths[k]) for k, m in enumerate(muscles)))
-    fiber_rates = ca.Function("fiber_rates", [q, a_v, l_v], [rates])
-    shares = ca.vertcat(*(fiber_share(Thelen(plant.muscles[m]), a_v[k], l_v[k], lengths[k], speeds[k])
-                          for k, m in enumerate(muscles)))
+    ths = [Thelen(plant.muscles[m]) for m in muscles]
+    rates = ca.vertcat(*(th.fiber_velocity(a_v[k], l_v[k], lengths[k]) for k, th in enumerate(ths)))
+    shares = ca.vertcat(*(fiber_share(th, a_v[k], l_v[k], lengths[k], speeds[k]) for k, th in enumerate(ths)))
     mismatch = ca.Function("fiber_mismatch", [q, qd, a_v, l_v], [rates - shares])
-    return LoweredPlant(plant, dt, pins, step, fiber_rates, tuple(names), tuple(muscles), mismatch)
+    return LoweredPlant(plant, dt, pins, step, mismatch, tuple(names), tuple(muscles))
 
 
 def fiber_share(th: Thelen, a: ca.SX, lce: ca.SX, lmt: ca.SX, vmt: ca.SX) -> ca.SX:
