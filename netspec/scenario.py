@@ -155,7 +155,14 @@ class ScenarioSpec(Strict):
     initial_state: InitialState
     duration: float = Field(10.0, gt=0, description="s")
     dt: float = Field(0.001, gt=0, description="control step, s")
-    muscle_substeps: int = Field(1, ge=1)
+    muscle_substeps: int = Field(4, ge=1, description="muscle steps per control step (4 trapezoidal ones: every "
+                                 "tendon force within 0.1 % of Fmax of OpenSim's under full excitation pulses)")
+    muscle_scheme: Literal["trapezoidal", "euler"] = Field(
+        "trapezoidal", description="muscle integration: trapezoidal (linearly implicit, second order) or euler "
+        "(linearly implicit, first order: what the results optimized before 2026-12-15 used, with 1 substep)")
+    custom_joints: Literal["exact", "pinned"] = Field(
+        "exact", description="the knees: exact (the tibia translates on the femur as the model's splines say, in every "
+        "backend) or pinned (a fixed axis fitted by least squares, as the results optimized before 2026-12-15 were)")
     plant_substeps: int = Field(1, ge=1, description="skeleton and contact steps per control step (contact "
                                 "forces recomputed each; muscles and network once per control step)")
     fall_height: float = Field(0.85, gt=0, lt=1, description="a fall: COM height below this fraction of its start")

@@ -23,7 +23,7 @@ from compiler.lower import LoweredNetwork, lower
 from compiler.params import Parameter, ParameterTable
 from compiler.plant.gait import GaitMachine, gait_machine
 from compiler.plant.signals import PlantSignals, network_inputs
-from compiler.plant.step import LoweredPlant, lower_plant
+from compiler.plant.step import LoweredPlant, default_pins, lower_plant
 from netspec.errors import Diagnostic, Location, SpecError
 from netspec.plant import PlantSpec, load_plant
 from netspec.priors import Prior
@@ -132,7 +132,8 @@ def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None
     plant = load_plant(base / spec.plant)
     circuit = compile_spec(base / spec.network)
     network = lower(circuit, spec.dt)
-    lp = lower_plant(plant, spec.dt, spec.muscle_substeps)
+    lp = lower_plant(plant, spec.dt, spec.muscle_substeps, default_pins(plant) if spec.custom_joints == "pinned" else {},
+                     spec.muscle_scheme)
     lay = network.layout
     missing = [m for m in lp.muscles if m not in lay.muscles]
     if missing:

@@ -159,10 +159,9 @@ def _stick_figure(plant, q, t, frames, plt, FuncAnimation, PillowWriter) -> str:
     import casadi as ca
 
     from compiler.plant.geometry import Kinematics
-    from compiler.plant.step import default_pins
 
     qs = ca.SX.sym("q", len(plant.coordinates))
-    kin = Kinematics(plant, qs, default_pins(plant))
+    kin = Kinematics(plant, qs)  # the model's own knee (a pinned run's figure is off by 1 mm at most)
     chains = [["torso", "pelvis", "femur_r", "tibia_r", "talus_r", "calcn_r", "toes_r"],
               ["pelvis", "femur_l", "tibia_l", "talus_l", "calcn_l", "toes_l"]]
     bodies = sorted({b for c in chains for b in c if b in kin.frames})

@@ -2,14 +2,16 @@
 
 1. Instantaneous: tendon force and fiber velocity at random (activation, fiber length, tendon
    strain) states of every muscle, the MTU length and speed taken from OpenSim itself.
-2. Dynamic: one muscle on a prescribed MTU length trajectory (a 1.5 Hz, 1 cm oscillation)
-   driven by an excitation pulse train for 1 s, our linearly implicit 1 ms step against
-   OpenSim's variable-step integration (accuracy 1e-8).
+2. Dynamic: each muscle on a prescribed MTU length trajectory (a 1.5 Hz, 1 cm oscillation)
+   driven by a pulse train of full excitation steps (1.0 for 80 ms every 200 ms, 0.01 between)
+   for 1 s, our 1 ms step (each scheme of ``muscle_step``, 1 to 16 substeps) against OpenSim's
+   variable-step integration (accuracy 1e-10); the maximum and RMS tendon-force error of every
+   muscle, in % of its Fmax (the left and right muscles are the same: the right ones are run).
 
 OpenSim's own defaults differ from the paper's OpenSim 3.3 ones (Flen): the OpenSim side gets
 the plant spec's values, so both sides run the same constants.
 
-    python scripts/muscle_parity.py [--json] [--states N] [--muscle NAME]
+    python scripts/muscle_parity.py [--json] [--states N] [--muscle NAME ...] [--substeps N ...]
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from compiler.plant.geometry import geometry_function  # noqa: E402
-from compiler.plant.muscle import Thelen, muscle_step  # noqa: E402
+from compiler.plant.muscle import MUSCLE_SCHEMES, Thelen, muscle_step  # noqa: E402
 from netspec.plant import PlantSpec, load_plant  # noqa: E402
 from runtime.opensim_ref import run  # noqa: E402
 
@@ -70,19 +72,21 @@ def state_parity(plant: PlantSpec, model: Path, n: int = 360, seed: int = 0) -> 
             "fiber_velocity_max_error_pct_vmax": float(np.max(velocity) * 100)}
 
 
-def pulse_parity(plant: PlantSpec, muscle: str = "soleus_r", substeps: tuple[int, ...] = (1, 2, 4), dt: float = 0.001) -> dict:
+def pulse_parity(plant: PlantSpec, muscle: str = "soleus_r", substeps: tuple[int, ...] = (1, 2, 4, 8, 16), dt: float = 0.001,
+                 accuracy: float = 1e-10, schemes: tuple[str, ...] = MUSCLE_SCHEMES) -> dict:
     m = plant.muscles[muscle]
     t = np.arange(0.0, 1.0 + 1e-9, 0.01)
     nominal = m.tendon_slack_length + m.optimal_fiber_length * math.cos(m.pennation_angle_at_optimal)
     length = nominal + 0.01 * np.sin(2 * np.pi * 1.5 * t)
-    excitation = np.where((t % 0.2) < 0.08, 0.9, 0.02)  # 80 ms pulses every 200 ms
+    excitation = np.where((t % 0.2) < 0.08, 1.0, 0.01)  # full steps: 80 ms pulses every 200 ms
     ref = run({"task": "muscle_pulse", "muscle": {k: getattr(m, k) for k in PROPS}, "times": t.tolist(),
-               "length": length.tolist(), "excitation": excitation.tolist(), "dt": dt, "initial_activation": 0.02})["values"]
+               "length": length.tolist(), "excitation": excitation.tolist(), "dt": dt, "initial_activation": 0.01,
+               "accuracy": accuracy})["values"]
     th = Thelen(m)
     a, lce, lmt, vmt, u = (ca.SX.sym(n) for n in ("a", "lce", "lmt", "vmt", "u"))
-    out = {"muscle": muscle, "duration_s": 1.0, "dt": dt}
-    for sub in substeps:
-        an, ln = muscle_step(th, a, lce, lmt, vmt, u, dt, sub)
+    out = {"muscle": muscle, "duration_s": 1.0, "dt": dt, "opensim_accuracy": accuracy}
+    for scheme, sub in ((s, n) for s in schemes for n in substeps):
+        an, ln = muscle_step(th, a, lce, lmt, vmt, u, dt, sub, scheme)
         f = ca.Function("f", [a, lce, lmt, vmt, u], [an, ln, th.tendon_force(ln, lmt + vmt * dt)])
         act, fib, forces = ref[0, 4], ref[0, 3], [ref[0, 2]]
         for k in range(len(ref) - 1):
@@ -90,7 +94,7 @@ def pulse_parity(plant: PlantSpec, muscle: str = "soleus_r", substeps: tuple[int
             act, fib, fk = (float(v) for v in f(act, fib, ref[k, 1], (ref[k + 1, 1] - ref[k, 1]) / dt, e))
             forces.append(fk)
         err = np.asarray(forces) - ref[:, 2]
-        out[f"substeps_{sub}"] = {"rms_error_pct_fmax": float(np.sqrt(np.mean(err**2)) / m.max_isometric_force * 100),
+        out[f"{scheme}_{sub}"] = {"rms_error_pct_fmax": float(np.sqrt(np.mean(err**2)) / m.max_isometric_force * 100),
                                   "max_error_pct_fmax": float(np.abs(err).max() / m.max_isometric_force * 100)}
     return out
 
@@ -99,10 +103,15 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--states", type=int, default=360)
-    ap.add_argument("--muscle", default="soleus_r")
+    ap.add_argument("--muscle", nargs="*", help="muscles for the pulse train (default: every right-side muscle)")
+    ap.add_argument("--substeps", nargs="*", type=int, default=[1, 2, 4, 8, 16])
     args = ap.parse_args()
     plant = load_plant(PLANT)
-    out = {"instantaneous": state_parity(plant, MODEL, args.states), "pulse_train": pulse_parity(plant, args.muscle)}
+    muscles = args.muscle or [m for m in plant.muscles if m.endswith("_r")]
+    pulses = [pulse_parity(plant, m, tuple(args.substeps)) for m in muscles]
+    worst = {f"{c}_{s}": max(p[f"{c}_{s}"]["max_error_pct_fmax"] for p in pulses) for c in MUSCLE_SCHEMES for s in args.substeps}
+    out = {"instantaneous": state_parity(plant, MODEL, args.states), "pulse_train": pulses,
+           "pulse_train_worst_max_error_pct_fmax": worst}
     print(json.dumps(out, indent=None if args.json else 2))
     return 0
 

@@ -16,11 +16,14 @@ def run(script: str, *args: str) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def test_closed_loop_benchmark_reports_both_step_settings():
+def test_closed_loop_benchmark_reports_the_exact_and_the_pinned_plant():
     r = run("closed_loop.py", "--duration", "0.2", "--repeats", "1")
-    assert r["scenario"]["plant_substeps"] == 2 and r["one_substep"]["plant_substeps"] == 1
-    for k in ("scenario", "one_substep"):
+    assert r["exact"]["custom_joints"] == "exact" and r["exact"]["muscle"] == "4 trapezoidal"
+    assert r["pinned"]["custom_joints"] == "pinned" and r["pinned"]["muscle"] == "1 euler"
+    assert r["exact"]["plant_substeps"] == 2 and r["exact_one_substep"]["plant_substeps"] == 1
+    for k in ("exact", "pinned", "exact_one_substep"):
         assert r[k]["simulated_s"] == 0.2 and r[k]["wall_s"] > 0 and r[k]["realtime_factor"] > 0
+    assert r["exact_over_pinned_wall"] > 0
 
 
 def test_optimizer_throughput_benchmark_reports_its_figures():

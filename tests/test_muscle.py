@@ -81,9 +81,19 @@ def test_instantaneous_parity_with_opensim(plant):
 
 @needs_opensim
 def test_pulse_train_parity_with_opensim(plant):
+    """Every muscle under full excitation pulses, stepped as the scenarios step it (1 ms, 4
+    trapezoidal substeps): the largest tendon-force error within 0.5 % of Fmax of OpenSim 4.6 at
+    accuracy 1e-10; the schemes converge at their orders (trapezoidal 2, Euler 1)."""
     sys.path.insert(0, str(ROOT / "scripts"))
     from muscle_parity import pulse_parity
 
-    out = pulse_parity(plant, "soleus_r", substeps=(1, 2))
-    assert out["substeps_1"]["rms_error_pct_fmax"] <= 1.0
-    assert out["substeps_2"]["rms_error_pct_fmax"] < out["substeps_1"]["rms_error_pct_fmax"]
+    from netspec.scenario import ScenarioSpec
+
+    fields = ScenarioSpec.model_fields
+    default = (fields["muscle_scheme"].default, fields["muscle_substeps"].default)
+    assert default == ("trapezoidal", 4)
+    for name in (m for m in plant.muscles if m.endswith("_r")):
+        out = pulse_parity(plant, name, substeps=(2, 4, 8))
+        assert out["trapezoidal_4"]["max_error_pct_fmax"] <= 0.5, name
+        assert out["trapezoidal_4"]["max_error_pct_fmax"] < 0.35 * out["trapezoidal_2"]["max_error_pct_fmax"], name
+        assert out["euler_8"]["max_error_pct_fmax"] > 0.35 * out["euler_4"]["max_error_pct_fmax"], name

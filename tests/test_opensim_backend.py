@@ -42,15 +42,16 @@ def test_the_referee_closes_the_loop_through_opensim(runs):
 
 
 def test_both_backends_start_alike_and_stay_close(runs):
-    """Same start, same network: over 0.1 s the plants agree to a few mm and degrees (the pin knee
-    and the start's fiber velocities differ: docs/fidelity.md)."""
+    """Same start, same network: over 0.3 s the plants agree to 0.3 mm and 0.7 deg (the exact knee
+    and 4 trapezoidal muscle steps; the pinned knee with one Euler muscle step parted by 3.2 mm and
+    5.2 deg: docs/fidelity.md)."""
     a, b = runs["opensim"], runs["pybullet"]
     np.testing.assert_allclose(a.q[0], b.q[0], atol=1e-9)  # one start for both
-    k = 100
-    names = ["pelvis_tilt", "pelvis_tx", "pelvis_ty", "hip_flexion_r", "knee_angle_r", "ankle_angle_r"]
-    err = np.abs(a.q[:k] - b.q[:k]).max(axis=0)
-    assert err[2] < 0.01  # pelvis height, m
-    assert np.degrees(err[[0, 3, 4, 5]]).max() < 5.0, dict(zip(names, err, strict=False))
+    names = ["pelvis_tilt", "pelvis_tx", "pelvis_ty", "hip_flexion_r", "knee_angle_r", "ankle_angle_r", "hip_flexion_l",
+             "knee_angle_l", "ankle_angle_l"]
+    err = np.abs(a.q - b.q).max(axis=0)
+    assert err[2] < 5e-4  # pelvis height, m
+    assert np.degrees(err[[0, 3, 4, 5, 6, 7, 8]]).max() < 1.0, dict(zip(names, np.degrees(err), strict=False))
 
 
 def test_both_backends_start_with_the_fibers_moving(runs):
@@ -62,7 +63,7 @@ def test_both_backends_start_with_the_fibers_moving(runs):
     from runtime.closed_loop import ClosedLoop
 
     a, b = runs["opensim"], runs["pybullet"]
-    assert np.abs(a.fiber_length[0] - b.fiber_length[0]).max() < 2e-3  # m; the pin knee's geometry differs
+    assert np.abs(a.fiber_length[0] - b.fiber_length[0]).max() < 1e-5  # m
     spec, _ = load_scenario(SCENARIO)
     rest = {"initial_state": {**spec.initial_state.model_dump(), "fibers": "rest"}}
     loop = ClosedLoop(SCENARIO, backend="opensim", overrides=rest)
@@ -88,3 +89,31 @@ def test_unknown_backend_exits_2(tmp_path, capsys):
     assert main(["simulate", str(SCENARIO), "--out", str(tmp_path), "--backend", "opensimm"]) == 2
     assert "did you mean 'opensim'" in capsys.readouterr().err
     assert not any(tmp_path.iterdir())
+
+
+def test_a_pinned_scenario_runs_the_pinned_model_on_the_referee(tmp_path):
+    """``custom_joints: pinned`` on the referee: a copy of the model whose knee translations are
+    the pin's, whose geometry is our pinned kinematics' (body origins and MTU lengths to 1e-6 m
+    at random postures), so that the referee can show what the pin alone changes."""
+    from compiler.plant.geometry import geometry_function
+    from compiler.plant.step import default_pins
+    from netspec.plant import load_plant
+    from runtime.backends.opensim import pinned_model
+    from runtime.opensim_ref import run
+
+    plant = load_plant(ROOT / "specs" / "plants" / "gait9dof18musc.yaml")
+    pins = default_pins(plant)
+    model = pinned_model(MODEL, pins, tmp_path / "pinned.osim")
+    rng = np.random.default_rng(0)
+    postures = [[c.default if c.locked else rng.uniform(*c.range) for c in plant.coordinates.values()] for _ in range(20)]
+    ref = run({"task": "geometry", "model": str(model), "coordinates": list(plant.coordinates), "postures": postures})
+    ours = geometry_function(plant, pins)
+    bodies = list(plant.bodies)
+    for k, q in enumerate(postures):
+        lengths, _, origins = (np.array(v) for v in ours(q))
+        order = [list(ref["muscles"]).index(m) for m in plant.muscles]
+        assert np.abs(lengths.ravel() - ref["lengths"][k, order]).max() < 1e-6
+        named = [i for i, b in enumerate(bodies) if b in list(ref["bodies"])]  # OpenSim 4 lists ground apart
+        rows = [list(ref["bodies"]).index(bodies[i]) for i in named]
+        assert len(named) == len(bodies) - 1
+        assert np.abs(origins[named] - ref["body_positions"][k, rows]).max() < 1e-6

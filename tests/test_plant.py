@@ -26,9 +26,10 @@ def plant():
     return load_plant(PLANT)
 
 
-@pytest.fixture(scope="module")
-def pins(plant):
-    return default_pins(plant)
+@pytest.fixture(scope="module", params=["exact", "pinned"])
+def pins(plant, request):
+    """The skeleton's knee: the model's own (no pins) or the least-squares pin."""
+    return {} if request.param == "exact" else default_pins(plant)
 
 
 def test_bullet_skeleton_matches_the_kinematics(plant, pins):
@@ -40,6 +41,8 @@ def test_bullet_skeleton_matches_the_kinematics(plant, pins):
         q = ca.SX.sym("q", len(names))
         kin = Kinematics(plant, q, pins)
         bodies = ["pelvis", "femur_r", "talus_r", "calcn_r", "toes_r", "femur_l", "talus_l", "toes_l", "torso"]
+        if not pins:  # the exact knee's tibia link sits at the body's origin (a pin's, on its axis)
+            bodies += ["tibia_r", "tibia_l"]
         f = ca.Function("o", [q], [ca.horzcat(*[kin.frames[b].o for b in bodies]).T])
         rng = np.random.default_rng(1)
         for _ in range(10):
@@ -147,34 +150,101 @@ def test_moving_fiber_equilibrium_matches_opensims_equilibrate_muscles(plant, ac
     assert np.abs(rest - ref["fiber_lengths"]).max() > 1e-3  # the speeds matter: at rest up to 2-2.5 mm off
 
 
-def test_bullet_mass_matrix_matches_the_lagrangian(plant, pins):
-    """M(q) = sum over bodies of m Jv^T Jv + Jw^T I Jw (COM Jacobians, inertia about the COM)
-    from the CasADi kinematics, against PyBullet's, at random postures."""
-    import pybullet as pb
-
+def _lagrangian(plant, pins):
+    """``(M(q), tau - bias(q, qdot))`` of the spline-knee (or pinned) skeleton from the CasADi
+    kinematics: M = sum over bodies of m Jv^T Jv + Jw^T I Jw (COM Jacobians, inertia about the
+    COM), the bias (velocity terms and gravity) from Lagrange's equations."""
     names = list(plant.coordinates)
-    q = ca.SX.sym("q", len(names))
+    q, qd, tau = (ca.SX.sym(n, len(names)) for n in ("q", "qd", "tau"))
     kin = Kinematics(plant, q, pins)
-    M = ca.SX.zeros(len(names), len(names))
+    M, V = ca.SX.zeros(len(names), len(names)), 0
     for name, b in plant.bodies.items():
         if b.mass == 0 or name not in kin.frames:
             continue
-        jv = ca.jacobian(kin.frames[name].point(list(b.com)), q)
+        p = kin.frames[name].point(list(b.com))
+        jv = ca.jacobian(p, q)
         R = kin.frames[name].R
         jw = ca.jacobian(ca.atan2(R[1, 0], R[0, 0]), q)  # planar: rotation about z
         M = M + b.mass * ca.mtimes(jv.T, jv) + b.inertia[2] * ca.mtimes(jw.T, jw)
-    f = ca.Function("M", [q], [M])
+        V = V - b.mass * ca.dot(ca.DM(plant.gravity), p)
+    T = 0.5 * ca.mtimes([qd.T, M, qd])
+    rhs = tau - (ca.mtimes(ca.jacobian(ca.mtimes(M, qd), q), qd) - ca.gradient(T, q) + ca.gradient(V, q))
+    return ca.Function("lagrangian", [q, qd, tau], [M, rhs])
+
+
+def _bullet_mass_matrix(bp, qq):
+    """PyBullet's mass matrix over the plant's free coordinates: its own matrix (every movable
+    joint, the knees' tied translations included) projected through the ties' Jacobian."""
+    import pybullet as pb
+
+    from compiler.plant.geometry import coupling_state
+
+    names = list(bp.plant.coordinates)
+    bp.set_state(qq, np.zeros(len(names)))
+    movable = [j for j in range(pb.getNumJoints(bp.body, physicsClientId=bp.client))
+               if pb.getJointInfo(bp.body, j, physicsClientId=bp.client)[2] != pb.JOINT_FIXED]
+    positions = [pb.getJointState(bp.body, j, physicsClientId=bp.client)[0] for j in movable]
+    mb = np.array(pb.calculateMassMatrix(bp.body, positions, physicsClientId=bp.client))
+    jc = np.zeros((len(movable), len(bp.free)))
+    for k, name in enumerate(bp.free):
+        dq = np.zeros(len(names))
+        dq[names.index(name)] = 1.0
+        _, rates = coupling_state(bp.ties, names, qq, dq)
+        for r, j in enumerate(movable):
+            jc[r, k] = rates[bp.tie_links.index(j)] if j in bp.tie_links else float(j == bp.joint_of[name])
+    return jc.T @ mb @ jc
+
+
+def test_bullet_mass_matrix_matches_the_lagrangian(plant, pins):
+    """At random postures PyBullet's mass matrix, projected onto the plant's coordinates, is the
+    Lagrangian's of the same knee (the exact knee: the spline-knee Lagrangian)."""
+    names = list(plant.coordinates)
+    f = _lagrangian(plant, pins)
     bp = BulletPlant(plant, 0.001, pins)
     try:
+        assert len(bp.ties) == (0 if pins else 4)
         rng = np.random.default_rng(3)
         free = [names.index(k) for k in bp.free]
         for _ in range(5):
             qq = np.array([c.default if c.locked else rng.uniform(*c.range) for c in plant.coordinates.values()])
-            bp.set_state(qq, np.zeros(len(names)))
-            positions = [float(qq[names.index(k)]) for k in bp.free]
-            order = np.argsort(bp.indices)  # PyBullet's matrix is in joint-index order
-            mb = np.array(pb.calculateMassMatrix(bp.body, [positions[i] for i in order], physicsClientId=bp.client))
-            ours = np.array(f(qq))[np.ix_(free, free)][np.ix_(order, order)]
-            assert np.abs(mb - ours).max() < 1e-9
+            ours = np.array(f(qq, np.zeros(len(names)), np.zeros(len(names)))[0])[np.ix_(free, free)]
+            assert np.abs(_bullet_mass_matrix(bp, qq) - ours).max() < 1e-9
+    finally:
+        bp.close()
+
+
+def test_bullet_accelerations_match_the_lagrangian(plant, pins):
+    """One 0.5 ms step from random states under random joint forces: PyBullet's velocity change
+    is the Lagrangian's acceleration (with the exact knee, the tied translations enforced by the
+    constraint solver; at speed, within the semi-implicit step's share of the ties' curvature),
+    and the ties stay on the splines."""
+    import pybullet as pb
+
+    from compiler.plant.geometry import coupling_state
+
+    names = list(plant.coordinates)
+    f = _lagrangian(plant, pins)
+    dt = 5e-4
+    bp = BulletPlant(plant, dt, pins)
+    try:
+        rng = np.random.default_rng(1)
+        free = [names.index(k) for k in bp.free]
+        locked = np.array([c.locked for c in plant.coordinates.values()])
+        for trial in range(4):
+            qq = np.array([c.default if c.locked else rng.uniform(*c.range) for c in plant.coordinates.values()])
+            vv = np.zeros(len(names)) if trial < 2 else np.where(locked, 0.0, rng.normal(0.0, 2.0, len(names)))
+            tau = rng.normal(0.0, 20.0, len(names))
+            M, rhs = (np.array(v) for v in f(qq, vv, tau))
+            acc = np.linalg.solve(M[np.ix_(free, free)], rhs.ravel()[free])
+            bp.set_state(qq, vv)
+            bp.read()
+            bp.apply(tau)
+            q1, v1 = (a.copy() for a in bp.read())
+            err = np.abs((v1 - vv)[free] / dt - acc).max()
+            assert err < (1e-4 if trial < 2 else 2e-4) * np.abs(acc).max(), (trial, err)
+            if bp.ties:
+                spline, _ = coupling_state(bp.ties, names, q1, v1)
+                held = [pb.getJointState(bp.body, j, physicsClientId=bp.client)[0] for j in bp.tie_links]
+                assert np.abs(np.array(held) - spline).max() < 1e-8  # m
     finally:
         bp.close()

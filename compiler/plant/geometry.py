@@ -157,6 +157,66 @@ def fit_pin(plant: PlantSpec, child: str, lo: float | None = None, hi: float | N
     return Pin((float(sol[0]), float(sol[1]), z), (float(sol[2]), float(sol[3]), 0.0)), float(err)
 
 
+@dataclass(frozen=True)
+class Coupling:
+    """A custom joint's translation that is a function of its coordinate (the knee's tibia
+    sliding on the femur): ``function(coordinate)`` metres along ``axis`` of the parent's joint
+    frame. A skeleton simulator holds it as a prismatic joint tied to the coordinate."""
+
+    child: str
+    coordinate: str
+    axis: tuple[float, float, float]
+    function: Constant | Linear | Spline
+
+
+def couplings(plant: PlantSpec, pins: dict[str, Pin] | None = None) -> list[Coupling]:
+    """Every coordinate-dependent translation of the custom joints not replaced by a pin, in
+    joint then axis order."""
+    pins = pins or {}
+    out = []
+    for child, j in plant.joints.items():
+        if j.type != "custom" or child in pins:
+            continue
+        for ax in j.transform:
+            if ax.kind == "translation" and ax.coordinate is not None and not plant.coordinates[ax.coordinate].locked:
+                out.append(Coupling(child, ax.coordinate, tuple(ax.axis), ax.function))
+    return out
+
+
+def coupling_function(plant: PlantSpec, ties: list[Coupling], h: float) -> ca.Function:
+    """``coupling(q, qdot) -> (ratio, target)``: each tie linearized at the coordinate predicted
+    one step ``h`` ahead, ``q* = q + h qdot``, as ``s + ratio c = target`` for the translation
+    ``s`` and its coordinate ``c`` (``ratio = -f'(q*)``, ``target = f(q*) - f'(q*) q*``): the row
+    a velocity-level constraint solver enforces at the step's end."""
+    names = list(plant.coordinates)
+    q, qd = ca.SX.sym("q", len(names)), ca.SX.sym("qdot", len(names))
+    c = ca.SX.sym("c")
+    ratio, target = [], []
+    for tie in ties:
+        f = function_value(tie.function, c)
+        df = ca.jacobian(f, c)
+        k = names.index(tie.coordinate)
+        at = q[k] + h * qd[k]
+        fv, dv = ca.substitute(f, c, at), ca.substitute(df, c, at)
+        ratio.append(-dv)
+        target.append(fv - dv * at)
+    return ca.Function("coupling", [q, qd], [ca.vertcat(*ratio), ca.vertcat(*target)], ["q", "qdot"], ["ratio", "target"])
+
+
+def coupling_state(ties: list[Coupling], names: list[str], q: np.ndarray, qdot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each tie's translation and its rate at the coordinates ``q``, ``qdot`` (plant order)."""
+    c = ca.SX.sym("c")
+    pos, vel = [], []
+    for tie in ties:
+        f = function_value(tie.function, c)
+        k = names.index(tie.coordinate)
+        g = ca.Function("g", [c], [f, ca.jacobian(f, c)])
+        fv, dv = (float(v) for v in g(float(q[k])))
+        pos.append(fv)
+        vel.append(dv * float(qdot[k]))
+    return np.array(pos), np.array(vel)
+
+
 class Kinematics:
     """Forward kinematics of a plant spec over the coordinate vector ``q`` (spec order).
 

@@ -125,18 +125,40 @@ def _rates(model: Thelen) -> tuple[ca.Function, ca.Function]:
             ca.Function("fiber_rate", [a, lce, lmt], [fl, ca.jacobian(fl, lce)]))
 
 
-def muscle_step(model: Thelen, a: ca.SX, lce: ca.SX, lmt: ca.SX, vmt: ca.SX, u: ca.SX, dt: float, substeps: int = 1) -> tuple[ca.SX, ca.SX]:
-    """Advance activation and fiber length by ``dt`` with linearly implicit Euler substeps.
+#: the muscle integration schemes (:func:`muscle_step`)
+MUSCLE_SCHEMES = ("trapezoidal", "euler")
 
-    Each substep is ``x + h f(x) / (1 - h df/dx)``: one Newton step of backward Euler, exact for
-    a linear rate and stable for any step of a decaying one. The MTU length moves linearly over
-    the step (``lmt + vmt t``).
+
+def muscle_step(model: Thelen, a: ca.SX, lce: ca.SX, lmt: ca.SX, vmt: ca.SX, u: ca.SX, dt: float, substeps: int = 1,
+                scheme: str = "trapezoidal") -> tuple[ca.SX, ca.SX]:
+    """Advance activation and fiber length by ``dt`` in ``substeps`` linearly implicit substeps.
+
+    - ``euler``: ``x + h f(x) / (1 - h df/dx)``, one Newton step of backward Euler (first order;
+      L-stable), the fiber rate at the substep's end (new activation, MTU length at ``t + h``);
+    - ``trapezoidal``: ``x + h f / (1 - h/2 df/dx)``, the linearly implicit trapezoidal rule
+      (second order; A-stable), the fiber rate at the substep's middle (mean activation, MTU length
+      at ``t + h/2``).
+
+    Either is exact for a linear rate's fixed point and stable for any step of a decaying one.
+    The MTU length moves linearly over the step (``lmt + vmt t``). Against OpenSim 4.6 under full
+    excitation pulses (``scripts/muscle_parity.py``), the largest tendon-force error of any muscle
+    at 1 ms is 17.5 / 7.9 / 1.5 / 0.75 / 0.39 % of Fmax with 1 / 2 / 4 / 8 / 16 Euler substeps and
+    8.0 / 0.61 / 0.096 / 0.024 % with 1 / 2 / 4 / 8 trapezoidal ones.
     """
+    if scheme not in MUSCLE_SCHEMES:
+        raise ValueError(f"unknown muscle scheme {scheme!r}; one of {MUSCLE_SCHEMES}")
     act, fib = _rates(model)
     h = dt / substeps
+    half = scheme == "trapezoidal"
     for k in range(substeps):
         fa, dfa = act(a, u)
-        a = a + h * fa / (1.0 - h * dfa)
-        f, df = fib(a, lce, lmt + vmt * (k + 1) * h)
-        lce = lce + h * f / (1.0 - h * df)
+        if half:
+            a_next = a + h * fa / (1.0 - 0.5 * h * dfa)
+            f, df = fib(0.5 * (a + a_next), lce, lmt + vmt * (k + 0.5) * h)
+            lce = lce + h * f / (1.0 - 0.5 * h * df)
+            a = a_next
+        else:
+            a = a + h * fa / (1.0 - h * dfa)
+            f, df = fib(a, lce, lmt + vmt * (k + 1) * h)
+            lce = lce + h * f / (1.0 - h * df)
     return a, lce

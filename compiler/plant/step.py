@@ -13,8 +13,9 @@
 - ``grf``: per foot (right, left), the ground force on it (x, y) in newtons;
 - ``tau_muscles``: the muscles' part of ``tau`` alone (held over plant substeps).
 
-The kinematics are those of the simulated skeleton (a pin knee, see
-:func:`compiler.plant.geometry.fit_pin`), so that muscle and contact forces do virtual work on the
+The kinematics are those of the simulated skeleton: the model's own (the knee's translations as
+its splines say) unless ``pins`` replace a custom joint by a fixed axis
+(:func:`compiler.plant.geometry.fit_pin`), so that muscle and contact forces do virtual work on the
 same mechanism that is integrated.
 """
 
@@ -90,9 +91,11 @@ class LoweredPlant:
         return 0.5 * (lo + hi)
 
 
-def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: dict[str, Pin] | None = None) -> LoweredPlant:
-    """Build ``plant_step`` (and the fiber-rate function used to equilibrate the muscles)."""
-    pins = default_pins(plant) if pins is None else pins
+def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: dict[str, Pin] | None = None,
+                scheme: str = "trapezoidal") -> LoweredPlant:
+    """Build ``plant_step`` (and the fiber-rate function used to equilibrate the muscles), on the
+    model's exact kinematics unless ``pins`` are given."""
+    pins = {} if pins is None else pins
     names, muscles = list(plant.coordinates), list(plant.muscles)
     n, nm = len(names), len(muscles)
     q, qd = ca.SX.sym("q", n), ca.SX.sym("qdot", n)
@@ -104,7 +107,7 @@ def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: di
     nxt, forces, sensors = [], [], []
     for i, name in enumerate(muscles):
         th = Thelen(plant.muscles[name])
-        a, lce = muscle_step(th, ms[2 * i], ms[2 * i + 1], lengths[i], speeds[i], u[i], dt, substeps)
+        a, lce = muscle_step(th, ms[2 * i], ms[2 * i + 1], lengths[i], speeds[i], u[i], dt, substeps, scheme)
         lmt_end = lengths[i] + speeds[i] * dt
         f = th.tendon_force(lce, lmt_end)
         nxt += [a, lce]

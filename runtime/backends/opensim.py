@@ -11,6 +11,9 @@ muscle constants come from the plant spec (``Flen`` 1.8), not OpenSim 4.6's defa
 integrator chooses its own steps within each control step). The start is SCONE's, with OpenSim's own ``equilibrateMuscles`` (which solves the fibers
 for the initial speeds).
 
+A scenario with ``custom_joints: pinned`` runs a copy of the model whose knee translations are
+the pin's (:func:`pinned_model`), so that the referee can show what the pin alone changes.
+
 Slow (OpenSim runs at about real time); correct is the point. Not yet supported here:
 perturbations (refused with a located error, never ignored).
 """
@@ -53,6 +56,38 @@ def model_path(asm: Assembly) -> Path:
                                 f"the file beside the plant spec, in {MODEL_DIRS[0]}, or NETSPEC_OSIM_MODEL")])
 
 
+def pinned_model(source: Path, pins: dict, dest: Path, samples: int = 601) -> Path:
+    """A copy of the OpenSim model ``source`` whose custom joints named in ``pins`` (by child body)
+    translate as the pin does: each coordinate-dependent translation's spline resampled from
+    ``centre + Rz(q) offset`` at ``samples`` knots over +-120 deg (the pinned skeleton's motion, to
+    1e-9 m)."""
+    import re
+
+    text = source.read_text()
+    for child, pin in pins.items():
+        # OpenSim 3 files: each body holds the joint that attaches it to its parent
+        start = text.find(f'<Body name="{child}">')
+        joint = text.find("<CustomJoint", start)
+        end = text.find("</CustomJoint>", joint)
+        if start < 0 or joint < 0 or end < 0 or joint > text.find("</Body>", start):
+            raise ValueError(f"no custom joint found in {source} for the body {child}")
+        qs = np.linspace(-2.0944, 2.0944, samples)
+        values = {"translation1": pin.centre[0] + np.cos(qs) * pin.offset[0] - np.sin(qs) * pin.offset[1],
+                  "translation2": pin.centre[1] + np.sin(qs) * pin.offset[0] + np.cos(qs) * pin.offset[1]}
+        block = text[joint:end]
+        for name, ys in values.items():
+            a = block.find(f'<TransformAxis name="{name}">')
+            b = block.find("</TransformAxis>", a)
+            if a < 0 or "<SimmSpline>" not in block[a:b]:
+                raise ValueError(f"the {name} of {child}'s joint in {source} is not a spline")
+            axis = re.sub(r"<x>.*?</x>", "<x> " + " ".join(f"{v:.12g}" for v in qs) + "</x>", block[a:b], flags=re.S)
+            axis = re.sub(r"<y>.*?</y>", "<y> " + " ".join(f"{v:.12g}" for v in ys) + "</y>", axis, flags=re.S)
+            block = block[:a] + axis + block[b:]
+        text = text[:joint] + block + text[end:]
+    dest.write_text(text)
+    return dest
+
+
 @PLANT_BACKENDS.implement("opensim")
 class OpenSimBackend(PlantBackend):
     """OpenSim in the loop (see the module's docstring)."""
@@ -84,7 +119,14 @@ class OpenSimBackend(PlantBackend):
         funcs, info = compile_functions([step, asm.network.init], cache=cache)
         self.build_seconds, self.build_backend = time.perf_counter() - t0, info.backend
         self.step_fn, self.init_fn = funcs["controller_step"], funcs["network_init"]
-        req = {"model": str(model_path(asm)), "coordinates": asm.coordinates, "muscles": list(plant.muscles),
+        model = model_path(asm)
+        self._pinned = None
+        if asm.lowered_plant.pins:  # custom_joints: pinned
+            fd, name = tempfile.mkstemp(suffix=".osim")
+            os.close(fd)
+            self._pinned = pinned_model(model, asm.lowered_plant.pins, Path(name))
+            model = self._pinned
+        req = {"model": str(model), "coordinates": asm.coordinates, "muscles": list(plant.muscles),
                "dt": spec.dt, "integrator": integrator, "accuracy": accuracy,
                # OpenSim 4.6 refuses min_control below the minimum activation (0.01); the network's
                # excitations never go below 0.01, so the file's 0 changes nothing here
@@ -161,3 +203,5 @@ class OpenSimBackend(PlantBackend):
                 self.proc.kill()
         if getattr(self, "_req", None) is not None and os.path.exists(self._req.name):
             os.unlink(self._req.name)
+        if getattr(self, "_pinned", None) is not None and self._pinned.exists():
+            self._pinned.unlink()

@@ -4,8 +4,10 @@ PyBullet integrates the skeleton (semi-implicit Euler at the control step); musc
 joint limits are computed in the compiled plant step (:mod:`compiler.plant.step`) and applied as
 joint forces, so one control step costs three PyBullet calls: ``getJointStates``,
 ``setJointMotorControlArray`` (torques) and ``stepSimulation``. PyBullet's own collisions,
-motors and damping are off. The knee is a pin at the least-squares axis of the model's
-translating knee (``compiler.plant.geometry.fit_pin``).
+motors and damping are off. The knee is the model's own: the tibia translates on the femur as the
+knee's splines say, through one massless prismatic link per translation, each tied to the knee
+angle by a gear constraint relinearized every step (:meth:`BulletPlant.apply`); with ``pins`` it is
+a pin at the least-squares axis instead (``compiler.plant.geometry.fit_pin``).
 
 - :class:`BulletPlant`: the multibody alone;
 - :class:`PlantSimulator`: the plant open loop (excitations in, for parity checks);
@@ -27,7 +29,7 @@ import numpy as np
 import pybullet as pb
 
 from compiler.build import bind
-from compiler.plant.geometry import Pin
+from compiler.plant.geometry import Pin, coupling_function, coupling_state, couplings
 from netspec.plant import PlantSpec
 from runtime.assembly import Assembly
 from runtime.backends import PLANT_BACKENDS
@@ -39,19 +41,39 @@ class BulletPlant:
 
     ``q`` and ``qdot`` are in the plant spec's coordinate order; locked coordinates are welded
     at their default value and stay at it.
+
+    A custom joint whose translations are functions of its coordinate (the knee) gets a massless
+    prismatic link per such translation, between the parent and the child, tied to the
+    coordinate ``c`` by a gear constraint ``s + ratio c = target``: the tie ``s = f(c)``
+    linearized at the coordinate predicted ``horizon`` ahead (``c + horizon cdot``, the next
+    relinearization: every ``relinearize_every`` steps) and enforced in full at every step (error
+    reduction 1). The translation then follows the spline to ``f'' (horizon dc)^2 / 2`` (1e-7 m at
+    10 rad/s and 1 ms), and the constraint's force does the virtual work of the coupled knee: the
+    skeleton's mass matrix is the spline-knee Lagrangian's, its accelerations the Lagrangian's to
+    the solver's tolerance (``tests/test_plant.py``).
     """
 
-    def __init__(self, plant: PlantSpec, dt: float = 0.001, pins: dict[str, Pin] | None = None) -> None:
+    #: the solver's global error reduction; the ties' own factor makes their correction complete
+    ERP = 0.2
+    #: the ties' solver: iterations and residual (200 / 1e-10 cost what the defaults 50 / 1e-7 do
+    #: here, with accelerations 10-60x closer to the Lagrangian's)
+    SOLVER = {"numSolverIterations": 200, "solverResidualThreshold": 1e-10}
+
+    def __init__(self, plant: PlantSpec, dt: float = 0.001, pins: dict[str, Pin] | None = None,
+                 relinearize_every: int = 1) -> None:
         self.plant = plant
         self.dt = dt
+        self.horizon = dt * relinearize_every
         self.pins = pins or {}
         self.names = list(plant.coordinates)
+        self.ties = couplings(plant, self.pins)
         self.client = pb.connect(pb.DIRECT)
         c = self.client
         pb.setGravity(*plant.gravity, physicsClientId=c)
         pb.setTimeStep(dt, physicsClientId=c)
-        pb.setPhysicsEngineParameter(numSubSteps=0, physicsClientId=c)
+        pb.setPhysicsEngineParameter(numSubSteps=0, erp=self.ERP, **self.SOLVER, physicsClientId=c)
         self._build()
+        self._tie()
 
     # ---------------------------------------------------------------- construction
     def _build(self) -> None:
@@ -74,6 +96,7 @@ class BulletPlant:
             return len(masses) - 1
 
         ident = [0.0, 0.0, 0.0, 1.0]
+        self.tie_links: list[int] = []  # the prismatic link of each tie, in self.ties order
         pelvis_joint = next(j for j in plant.joints.values() if j.type == "planar")
         rz, tx, ty = pelvis_joint.coordinates
         i_tx = add(0.0, [0, 0, 0], [0, 0, 0], 0, np.zeros(3), ident, pb.JOINT_PRISMATIC, [1, 0, 0])
@@ -102,6 +125,12 @@ class BulletPlant:
                     pin = self.pins[child]
                     pos, origin = np.asarray(pin.centre) + offset[j.parent], np.asarray(pin.offset)
                     jt = pb.JOINT_REVOLUTE
+                elif j.type == "custom" and not plant.coordinates[j.coordinates[0]].locked:
+                    pos, origin, jt = self._custom(j, base), np.zeros(3), pb.JOINT_REVOLUTE
+                    for tie in (t for t in self.ties if t.child == child):  # the translations, then the rotation
+                        k = add(0.0, [0, 0, 0], [0, 0, 0], parent_link, pos, ident, pb.JOINT_PRISMATIC, list(tie.axis))
+                        self.tie_links.append(k)
+                        parent_link, pos = k + 1, np.zeros(3)
                 elif j.type in ("pin", "custom") and not plant.coordinates[j.coordinates[0]].locked:
                     pos, origin, jt = base, np.zeros(3), pb.JOINT_REVOLUTE
                 else:  # weld, or a locked coordinate welded at its value
@@ -131,16 +160,57 @@ class BulletPlant:
         self.map = np.array([self.names.index(k) for k in self.free])
         # the free coordinates are usually the first ones, in order: a slice then, not a gather
         self._take = slice(0, len(self.map)) if np.array_equal(self.map, np.arange(len(self.map))) else self.map
-        pb.setJointMotorControlArray(self.body, self.indices, pb.VELOCITY_CONTROL, forces=[0.0] * len(self.indices),
-                                     physicsClientId=c)
+        pb.setJointMotorControlArray(self.body, self.indices + self.tie_links, pb.VELOCITY_CONTROL,
+                                     forces=[0.0] * (len(self.indices) + len(self.tie_links)), physicsClientId=c)
         self.q = np.array([self.plant.coordinates[k].default for k in self.names], float)
         self.qdot = np.zeros(len(self.names))
+
+    def _custom(self, j: object, base: np.ndarray) -> np.ndarray:
+        """Where a custom joint's rotation sits before its tied translations: ``base`` plus its
+        constant translations. Only a rotation about z equal to the coordinate is supported."""
+        from netspec.plant import Constant, Linear
+
+        pos = np.array(base, float)
+        for ax in j.transform:
+            if ax.kind == "translation" and ax.coordinate is None:
+                pos += ax.function.value * np.asarray(ax.axis) if isinstance(ax.function, Constant) else 0.0
+            elif ax.kind == "rotation":
+                about_z = list(ax.axis) == [0, 0, 1] and isinstance(ax.function, Linear) and ax.function.slope == 1 \
+                    and ax.function.intercept == 0
+                still = ax.coordinate is None and isinstance(ax.function, Constant) and ax.function.value == 0
+                if not (about_z or still):
+                    raise ValueError(f"joint {j.name}: the PyBullet skeleton supports a custom joint's rotation only as "
+                                     f"its coordinate about z (axis {ax.axis}, {ax.function})")
+        return pos
+
+    def _tie(self) -> None:
+        """One gear constraint per tie, and the compiled linearization they are updated from."""
+        c = self.client
+        self.constraints = []
+        for tie, link in zip(self.ties, self.tie_links, strict=True):
+            k = pb.createConstraint(self.body, link, self.body, self.joint_of[tie.coordinate], pb.JOINT_GEAR, [1, 0, 0],
+                                    [0, 0, 0], [0, 0, 0], physicsClientId=c)
+            self.constraints.append(k)
+        self.ratio, self.target = np.zeros(len(self.ties)), np.zeros(len(self.ties))
+        if self.ties:
+            self._cfn = coupling_function(self.plant, self.ties, self.horizon)
+            self._cbuf, self._couple = bind(self._cfn, (self.q, self.qdot), (self.ratio, self.target))
+            self._couple()
+            self._update_ties()
+
+    def _update_ties(self) -> None:
+        for k, r, t in zip(self.constraints, self.ratio.tolist(), self.target.tolist(), strict=True):
+            pb.changeConstraint(k, gearRatio=r, relativePositionTarget=t, erp=1.0 / self.ERP, maxForce=1e7,
+                                physicsClientId=self.client)
 
     # ---------------------------------------------------------------- state
     def set_state(self, q: np.ndarray, qdot: np.ndarray) -> None:
         for k, j in zip(self.free, self.indices, strict=True):
             i = self.names.index(k)
             pb.resetJointState(self.body, j, float(q[i]), float(qdot[i]), physicsClientId=self.client)
+        if self.ties:  # the tied translations where the splines put them
+            for link, s, v in zip(self.tie_links, *coupling_state(self.ties, self.names, q, qdot), strict=True):
+                pb.resetJointState(self.body, link, float(s), float(v), physicsClientId=self.client)
         self.read()
 
     def read(self) -> tuple[np.ndarray, np.ndarray]:
@@ -150,10 +220,14 @@ class BulletPlant:
         self.qdot[self._take] = [s[1] for s in states]
         return self.q, self.qdot
 
-    def apply(self, tau: np.ndarray) -> None:
-        """Calls 2 and 3: the generalized forces for this step, then one step."""
+    def apply(self, tau: np.ndarray, relinearize: bool = True) -> None:
+        """Calls 2 and 3: the generalized forces for this step, then one step (the ties
+        relinearized first at the state last read, unless told not to)."""
         pb.setJointMotorControlArray(self.body, self.indices, pb.TORQUE_CONTROL, forces=tau[self._take].tolist(),
                                      physicsClientId=self.client)
+        if self.ties and relinearize:
+            self._couple()
+            self._update_ties()
         pb.stepSimulation(physicsClientId=self.client)
 
     def substeps(self, held: np.ndarray, contact: np.ndarray, limits: np.ndarray, forces: Callable[[], None],
@@ -166,7 +240,7 @@ class BulletPlant:
             forces()
             np.add(held, contact, out=scratch)  # (held + contact) + limits: one order of sums everywhere
             scratch += limits
-            self.apply(scratch)
+            self.apply(scratch, relinearize=False)  # the ties hold their linearization over the control step
 
     def close(self) -> None:
         if pb.isConnected(self.client):
@@ -185,16 +259,16 @@ class PlantSimulator:
     """The compiled plant step and the PyBullet skeleton, stepped together at ``dt``, open loop:
     set :attr:`excitation`, call :meth:`step`."""
 
-    def __init__(self, plant: PlantSpec, dt: float = 0.001, substeps: int = 1, cache: Path | None = None,
-                 plant_substeps: int = 1) -> None:
+    def __init__(self, plant: PlantSpec, dt: float = 0.001, substeps: int = 4, cache: Path | None = None,
+                 plant_substeps: int = 1, scheme: str = "trapezoidal", pins: dict[str, Pin] | None = None) -> None:
         from compiler.build import compile_functions
         from compiler.plant.step import lower_plant, pinned_forces_function
 
         self.plant = plant
         self.plant_substeps = plant_substeps
-        self.lowered = lower_plant(plant, dt, substeps)
+        self.lowered = lower_plant(plant, dt, substeps, pins, scheme)
         funcs, self.build_info = compile_functions([self.lowered.step, pinned_forces_function(plant, self.lowered.pins)], cache=cache)
-        self.bullet = BulletPlant(plant, dt / plant_substeps, self.lowered.pins)
+        self.bullet = BulletPlant(plant, dt / plant_substeps, self.lowered.pins, plant_substeps)
         n, nm = len(self.lowered.coordinates), len(self.lowered.muscles)
         self.q, self.qdot = self.bullet.q, self.bullet.qdot  # PyBullet's reads land here
         self.muscles, self.excitation = np.zeros(2 * nm), np.zeros(nm)
@@ -267,7 +341,7 @@ class PyBulletBackend(PlantBackend):
         funcs, info = compile_functions([step, asm.network.init, pinned_forces_function(plant, lp.pins)], cache=cache)
         self.build_seconds, self.build_backend = time.perf_counter() - t0, info.backend
         self.step_fn, self.init_fn, self.forces_fn = funcs["closed_loop_step"], funcs["network_init"], funcs["plant_forces"]
-        self.bullet = BulletPlant(plant, spec.dt / spec.plant_substeps, lp.pins)
+        self.bullet = BulletPlant(plant, spec.dt / spec.plant_substeps, lp.pins, spec.plant_substeps)
         self.substep_count = spec.plant_substeps - 1
         self._arrays()
 

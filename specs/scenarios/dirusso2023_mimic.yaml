@@ -16,6 +16,11 @@ initial_state:
 duration: 10
 dt: 0.001
 plant_substeps: 2    # skeleton and contact at 0.5 ms: at 1 ms the contact chatters (docs/fidelity.md)
+# the plant the committed results in results/ were optimized on: the pinned knee and one first-order
+# muscle step (the paper's plant is the exact knee and 4 trapezoidal steps, the default; docs/fidelity.md)
+custom_joints: pinned
+muscle_scheme: euler
+muscle_substeps: 1
 fall_height: 0.85
 stance_threshold: 0.1
 # measure_mimic_unstable.scone's terms, with the gait term of the paper's text in place of its StepMeasure

@@ -17,6 +17,11 @@ initial_state:
 duration: 10
 dt: 0.001
 plant_substeps: 2    # skeleton and contact at 0.5 ms: at 1 ms the contact chatters (docs/fidelity.md)
+# the plant the committed results in results/ were optimized on: the pinned knee and one first-order
+# muscle step (the paper's plant is the exact knee and 4 trapezoidal steps, the default; docs/fidelity.md)
+custom_joints: pinned
+muscle_scheme: euler
+muscle_substeps: 1
 fall_height: 0.85
 sensor_noise: 0.01      # the paper's noise_p (SCONE's NoiseController proportional_noise = 0.01)
 seed: 0

@@ -15,6 +15,11 @@ initial_state:
 duration: 10                       # max_duration
 dt: 0.001
 plant_substeps: 2    # skeleton and contact at 0.5 ms, as the paper's scenario (docs/fidelity.md)
+# the plant the committed results in results/ were optimized on: the pinned knee and one first-order
+# muscle step (the paper's plant is the exact knee and 4 trapezoidal steps, the default; docs/fidelity.md)
+custom_joints: pinned
+muscle_scheme: euler
+muscle_substeps: 1
 fall_height: 0.85
 # ong_main.scone's objective: the same import/measures/measure.scone as the paper's scenario
 measures:
