@@ -1,9 +1,10 @@
 """The whole model released from the paper's initial state with minimal excitation: our plant
 (PyBullet skeleton with a pin knee, compiled muscles, contact and limits) against OpenSim 4.6's
-forward simulation of the same .osim (variable-step, accuracy 1e-6), both starting from
-OpenSim's equilibrated fiber lengths. Reports every coordinate's deviation.
+forward simulation of the same .osim (variable-step, accuracy 1e-6 unless ``--accuracy``), both
+starting from OpenSim's equilibrated fiber lengths. Reports every coordinate's largest deviation
+and its deviation at the end; ``--plant-substeps`` and ``--muscle-substeps`` set our steps.
 
-    python scripts/release_parity.py [--json] [--duration S]
+    python scripts/release_parity.py [--json] [--duration S] [--accuracy A] [--plant-substeps N] [--muscle-substeps N]
 """
 
 from __future__ import annotations
@@ -30,16 +31,17 @@ MODEL = REF / "models" / "gait9dof18musc_Thelen_20170320.osim"
 STO = REF / "initializations" / "f0918_init_walk_20170205.sto"
 
 
-def compare(duration: float = 0.5, dt: float = 0.001, plant_substeps: int = 2) -> dict:
+def compare(duration: float = 0.5, dt: float = 0.001, plant_substeps: int = 2, accuracy: float = 1e-6,
+            muscle_substeps: int = 4) -> dict:
     plant = load_plant(PLANT)
     names = list(plant.coordinates)
     q0, u0 = read_sto(STO, plant)
     t0 = time.perf_counter()
     ref = run({"task": "forward", "model": str(MODEL), "coordinates": names, "q0": q0.tolist(), "u0": u0.tolist(),
-               "excitation": 0.01, "activation": 0.01, "dt": dt, "duration": duration,
+               "excitation": 0.01, "activation": 0.01, "dt": dt, "duration": duration, "accuracy": accuracy,
                "overrides": {m: {"Flen": plant.muscles[m].Flen} for m in plant.muscles}})
     osim_s = time.perf_counter() - t0
-    sim = PlantSimulator(plant, dt, plant_substeps=plant_substeps)
+    sim = PlantSimulator(plant, dt, muscle_substeps, plant_substeps=plant_substeps)
     sim.reset(q0, u0, 0.01, ref["fiber_lengths"])
     sim.excitation[:] = 0.01
     traj = [sim.q.copy()]
@@ -51,7 +53,8 @@ def compare(duration: float = 0.5, dt: float = 0.001, plant_substeps: int = 2) -
     sim.close()
     ours = np.array(traj)
     dev = np.abs(ours - ref["q"])
-    out = {"duration_s": duration, "plant_substeps": plant_substeps, "opensim_wall_s": round(osim_s, 3), "ours_wall_s": round(ours_s, 3),
+    out = {"duration_s": duration, "plant_substeps": plant_substeps, "muscle_substeps": muscle_substeps,
+           "opensim_accuracy": accuracy, "opensim_wall_s": round(osim_s, 3), "ours_wall_s": round(ours_s, 3),
            "max_deviation": {}, "deviation_at_end": {}}
     for j, n in enumerate(names):
         unit, scale = ("deg", 180 / np.pi) if plant.coordinates[n].motion == "rotational" else ("mm", 1000.0)
@@ -65,8 +68,11 @@ def main() -> int:
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--duration", type=float, default=0.5)
     ap.add_argument("--plant-substeps", type=int, default=2)
+    ap.add_argument("--muscle-substeps", type=int, default=4)
+    ap.add_argument("--accuracy", type=float, default=1e-6)
     args = ap.parse_args()
-    print(json.dumps(compare(args.duration, plant_substeps=args.plant_substeps), indent=None if args.json else 2))
+    out = compare(args.duration, plant_substeps=args.plant_substeps, accuracy=args.accuracy, muscle_substeps=args.muscle_substeps)
+    print(json.dumps(out, indent=None if args.json else 2))
     return 0
 
 

@@ -5,7 +5,11 @@ mean forward speed, the objective of the scenario's measures, the wall time. Use
 after a change to the plant, the start or the controller (refactors must leave every objective
 bit-identical), and with ``--backend opensim`` for the referee (slow: seconds per run).
 
-    python scripts/replay_table.py [--json] [--backend pybullet|opensim]
+    python scripts/replay_table.py [--json] [--backend pybullet|opensim] [--set KEY=VALUE ...]
+
+``--set`` overrides a top-level scenario field in every case (the value read as YAML), e.g.
+``--set custom_joints=exact --set muscle_scheme=trapezoidal --set muscle_substeps=4`` replays the
+committed results, optimized on the pinned plant, on the paper's.
 """
 
 from __future__ import annotations
@@ -37,12 +41,23 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--backend", default="pybullet")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a scenario field")
     args = ap.parse_args()
+    import yaml
+
+    overrides = {}
+    for item in args.set:
+        key, sep, value = item.partition("=")
+        if not sep:
+            print(f"--set {item!r}: expected KEY=VALUE", file=sys.stderr)
+            return 2
+        overrides[key] = yaml.safe_load(value)
     loops: dict[str, ClosedLoop] = {}
     rows = []
     for name, par in CASES:
         if name not in loops:
-            loops[name] = ClosedLoop(ROOT / "specs" / "scenarios" / f"{name}.yaml", backend=args.backend)
+            loops[name] = ClosedLoop(ROOT / "specs" / "scenarios" / f"{name}.yaml", backend=args.backend,
+                                     overrides=overrides or None)
         loop = loops[name]
         r = loop.run(apply(loop.table, read_params(ROOT / par), strict=True, removed=loop.circuit.removed))
         row = {"scenario": name, "params": par, "backend": args.backend, "fall_time": r.fall_time,
