@@ -378,7 +378,13 @@ def serve(req: dict) -> int:
         if not cmd or cmd == b"Q":
             return 0
         payload = np.frombuffer(inp.read(8 * sizes[cmd]), dtype=np.float64)
-        r = handlers[cmd](payload)
+        try:
+            r = handlers[cmd](payload)
+        except RuntimeError as exc:  # OpenSim refused this state (e.g. no muscle equilibrium): say so, answer NaN
+            first = next((ln.strip() for ln in str(exc).splitlines() if ln.strip()), "error")
+            where = next((ln.strip() for ln in str(exc).splitlines() if "In Object" in ln), "")
+            print(f"opensim worker: command {cmd.decode()}: {first} {where}".strip(), file=sys.stderr, flush=True)
+            r = np.full(width, np.nan)
         out.write(np.ascontiguousarray(r, dtype=np.float64).tobytes())
         out.flush()
 

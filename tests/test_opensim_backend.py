@@ -117,3 +117,22 @@ def test_a_pinned_scenario_runs_the_pinned_model_on_the_referee(tmp_path):
         rows = [list(ref["bodies"]).index(bodies[i]) for i in named]
         assert len(named) == len(bodies) - 1
         assert np.abs(origins[named] - ref["body_positions"][k, rows]).max() < 1e-6
+
+
+def test_a_start_opensim_cannot_equilibrate_is_a_failed_run_not_a_dead_worker():
+    """The paper's spinal_fixed_reflexes_slow.par starts iliopsoas_l where OpenSim finds no fiber
+    equilibrium: the run fails with its reason, and the same worker runs the next start."""
+    from compiler.scone_par import apply, read_params
+    from runtime.closed_loop import ClosedLoop
+
+    bad = MODEL.parents[1] / "initializations" / "spinal_fixed_reflexes_slow.par"
+    if not bad.exists():
+        pytest.skip(f"{bad} is not present")
+    loop = ClosedLoop(ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml", backend="opensim")
+    try:
+        failed = loop.run(apply(loop.table, read_params(bad), strict=False, removed=loop.circuit.removed), 0.01)
+        assert failed.failed and "non-finite" in failed.failed
+        ok = loop.run(apply(loop.table, read_params(SPINAL), removed=loop.circuit.removed), 0.01)
+        assert not ok.failed and np.isfinite(ok.q).all()
+    finally:
+        loop.close()

@@ -147,3 +147,23 @@ def test_writes_are_atomic(tmp_path, monkeypatch):
         write_params(pf, out)
     assert out.read_text() == "old"
     assert list(tmp_path.iterdir()) == [out]  # no temporary left behind
+
+
+def test_a_partial_published_file_is_merged_over_spinal_par(tmp_path):
+    """scripts/replay_published.py: the partial file's values replace spinal.par's, names it adds
+    come after, everything else stays spinal.par's."""
+    import sys
+
+    from conftest import ROOT
+
+    sys.path.insert(0, str(ROOT / "scripts"))
+    from replay_published import merged
+
+    base = ROOT / "specs" / "params" / "spinal.par"
+    partial = tmp_path / "partial.par"
+    partial.write_text("phase_oscillator.omega\t4.5\t4.4\t0.01\nnot_in_spinal.w\t0.3\t0.2\t0.1\n")
+    pf, original = merged(base, partial), read_params(base)
+    values = pf.values()
+    assert values["phase_oscillator.omega"] == 4.5 and values["not_in_spinal.w"] == 0.3
+    assert pf.names()[: len(original.rows)] == original.names() and pf.names()[-1] == "not_in_spinal.w"
+    assert all(values[n] == v for n, v in original.values().items() if n != "phase_oscillator.omega")
