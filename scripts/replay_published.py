@@ -5,7 +5,8 @@ perturbations) each optimized a subset of the parameters from the 1.17 m/s solut
 ``.par`` files in ``../shared/reference/dirusso2023/import/initializations/`` hold that subset.
 Each is replayed here as the paper's fixed-parameter studies ran it: spinal.par's values, then the
 file's. Prints per file: how many of its names the circuit has, the fall time (None: walked the
-whole duration), the mean forward speed and the objective of the scenario's measures.
+whole duration) or why the run failed (the referee refuses some starts: no fiber equilibrium), the
+mean forward speed and the objective of the scenario's measures.
 
     python scripts/replay_published.py [--json] [--backend pybullet|opensim] [--scenario NAME]
 """
@@ -55,12 +56,13 @@ def main() -> int:
             m = match(read_params(path), loop.table, loop.circuit.removed)
             r = loop.run(apply(loop.table, pf, strict=False, removed=loop.circuit.removed))
             row = {"file": path.name, "names": len(read_params(path).rows), "matched": len(m.matched),
-                   "fall_time": r.fall_time, "speed": round(loop.gait(r).speed, 4),
+                   "failed": r.failed, "fall_time": r.fall_time, "speed": round(loop.gait(r).speed, 4),
                    "objective": float(loop.score(r).objective)}
             rows.append(row)
             if not args.json:
-                print(f"{row['file']:48s} names {row['names']:4d} matched {row['matched']:4d} fall {row['fall_time']!s:6s} "
-                      f"speed {row['speed']:.3f} objective {row['objective']:.2f}", flush=True)
+                end = f"failed: {r.failed}" if r.failed else f"fall {row['fall_time']!s:6s} speed {row['speed']:.3f}"
+                print(f"{row['file']:48s} names {row['names']:4d} matched {row['matched']:4d} {end} "
+                      f"objective {row['objective']:.2f}", flush=True)
     finally:
         loop.close()
     if args.json:
