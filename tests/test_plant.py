@@ -177,8 +177,6 @@ def _bullet_mass_matrix(bp, qq):
     joint, the knees' tied translations included) projected through the ties' Jacobian."""
     import pybullet as pb
 
-    from compiler.plant.geometry import coupling_state
-
     names = list(bp.plant.coordinates)
     bp.set_state(qq, np.zeros(len(names)))
     movable = [j for j in range(pb.getNumJoints(bp.body, physicsClientId=bp.client))
@@ -189,7 +187,7 @@ def _bullet_mass_matrix(bp, qq):
     for k, name in enumerate(bp.free):
         dq = np.zeros(len(names))
         dq[names.index(name)] = 1.0
-        _, rates = coupling_state(bp.ties, names, qq, dq)
+        _, rates = bp.tie_state(qq, dq)
         for r, j in enumerate(movable):
             jc[r, k] = rates[bp.tie_links.index(j)] if j in bp.tie_links else float(j == bp.joint_of[name])
     return jc.T @ mb @ jc
@@ -220,8 +218,6 @@ def test_bullet_accelerations_match_the_lagrangian(plant, pins):
     and the ties stay on the splines."""
     import pybullet as pb
 
-    from compiler.plant.geometry import coupling_state
-
     names = list(plant.coordinates)
     f = _lagrangian(plant, pins)
     dt = 5e-4
@@ -243,7 +239,7 @@ def test_bullet_accelerations_match_the_lagrangian(plant, pins):
             err = np.abs((v1 - vv)[free] / dt - acc).max()
             assert err < (1e-4 if trial < 2 else 2e-4) * np.abs(acc).max(), (trial, err)
             if bp.ties:
-                spline, _ = coupling_state(bp.ties, names, q1, v1)
+                spline, _ = bp.tie_state(q1, v1)
                 held = [pb.getJointState(bp.body, j, physicsClientId=bp.client)[0] for j in bp.tie_links]
                 assert np.abs(np.array(held) - spline).max() < 1e-8  # m
     finally:

@@ -123,6 +123,12 @@ class Pin:
     centre: tuple[float, float, float]
     offset: tuple[float, float, float]
 
+    def translation(self, angle: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The child origin's x and y in the parent's joint frame at the joint angles ``angle``."""
+        c, s = np.cos(angle), np.sin(angle)
+        return (self.centre[0] + c * self.offset[0] - s * self.offset[1],
+                self.centre[1] + s * self.offset[0] + c * self.offset[1])
+
 
 def fit_pin(plant: PlantSpec, child: str, lo: float | None = None, hi: float | None = None, n: int = 400) -> tuple[Pin, float]:
     """Least-squares pin for the custom joint of ``child`` over its coordinate range.
@@ -183,15 +189,20 @@ def couplings(plant: PlantSpec, pins: dict[str, Pin] | None = None) -> list[Coup
     return out
 
 
-def coupling_function(plant: PlantSpec, ties: list[Coupling], h: float) -> ca.Function:
-    """``coupling(q, qdot) -> (ratio, target)``: each tie linearized at the coordinate predicted
-    one step ``h`` ahead, ``q* = q + h qdot``, as ``s + ratio c = target`` for the translation
-    ``s`` and its coordinate ``c`` (``ratio = -f'(q*)``, ``target = f(q*) - f'(q*) q*``): the row
-    a velocity-level constraint solver enforces at the step's end."""
+def coupling_functions(plant: PlantSpec, ties: list[Coupling], h: float) -> tuple[ca.Function, ca.Function]:
+    """Two functions of ``(q, qdot)`` (plant order) from the same expressions:
+
+    - ``coupling -> (ratio, target)``: each tie linearized at the coordinate predicted one step
+      ``h`` ahead, ``q* = q + h qdot``, as ``s + ratio c = target`` for the translation ``s`` and
+      its coordinate ``c`` (``ratio = -f'(q*)``, ``target = f(q*) - f'(q*) q*``): the row a
+      velocity-level constraint solver enforces at the step's end;
+    - ``coupling_state -> (position, rate)``: each tie's translation ``f(c)`` and its rate
+      ``f'(c) cdot`` at the state itself.
+    """
     names = list(plant.coordinates)
     q, qd = ca.SX.sym("q", len(names)), ca.SX.sym("qdot", len(names))
     c = ca.SX.sym("c")
-    ratio, target = [], []
+    ratio, target, position, rate = [], [], [], []
     for tie in ties:
         f = function_value(tie.function, c)
         df = ca.jacobian(f, c)
@@ -200,21 +211,11 @@ def coupling_function(plant: PlantSpec, ties: list[Coupling], h: float) -> ca.Fu
         fv, dv = ca.substitute(f, c, at), ca.substitute(df, c, at)
         ratio.append(-dv)
         target.append(fv - dv * at)
-    return ca.Function("coupling", [q, qd], [ca.vertcat(*ratio), ca.vertcat(*target)], ["q", "qdot"], ["ratio", "target"])
-
-
-def coupling_state(ties: list[Coupling], names: list[str], q: np.ndarray, qdot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Each tie's translation and its rate at the coordinates ``q``, ``qdot`` (plant order)."""
-    c = ca.SX.sym("c")
-    pos, vel = [], []
-    for tie in ties:
-        f = function_value(tie.function, c)
-        k = names.index(tie.coordinate)
-        g = ca.Function("g", [c], [f, ca.jacobian(f, c)])
-        fv, dv = (float(v) for v in g(float(q[k])))
-        pos.append(fv)
-        vel.append(dv * float(qdot[k]))
-    return np.array(pos), np.array(vel)
+        position.append(ca.substitute(f, c, q[k]))
+        rate.append(ca.substitute(df, c, q[k]) * qd[k])
+    return (ca.Function("coupling", [q, qd], [ca.vertcat(*ratio), ca.vertcat(*target)], ["q", "qdot"], ["ratio", "target"]),
+            ca.Function("coupling_state", [q, qd], [ca.vertcat(*position), ca.vertcat(*rate)], ["q", "qdot"],
+                        ["position", "rate"]))
 
 
 class Kinematics:

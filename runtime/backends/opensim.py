@@ -72,8 +72,7 @@ def pinned_model(source: Path, pins: dict, dest: Path, samples: int = 601) -> Pa
         if start < 0 or joint < 0 or end < 0 or joint > text.find("</Body>", start):
             raise ValueError(f"no custom joint found in {source} for the body {child}")
         qs = np.linspace(-2.0944, 2.0944, samples)
-        values = {"translation1": pin.centre[0] + np.cos(qs) * pin.offset[0] - np.sin(qs) * pin.offset[1],
-                  "translation2": pin.centre[1] + np.sin(qs) * pin.offset[0] + np.cos(qs) * pin.offset[1]}
+        values = dict(zip(("translation1", "translation2"), pin.translation(qs), strict=True))
         block = text[joint:end]
         for name, ys in values.items():
             a = block.find(f'<TransformAxis name="{name}">')

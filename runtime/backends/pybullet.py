@@ -29,7 +29,7 @@ import numpy as np
 import pybullet as pb
 
 from compiler.build import bind
-from compiler.plant.geometry import Pin, coupling_function, coupling_state, couplings
+from compiler.plant.geometry import Pin, coupling_functions, couplings, function_value
 from netspec.plant import PlantSpec
 from runtime.assembly import Assembly
 from runtime.backends import PLANT_BACKENDS
@@ -172,8 +172,8 @@ class BulletPlant:
 
         pos = np.array(base, float)
         for ax in j.transform:
-            if ax.kind == "translation" and ax.coordinate is None:
-                pos += ax.function.value * np.asarray(ax.axis) if isinstance(ax.function, Constant) else 0.0
+            if ax.kind == "translation" and ax.coordinate is None:  # as the kinematics read it: at 0
+                pos += float(ca.evalf(function_value(ax.function, ca.SX(0)))) * np.asarray(ax.axis)
             elif ax.kind == "rotation":
                 about_z = list(ax.axis) == [0, 0, 1] and isinstance(ax.function, Linear) and ax.function.slope == 1 \
                     and ax.function.intercept == 0
@@ -193,7 +193,7 @@ class BulletPlant:
             self.constraints.append(k)
         self.ratio, self.target = np.zeros(len(self.ties)), np.zeros(len(self.ties))
         if self.ties:
-            self._cfn = coupling_function(self.plant, self.ties, self.horizon)
+            self._cfn, self._state_fn = coupling_functions(self.plant, self.ties, self.horizon)
             self._cbuf, self._couple = bind(self._cfn, (self.q, self.qdot), (self.ratio, self.target))
             self._couple()
             self._update_ties()
@@ -204,12 +204,18 @@ class BulletPlant:
                                 physicsClientId=self.client)
 
     # ---------------------------------------------------------------- state
+    def tie_state(self, q: np.ndarray, qdot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Each tie's translation (m) and its rate where the splines put them at ``q``, ``qdot``."""
+        if not self.ties:
+            return np.zeros(0), np.zeros(0)
+        return tuple(np.array(v).ravel() for v in self._state_fn(q, qdot))
+
     def set_state(self, q: np.ndarray, qdot: np.ndarray) -> None:
         for k, j in zip(self.free, self.indices, strict=True):
             i = self.names.index(k)
             pb.resetJointState(self.body, j, float(q[i]), float(qdot[i]), physicsClientId=self.client)
         if self.ties:  # the tied translations where the splines put them
-            for link, s, v in zip(self.tie_links, *coupling_state(self.ties, self.names, q, qdot), strict=True):
+            for link, s, v in zip(self.tie_links, *self.tie_state(q, qdot), strict=True):
                 pb.resetJointState(self.body, link, float(s), float(v), physicsClientId=self.client)
         self.read()
 
