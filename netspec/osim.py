@@ -183,6 +183,7 @@ class _Importer:
                         "geometry": (cp.findtext("geometry") or "").split(),
                         **{k: float(cp.findtext(k) or 0) for k in ("stiffness", "dissipation", "static_friction", "dynamic_friction", "viscous_friction")},
                         "transition_velocity": float(f.findtext("transition_velocity") or 0.001),
+                        "separation": "simbody",  # OpenSim's own engine (docs/plant.md)
                     }
             elif f.tag == "CoordinateLimitForce":
                 limits[name] = {"coordinate": f.findtext("coordinate"),

@@ -138,6 +138,14 @@ class HuntCrossley(Strict):
     dynamic_friction: float = Field(ge=0)
     viscous_friction: float = Field(ge=0)
     transition_velocity: float = Field(gt=0)
+    separation: Literal["simbody", "per_contact"] = Field(
+        "simbody",
+        description="how a contact separating faster than 1 / (1.5 dissipation) acts. simbody: as Simbody's "
+        "HuntCrossleyForce (OpenSim 3.3 and 4.x) computes it: the force's contacts are visited in its contact "
+        "subsystem's sweep order (by the low end of each surface's bounding sphere along the ground axis over which "
+        "the surfaces' centres spread most) and the first one whose Hunt-Crossley force is not positive ends the "
+        "visit, so the contacts after it apply no force either; per_contact: each contact that is not pulling "
+        "applies its own force")
 
 
 class LimitForce(Strict):

@@ -101,15 +101,14 @@ def vertical_load_function(plant: PlantSpec, pins: dict | None = None, magnitude
 
 
 def _build_load_function(plant: PlantSpec, pins: dict | None, magnitude: bool) -> ca.Function:
-    from compiler.plant.contact import sphere_force_of, spheres
+    from compiler.plant.contact import sphere_forces
     from compiler.plant.geometry import Kinematics
 
     q = ca.SX.sym("q", len(plant.coordinates))
     u = ca.SX.sym("u", len(plant.coordinates))
     kin = Kinematics(plant, q, pins)
     total = ca.SX(0)
-    for _, sph, hc in spheres(plant):
-        f, _, _ = sphere_force_of(kin, u, sph, hc)
+    for _, _, f, _ in sphere_forces(plant, kin, u):
         total = total + (ca.norm_2(f) if magnitude else f[1])
     return ca.Function("load", [q, u], [total])
 

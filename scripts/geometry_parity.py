@@ -1,10 +1,12 @@
 """MTU lengths, moment arms and body origins of the plant against OpenSim 4.6.
 
-Random postures within the joint ranges; OpenSim runs in a subprocess. Reports the errors of
+Random postures within the joint ranges (``--beyond`` widens the rotational ones: OpenSim clamps
+a moving path point's coordinate to its range for the point's position, but not for the
+derivative its moment arm and force use); OpenSim runs in a subprocess. Reports the errors of
 the exact (spline-knee) geometry and of a pin knee fitted by least squares, which is what a
-simulator without spline joints (PyBullet) can represent.
+simulator without spline joints could represent.
 
-    python scripts/geometry_parity.py [--json] [--postures N]
+    python scripts/geometry_parity.py [--json] [--postures N] [--beyond RAD]
 """
 
 from __future__ import annotations
@@ -27,23 +29,26 @@ PLANT = ROOT / "specs" / "plants" / "gait9dof18musc.yaml"
 MODEL = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
 
 
-def postures(plant: PlantSpec, n: int, seed: int = 0) -> np.ndarray:
+def postures(plant: PlantSpec, n: int, seed: int = 0, beyond: float = 0.0) -> np.ndarray:
+    """Random postures over the coordinates' ranges, widened by ``beyond`` (rad) for rotations."""
     rng = np.random.default_rng(seed)
     q = np.zeros((n, len(plant.coordinates)))
     for j, c in enumerate(plant.coordinates.values()):
         lo, hi = c.range
         if c.motion == "translational":
             lo, hi = max(lo, -1.0), min(hi, 1.5)
+        else:
+            lo, hi = lo - beyond, hi + beyond
         q[:, j] = c.default if c.locked else rng.uniform(lo, hi, n)
     return q
 
 
-def compare(plant: PlantSpec, model: Path, n: int) -> dict:
-    q = postures(plant, n)
+def compare(plant: PlantSpec, model: Path, n: int, beyond: float = 0.0) -> dict:
+    q = postures(plant, n, beyond=beyond)
     ref = run({"task": "geometry", "model": str(model), "coordinates": list(plant.coordinates), "postures": q.tolist()})
     assert list(ref["muscles"]) == list(plant.muscles)
     bodies = [list(plant.bodies).index(b) for b in ref["bodies"]]
-    out: dict = {"postures": n}
+    out: dict = {"postures": n, "beyond_range_rad": beyond}
     pins = {c: fit_pin(plant, c) for c, j in plant.joints.items() if j.type == "custom"}
     out["pin_fit_max_origin_error_mm"] = {c: round(e * 1e3, 3) for c, (_, e) in pins.items()}
     for label, f in (("spline_knee", geometry_function(plant)), ("pin_knee", geometry_function(plant, {c: p for c, (p, _) in pins.items()}))):
@@ -64,8 +69,13 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--postures", type=int, default=300)
+    ap.add_argument("--beyond", type=float, default=0.0,
+                    help="widen every rotational range by this much (rad), to check the model past its ranges")
     args = ap.parse_args()
-    out = compare(load_plant(PLANT), MODEL, args.postures)
+    if args.postures < 1 or not args.beyond >= 0:
+        print("--postures must be at least 1 and --beyond not negative", file=sys.stderr)
+        return 2
+    out = compare(load_plant(PLANT), MODEL, args.postures, args.beyond)
     print(json.dumps(out, indent=None if args.json else 2))
     return 0
 

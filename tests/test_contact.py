@@ -76,9 +76,11 @@ def test_parity_with_opensim(plant):
     sys.path.insert(0, str(ROOT / "scripts"))
     from contact_parity import compare
 
-    out = compare(plant, MODEL, 300)
-    assert out["states_in_contact"] > 50
-    assert out["limit_force_max_error_Nm"] < 1e-9
-    assert out["contact_moment_max_error_Nm"] < 0.05
-    assert out["contact_force_p99_relative_error"] <= 0.01
-    assert out["states_off_by_more_than_1pct"] <= 3  # see docs/plant.md: separating contacts
+    for speed in (1.5, 10.0):  # walking's joint speeds, and those of impacts and lift-offs
+        out = compare(plant, MODEL, 300, max_speed=speed)
+        assert out["states_in_contact"] > 50
+        assert out["limit_force_max_error_Nm"] < 1e-9
+        assert out["contact_moment_max_error_Nm"] < 1e-6
+        assert out["contact_force_max_relative_error"] < 1e-9
+        assert out["states_off_by_more_than_1pct"] == 0
+    assert out["states_where_simbodys_visit_order_acts"] >= 2  # the rule was exercised, and it is OpenSim's

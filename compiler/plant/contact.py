@@ -42,6 +42,13 @@ def body_angle(kin: Kinematics, body: str) -> ca.SX:
 
 def sphere_force(kin: Kinematics, qdot: ca.SX, sphere: ContactSphere, k: float, c: float, mu: float, vt: float) -> tuple[ca.SX, ca.SX, ca.SX]:
     """Ground force on one sphere: ``(force[3], point[3], depth)`` in ground."""
+    force, point, depth, _ = _hunt_crossley(kin, qdot, sphere, k, c, mu, vt)
+    return force, point, depth
+
+
+def _hunt_crossley(kin: Kinematics, qdot: ca.SX, sphere: ContactSphere, k: float, c: float, mu: float, vt: float
+                   ) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+    """:func:`sphere_force` and the Hunt-Crossley normal force before it is cut at 0."""
     q = kin.q
     centre = kin.frames[sphere.body].point(list(sphere.location))
     v = ca.mtimes(ca.jacobian(centre, q), qdot)
@@ -51,13 +58,61 @@ def sphere_force(kin: Kinematics, qdot: ca.SX, sphere: ContactSphere, k: float, 
     d = ca.fmax(depth, 0.0)
     k_eff = k / 2.0 ** 1.5
     approach = -v[1]
-    fn = ca.fmax(0.0, 4.0 / 3.0 * k_eff * ca.sqrt(r) * d**1.5 * (1.0 + 1.5 * c * approach))
+    raw = 4.0 / 3.0 * k_eff * ca.sqrt(r) * d**1.5 * (1.0 + 1.5 * c * approach)
+    fn = ca.fmax(0.0, raw)
     lever = r - 0.5 * d  # contact point: halfway into the overlap
     slip = v[0] + omega * lever  # spin about z moves the lowest point along +x
     ft = -mu * ca.fmin(ca.fmax(slip / vt, -1.0), 1.0) * fn
     force = ca.vertcat(ft, fn, 0.0)
     point = centre - ca.vertcat(0.0, lever, 0.0)
-    return ca.if_else(depth > 0.0, force, ca.DM.zeros(3)), point, depth
+    return ca.if_else(depth > 0.0, force, ca.DM.zeros(3)), point, depth, raw
+
+
+def sphere_forces(plant: PlantSpec, kin: Kinematics, qdot: ca.SX) -> list[tuple[str, ContactSphere, ca.SX, ca.SX]]:
+    """Every contact sphere's ground force and the point it acts at, ``(name, sphere, force[3],
+    point[3])``, each Hunt-Crossley force's contacts combined by its ``separation`` rule.
+
+    ``simbody`` reproduces Simbody's ``HuntCrossleyForceImpl::calcForce``, which OpenSim uses: it
+    visits the force's contacts in the order its ``GeneralContactSubsystem`` finds them (a sweep
+    along the ground axis over which the surfaces' bounding-sphere centres spread most, by the low
+    end of each bounding sphere; the half space's is infinite, so it pairs with every sphere) and
+    returns at the first contact whose Hunt-Crossley force is not positive, so that a heel lifting
+    off fast enough (faster than 1 / (1.5 c)) also switches off the toes after it. Equal ends are
+    taken in the order of ``geometry``.
+    """
+    out = []
+    for hc in plant.contact_forces.values():
+        members = [(g, plant.contact_geometry[g]) for g in hc.geometry]
+        done = []
+        for g, sph in members:
+            if isinstance(sph, ContactSphere):
+                force, point, depth, raw = _hunt_crossley(kin, qdot, sph, hc.stiffness, hc.dissipation,
+                                                          hc.dynamic_friction, hc.transition_velocity)
+                done.append((g, sph, force, point, depth, raw))
+        if hc.separation == "simbody" and len(done) > 1:
+            centres = [kin.frames[geo.body].point(list(geo.location)) for _, geo in members]
+            mean = sum(centres, ca.SX.zeros(3)) / len(centres)
+            spread = [sum((ca.fabs(cc[a] - mean[a]) for cc in centres), ca.SX(0)) for a in range(3)]
+            first = ca.if_else(spread[0] > spread[1], spread[0], spread[1])
+
+            def low_end(sph: ContactSphere, spread: list = spread, first: ca.SX = first) -> ca.SX:
+                cc = kin.frames[sph.body].point(list(sph.location))
+                return ca.if_else(spread[2] > first, cc[2], ca.if_else(spread[0] > spread[1], cc[0], cc[1])) - sph.radius
+
+            ends = [low_end(sph) for _, sph, *_ in done]
+            # a contact in touch whose Hunt-Crossley force is not positive ends the visit
+            ends_visit = [ca.logic_and(depth > 0.0, raw <= 0.0) for *_, depth, raw in done]
+            kept = []
+            for i, (g, sph, force, point, depth, raw) in enumerate(done):
+                stop = ca.SX(0)
+                for j in range(len(done)):
+                    if j != i:
+                        earlier = ends[j] <= ends[i] if j < i else ends[j] < ends[i]
+                        stop = ca.logic_or(stop, ca.logic_and(earlier, ends_visit[j]))
+                kept.append((g, sph, ca.if_else(stop, ca.DM.zeros(3), force), point, depth, raw))
+            done = kept
+        out += [(g, sph, force, point) for g, sph, force, point, _, _ in done]
+    return out
 
 
 def spheres(plant: PlantSpec) -> Iterator[tuple[str, ContactSphere, HuntCrossley]]:
@@ -69,20 +124,15 @@ def spheres(plant: PlantSpec) -> Iterator[tuple[str, ContactSphere, HuntCrossley
                 yield gname, g, hc
 
 
-def sphere_force_of(kin: Kinematics, qdot: ca.SX, sphere: ContactSphere, hc: HuntCrossley) -> tuple[ca.SX, ca.SX, ca.SX]:
-    """:func:`sphere_force` with a Hunt-Crossley force's parameters."""
-    return sphere_force(kin, qdot, sphere, hc.stiffness, hc.dissipation, hc.dynamic_friction, hc.transition_velocity)
-
-
 def contact_generalized_forces(plant: PlantSpec, kin: Kinematics, qdot: ca.SX) -> tuple[ca.SX, dict[str, ca.SX]]:
     """Generalized forces of every Hunt-Crossley contact, and the force on each sphere."""
     q = kin.q
     tau = ca.SX.zeros(q.shape[0])
     forces: dict[str, ca.SX] = {}
-    for gname, g, hc in spheres(plant):
+    for _, _, hc in spheres(plant):
         if abs(hc.static_friction - hc.dynamic_friction) > 1e-12 or hc.viscous_friction != 0.0:
             raise NotImplementedError("only equal static and dynamic friction without viscous friction")
-        f, point, _ = sphere_force_of(kin, qdot, g, hc)
+    for gname, g, f, point in sphere_forces(plant, kin, qdot):
         tau = tau + ca.mtimes(point_jacobian(kin, g.body, point).T, f)
         forces[gname] = f
     return tau, forces

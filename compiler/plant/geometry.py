@@ -9,18 +9,20 @@ axes in order and translates along its translation axes in the parent frame; a w
 
 MTU length is the sum of the distances between consecutive active path points (a conditional
 point is active while its coordinate is in its range; a moving point's location is a function
-of its coordinate). Moment arms are minus the derivative of the length, by automatic
-differentiation.
+of its coordinate, clamped to the coordinate's range as OpenSim clamps it). Moment arms are minus
+the derivative of the length, by automatic differentiation, with a moving point's slope taken
+at its coordinate's own value (:func:`force_jacobian`, as OpenSim applies a muscle's tension).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
 
-from netspec.plant import Constant, Joint, Linear, PlantSpec, Spline
+from netspec.plant import Constant, Joint, Linear, PathPoint, PlantSpec, Spline
 
 
 def spline_coefficients(x: list[float], y: list[float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -278,15 +280,23 @@ class Kinematics:
         return Frame(R, o)
 
 
-def mtu_length(kin: Kinematics, muscle: str) -> ca.SX:
-    """Length of one muscle-tendon unit (conditional points skipped when inactive)."""
+def _moving_location(kin: Kinematics, pt: PathPoint) -> ca.SX:
+    """A moving point's location in its body: OpenSim (3.3's MovingPathPoint and 4.x) evaluates
+    its functions at its coordinate clamped to the coordinate's range."""
+    lo, hi = kin.plant.coordinates[pt.coordinate].range
+    qc = ca.fmin(ca.fmax(kin.coord(pt.coordinate), lo), hi)
+    return ca.vertcat(*(function_value(getattr(pt, a), qc) for a in "xyz"))
+
+
+def mtu_length(kin: Kinematics, muscle: str, moving: Callable[[PathPoint], ca.SX] | None = None) -> ca.SX:
+    """Length of one muscle-tendon unit (conditional points skipped when inactive; ``moving``
+    gives a moving point's location in its body, by default :func:`_moving_location`)."""
     m = kin.plant.muscles[muscle]
     last = None
     length = ca.SX(0)
     for pt in m.path:
         if pt.kind == "moving":
-            qc = kin.coord(pt.coordinate)
-            local = ca.vertcat(*(function_value(getattr(pt, a), qc) for a in "xyz"))
+            local = moving(pt) if moving is not None else _moving_location(kin, pt)
         else:
             local = ca.vertcat(*pt.location)
         p = kin.frames[pt.body].point(local)
@@ -305,11 +315,38 @@ def mtu_length(kin: Kinematics, muscle: str) -> ca.SX:
     return length
 
 
+def force_jacobian(kin: Kinematics, muscles: list[str]) -> ca.SX:
+    """``dL/dq`` of the muscles as OpenSim applies their tension to the skeleton
+    (``tau = -J^T F``): the length's Jacobian, except that a moving point contributes the
+    derivative of its functions at its coordinate's own value (OpenSim's ``getdPointdQ``), not at
+    the clamped one its position uses; the two differ only past the coordinate's range, where the
+    position stops moving but the force keeps the spline's slope. ``kin.q`` must be a symbol."""
+    q = kin.q
+    frozen = ca.SX.sym("frozen", q.shape[0])  # q as the derivative does not see it
+    x = ca.SX.sym("x")
+
+    def moving(pt: PathPoint) -> ca.SX:
+        i = kin.names.index(pt.coordinate)
+        lo, hi = kin.plant.coordinates[pt.coordinate].range
+        qc = ca.fmin(ca.fmax(frozen[i], lo), hi)
+        out = []
+        for a in "xyz":
+            fn = getattr(pt, a)
+            slope = ca.substitute(ca.jacobian(function_value(fn, x), x), x, frozen[i])
+            out.append(function_value(fn, qc) + slope * (q[i] - frozen[i]))
+        return ca.vertcat(*out)
+
+    lengths = ca.vertcat(*(mtu_length(kin, m, moving) for m in muscles))
+    return ca.substitute(ca.jacobian(lengths, q), frozen, q)
+
+
 def geometry_function(plant: PlantSpec, pins: dict[str, Pin] | None = None) -> ca.Function:
-    """``muscle_geometry(q) -> (lengths, moment_arms, body_origins)``; ``moment_arms[m, j] = -dL_m/dq_j``."""
+    """``muscle_geometry(q) -> (lengths, moment_arms, body_origins)``; ``moment_arms[m, j] = -dL_m/dq_j``
+    as the muscle's tension acts (:func:`force_jacobian`: past a coordinate's range a moving
+    point keeps its spline's slope)."""
     q = ca.SX.sym("q", len(plant.coordinates))
     kin = Kinematics(plant, q, pins)
     lengths = ca.vertcat(*(mtu_length(kin, m) for m in plant.muscles))
-    arms = -ca.jacobian(lengths, q)
+    arms = -force_jacobian(kin, list(plant.muscles))
     origins = ca.horzcat(*(kin.frames[b].o for b in plant.bodies)).T
     return ca.Function("muscle_geometry", [q], [lengths, arms, origins], ["q"], ["lengths", "moment_arms", "body_origins"])

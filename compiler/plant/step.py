@@ -30,10 +30,9 @@ from compiler.build import bind
 from compiler.plant.contact import (
     limit_generalized_forces,
     point_jacobian,
-    sphere_force_of,
-    spheres,
+    sphere_forces,
 )
-from compiler.plant.geometry import Kinematics, Pin, fit_pin, mtu_length
+from compiler.plant.geometry import Kinematics, Pin, fit_pin, force_jacobian, mtu_length
 from compiler.plant.layout import FEET, foot_side
 from compiler.plant.muscle import SIGNIFICANT, Thelen, muscle_step
 from netspec.plant import PlantSpec
@@ -104,6 +103,7 @@ def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: di
     lengths = ca.vertcat(*(mtu_length(kin, m) for m in muscles))
     jac = ca.jacobian(lengths, q)
     speeds = ca.mtimes(jac, qd)
+    jac_force = force_jacobian(kin, muscles)  # jac, but past a coordinate's range as OpenSim applies forces
     nxt, forces, sensors = [], [], []
     for i, name in enumerate(muscles):
         th = Thelen(plant.muscles[name])
@@ -113,11 +113,10 @@ def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: di
         nxt += [a, lce]
         forces.append(f)
         sensors += muscle_sensors(th, a, lce, lmt_end, f)
-    tau = -ca.mtimes(jac.T, ca.vertcat(*forces))
+    tau = -ca.mtimes(jac_force.T, ca.vertcat(*forces))
     tau_muscles = tau
     grf = {f: ca.SX.zeros(2) for f in FEET}
-    for _, sph, hc in spheres(plant):
-        force, point, _ = sphere_force_of(kin, qd, sph, hc)
+    for _, sph, force, point in sphere_forces(plant, kin, qd):
         tau = tau + ca.mtimes(point_jacobian(kin, sph.body, point).T, force)
         side = foot_side(sph.body)
         if side:
@@ -172,9 +171,8 @@ def sense_function(plant: PlantSpec, pins: dict[str, Pin]) -> ca.Function:
     for i, name in enumerate(muscles):
         sensors += muscle_sensors(Thelen(plant.muscles[name]), ms[2 * i], ms[2 * i + 1], lengths[i])
     grf = {f: ca.SX.zeros(2) for f in FEET}
-    for _, sph, hc in spheres(plant):
+    for _, sph, force, _ in sphere_forces(plant, kin, qd):
         if foot_side(sph.body):
-            force, _, _ = sphere_force_of(kin, qd, sph, hc)
             grf[foot_side(sph.body)] = grf[foot_side(sph.body)] + force[:2]
     mass = plant.mass
     com = sum((b.mass * kin.frames[n].point(list(b.com)) for n, b in plant.bodies.items() if b.mass > 0), ca.SX.zeros(3)) / mass

@@ -1044,6 +1044,7 @@ contact_forces:
     dynamic_friction: 0.8
     viscous_friction: 0.0
     transition_velocity: 0.1
+    separation: simbody
   foot_l:
     geometry: [platform, l_heel, l_toe1, l_toe2]
     stiffness: 500000.0
@@ -1052,6 +1053,7 @@ contact_forces:
     dynamic_friction: 0.8
     viscous_friction: 0.0
     transition_velocity: 0.1
+    separation: simbody
 limit_forces:
   HipLimit_r:
     coordinate: hip_flexion_r
