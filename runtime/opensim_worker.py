@@ -94,6 +94,36 @@ def muscle_states(req: dict) -> dict[str, np.ndarray]:
     return {"values": out, "columns": np.array(["length", "lengthening_speed", "activation", "fiber_length", "tendon_force", "fiber_velocity"])}
 
 
+def derivatives(req: dict) -> dict[str, np.ndarray]:
+    """The whole model's state derivative at given states: coordinate accelerations and fiber
+    velocities (every force of the model acting: muscles, contact, limits, gravity).
+
+    ``samples``: ``[[q...], [u...], [activation...], [fiber_length...]]``, muscles in the
+    model's order; locked coordinates keep their value.
+    """
+    import opensim as osim
+
+    model = _load(req)
+    state = model.initSystem()
+    cs = model.getCoordinateSet()
+    coords = [cs.get(n) for n in req["coordinates"]]
+    muscles = [osim.Thelen2003Muscle.safeDownCast(model.getMuscles().get(i)) for i in range(model.getMuscles().getSize())]
+    udot = np.zeros((len(req["samples"]), len(coords)))
+    vce = np.zeros((len(req["samples"]), len(muscles)))
+    for k, (q, u, act, lce) in enumerate(req["samples"]):
+        for c, v, w in zip(coords, q, u, strict=True):
+            if not c.getLocked(state):
+                c.setValue(state, float(v), False)
+                c.setSpeedValue(state, float(w))
+        for m, a, x in zip(muscles, act, lce, strict=True):
+            m.setActivation(state, float(a))
+            m.setFiberLength(state, float(x))
+        model.realizeAcceleration(state)
+        udot[k] = [c.getAccelerationValue(state) for c in coords]
+        vce[k] = [m.getFiberVelocity(state) for m in muscles]
+    return {"udot": udot, "fiber_velocity": vce, "muscles": np.array([m.getName() for m in muscles])}
+
+
 def muscle_pulse(req: dict) -> dict[str, np.ndarray]:
     """One Thelen muscle pulling a prescribed slider: forward simulation under an excitation.
 
@@ -206,8 +236,12 @@ def plant_forces(req: dict) -> dict[str, np.ndarray]:
 def forward(req: dict) -> dict[str, np.ndarray]:
     """Forward simulation of the whole model from ``q0, u0`` with constant excitations.
 
-    Returns the coordinates every ``dt`` and the muscles' fiber lengths after OpenSim's
-    equilibration (so that another simulator can start from the same muscle state).
+    ``excitation_table`` (``{"times", "values": {muscle: [...]}}``, linear between samples)
+    replaces the constant; ``activation`` is one value or one per muscle (the model's order);
+    ``integrator`` names an OpenSim ``Manager`` method (default OpenSim's RungeKuttaMerson) and
+    ``max_step`` caps its step. Returns the coordinates every ``dt`` and the muscles' fiber
+    lengths after OpenSim's equilibration (so that another simulator can start from the same
+    muscle state); also the speeds, activations and fiber lengths every ``dt``.
     """
     import opensim as osim
 
@@ -235,20 +269,30 @@ def forward(req: dict) -> dict[str, np.ndarray]:
             c.setValue(state, float(v), False)
             c.setSpeedValue(state, float(w))
     model.assemble(state)
+    act = np.broadcast_to(np.asarray(req["activation"], float), (muscles.getSize(),))
     for i in range(muscles.getSize()):
-        osim.Thelen2003Muscle.safeDownCast(muscles.get(i)).setActivation(state, float(req["activation"]))
+        osim.Thelen2003Muscle.safeDownCast(muscles.get(i)).setActivation(state, float(act[i]))
     model.equilibrateMuscles(state)
     fibers = np.array([muscles.get(i).getFiberLength(state) for i in range(muscles.getSize())])
     manager = osim.Manager(model)
+    if "integrator" in req:
+        manager.setIntegratorMethod(getattr(osim.Manager, f"IntegratorMethod_{req['integrator']}"))
+    if "max_step" in req:
+        manager.setIntegratorMaximumStepSize(float(req["max_step"]))
     manager.setIntegratorAccuracy(float(req.get("accuracy", 1e-6)))
     manager.initialize(state)
     dt, n = float(req["dt"]), int(round(float(req["duration"]) / float(req["dt"])))
-    out = np.zeros((n + 1, len(names)))
+    out, speeds = np.zeros((n + 1, len(names))), np.zeros((n + 1, len(names)))
+    muscle_states = np.zeros((n + 1, 2, muscles.getSize()))
     for k in range(n + 1):
         if k:
             state = manager.integrate(k * dt)
         out[k] = [cs.get(c).getValue(state) for c in names]
-    return {"q": out, "fiber_lengths": fibers}
+        speeds[k] = [cs.get(c).getSpeedValue(state) for c in names]
+        muscle_states[k] = [[muscles.get(i).getActivation(state) for i in range(muscles.getSize())],
+                            [muscles.get(i).getFiberLength(state) for i in range(muscles.getSize())]]
+    return {"q": out, "u": speeds, "activation": muscle_states[:, 0], "fiber_length": muscle_states[:, 1],
+            "fiber_lengths": fibers}
 
 
 class Session:
@@ -389,7 +433,8 @@ def serve(req: dict) -> int:
         out.flush()
 
 
-TASKS = {"geometry": geometry, "forward": forward, "muscle_states": muscle_states, "muscle_pulse": muscle_pulse, "plant_forces": plant_forces}
+TASKS = {"geometry": geometry, "forward": forward, "muscle_states": muscle_states, "muscle_pulse": muscle_pulse, "plant_forces": plant_forces,
+         "derivatives": derivatives}
 
 
 def main(argv: list[str]) -> int:

@@ -87,3 +87,33 @@ def test_parity_with_opensim(plant):
     pinned = out["pin_knee"]  # what a pin knee costs (documented in docs/plant.md)
     assert pinned["mtu_length_max_error_mm"] < 5.0
     assert out["pin_fit_max_origin_error_mm"]["tibia_r"] < 3.0
+
+
+@pytest.mark.skipif(not opensim_available(), reason="opensim (OpenSim 4.6) is not installed: pip install -e .[test]")
+@pytest.mark.skipif(not MODEL.exists(), reason="reference model not available")
+def test_parity_with_opensim_past_the_ranges(plant):
+    """23 deg past every rotational range (a collapsing model's knees reach -137 deg): OpenSim
+    clamps a moving point's coordinate for its position but not for its moment arm; so do we
+    (rect_fem and vasti were 7 mm off at -135 deg before)."""
+    sys.path.insert(0, str(ROOT / "scripts"))
+    from geometry_parity import compare
+
+    exact = compare(plant, MODEL, 240, beyond=0.4)["spline_knee"]
+    assert exact["mtu_length_max_error_mm"] <= 1e-6
+    assert exact["moment_arm_max_error_mm"] <= 1e-6
+    assert exact["body_origin_max_error_mm"] <= 1e-6
+
+
+@pytest.mark.skipif(not opensim_available(), reason="opensim (OpenSim 4.6) is not installed: pip install -e .[test]")
+@pytest.mark.skipif(not MODEL.exists(), reason="reference model not available")
+def test_whole_model_state_derivative_matches_opensim(plant):
+    """Every coordinate's acceleration and every fiber velocity, all forces acting (muscles through
+    their paths, contact in Simbody's visit order, limits, gravity), at random states with the
+    feet in the ground and the knees and ankles past their ranges."""
+    sys.path.insert(0, str(ROOT / "scripts"))
+    from derivative_parity import compare
+
+    out = compare(plant, MODEL, 150, max_speed=5.0)
+    assert out["largest_acceleration"] > 1e3  # the sample reaches hard contact
+    assert out["acceleration_max_relative_error"] < 1e-8
+    assert out["fiber_velocity_max_error_lopt_per_s"] < 1e-8
