@@ -1,11 +1,19 @@
-"""Wall time of the plant alone (constant excitations) against OpenSim 4.6, in one run.
+"""Wall time of our plant against OpenSim 4.6's, on the same walking closed loop, in one run.
 
-Both start from the paper's initial state (pelvis lowered to the 0.5 BW initial load) with all
-excitations constant; ours is the PyBullet skeleton with the compiled muscle, contact and limit
-step at 1 ms; OpenSim integrates the same .osim with its default variable-step integrator
-(accuracy 1e-3, as SCONE's settings) in a subprocess. Goal (issue 4): at least 15x faster.
+Both backends run the paper's scenario as its SCONE fork runs it (``dirusso2023_native``) with a
+published solution that walks its 10 s on both: the paper's perturbation-study solution
+``specs/params/spinall_good_ankle_perturbations.par`` (1.20 m/s in PyBullet, 1.22 m/s on the
+referee; docs/fidelity.md). The network is the same compiled step in both, so the difference is
+the plant: ours is the PyBullet skeleton with the exact knee and the compiled muscle, contact and
+limit step (the scenario's settings); OpenSim integrates the paper's .osim with the paper's
+``SemiExplicitEuler2`` at accuracy 1e-3 in its worker process (the referee backend, IPC included).
+Before 2026-12-15 this timed constant excitations on a model that collapsed through the floor,
+which flattered both.
 
-    python benchmarks/plant_speed.py [--json] [--duration S] [--excitation U]
+A run that falls is still timed to its end but reported with ``"walks": false`` and a warning on
+standard error. Goal (issue 4): ours at least 15x faster than OpenSim.
+
+    python benchmarks/plant_speed.py [--json] [--duration S] [--scenario FILE --params FILE.par]
 """
 
 from __future__ import annotations
@@ -13,63 +21,56 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import tempfile
 import time
 from pathlib import Path
-
-import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from netspec.plant import load_plant  # noqa: E402
-from runtime.backends.pybullet import PlantSimulator  # noqa: E402
-from runtime.initial_state import read_sto, set_initial_load  # noqa: E402
-from runtime.opensim_ref import run  # noqa: E402
+from compiler.scone_par import apply, read_params  # noqa: E402
+from runtime.closed_loop import ClosedLoop  # noqa: E402
 
-REF = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import"
+GOAL = 15.0
+
+
+def measure(scenario: str, params: str, duration: float, backend: str) -> dict:
+    t0 = time.perf_counter()
+    loop = ClosedLoop(scenario, backend=backend)
+    setup = time.perf_counter() - t0
+    try:
+        table = apply(loop.table, read_params(params), removed=loop.circuit.removed)
+        r = loop.run(table, duration, stop_on_fall=False)
+        speed = loop.gait(r).speed
+    finally:
+        loop.close()
+    steps = len(r.time)
+    return {"backend": backend, "simulated_s": round(steps * loop.spec.dt, 3), "wall_s": round(r.wall_time, 3),
+            "step_us": round(r.wall_time / max(steps, 1) * 1e6, 1),
+            "realtime_factor": round(steps * loop.spec.dt / r.wall_time, 2), "setup_s": round(setup, 2),
+            "walks": not r.fell and not r.failed, "fall_time": r.fall_time, "failed": r.failed,
+            "speed_m_s": round(float(speed), 4)}
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--duration", type=float, default=10.0)
-    ap.add_argument("--excitation", type=float, default=0.05)
-    ap.add_argument("--accuracy", type=float, default=1e-3)
+    ap.add_argument("--scenario", default=str(ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml"))
+    ap.add_argument("--params", default=str(ROOT / "specs" / "params" / "spinall_good_ankle_perturbations.par"))
     args = ap.parse_args()
-    plant = load_plant(ROOT / "specs" / "plants" / "gait9dof18musc.yaml")
-    names = list(plant.coordinates)
-    q0, u0 = read_sto(REF / "initializations" / "f0918_init_walk_20170205.sto", plant)
-    q0 = set_initial_load(plant, q0, u0, 0.5)
-    dt = 0.001
-    steps = int(round(args.duration / dt))
-    with tempfile.TemporaryDirectory() as cache:
-        t0 = time.perf_counter()
-        sim = PlantSimulator(plant, dt, cache=Path(cache))
-        setup = time.perf_counter() - t0
-        sim.reset(q0, u0, args.excitation)
-        sim.excitation[:] = args.excitation
-        t0 = time.perf_counter()
-        for _ in range(steps):
-            sim.step()
-        ours = time.perf_counter() - t0
-        final = sim.bullet.read()[0].copy()
-        sim.close()
-    t0 = time.perf_counter()
-    ref = run({"task": "forward", "model": str(REF / "models" / "gait9dof18musc_Thelen_20170320.osim"), "coordinates": names,
-               "q0": q0.tolist(), "u0": u0.tolist(), "excitation": args.excitation, "activation": args.excitation,
-               "dt": 0.01, "duration": args.duration, "accuracy": args.accuracy,
-               "overrides": {m: {"Flen": plant.muscles[m].Flen} for m in plant.muscles}}, timeout=3600)
-    osim = time.perf_counter() - t0
-    out = {
-        "duration_s": args.duration, "excitation": args.excitation,
-        "ours_wall_s": round(ours, 3), "ours_setup_s (lower + build)": round(setup, 3),
-        "ours_step_us": round(ours / steps * 1e6, 1), "ours_realtime_factor": round(args.duration / ours, 1),
-        "opensim_wall_s (subprocess, incl. load)": round(osim, 2), "opensim_accuracy": args.accuracy,
-        "speedup": round(osim / ours, 1), "goal_speedup_min": 15.0, "meets_goal": bool(osim / ours >= 15.0),
-        "final_pelvis_height_ours_m": round(float(final[names.index("pelvis_ty")]), 3),
-        "final_pelvis_height_opensim_m": round(float(np.asarray(ref["q"])[-1, names.index("pelvis_ty")]), 3),
-    }
+    if not args.duration > 0:
+        print(f"--duration: {args.duration} is not a positive number of seconds", file=sys.stderr)
+        return 2
+    ours = measure(args.scenario, args.params, args.duration, "pybullet")
+    osim = measure(args.scenario, args.params, args.duration, "opensim")
+    for r in (ours, osim):
+        if not r["walks"]:
+            print(f"warning: the {r['backend']} run did not walk (fell at {r['fall_time']}, failed: {r['failed']}): "
+                  "its figure times a fallen model", file=sys.stderr)
+    speedup = osim["wall_s"] / ours["wall_s"]
+    out = {"scenario": Path(args.scenario).name, "params": Path(args.params).name, "pybullet": ours, "opensim": osim,
+           "speedup": round(speedup, 1), "goal_speedup_min": GOAL, "meets_goal": bool(speedup >= GOAL),
+           "both_walk": bool(ours["walks"] and osim["walks"])}
     print(json.dumps(out) if args.json else json.dumps(out, indent=2))
     return 0
 

@@ -2,11 +2,16 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import subprocess
 import sys
 
+import pytest
+
 from tests.conftest import ROOT
+
+MODEL = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
 
 
 def run(script: str, *args: str) -> dict:
@@ -32,3 +37,14 @@ def test_optimizer_throughput_benchmark_reports_its_figures():
         assert r[k]["evaluations"] == 2 and r[k]["evaluations_per_second"] > 0
         assert 0 <= r[k]["optimizer_overhead"] < 1
     assert r["same_candidates"] is True
+
+
+@pytest.mark.skipif(importlib.util.find_spec("opensim") is None, reason="OpenSim is not installed (pip install opensim)")
+@pytest.mark.skipif(not MODEL.exists(), reason=f"the paper's model {MODEL} is not present (../shared/reference)")
+def test_plant_speed_benchmark_times_both_backends_on_the_same_walking_run():
+    r = run("plant_speed.py", "--duration", "0.3")
+    for k in ("pybullet", "opensim"):
+        assert r[k]["backend"] == k and r[k]["simulated_s"] == 0.3 and r[k]["wall_s"] > 0
+        assert r[k]["walks"] is True and r[k]["speed_m_s"] > 0
+    assert r["both_walk"] is True and r["speedup"] > 1
+    assert r["params"] == "spinall_good_ankle_perturbations.par"
