@@ -39,7 +39,7 @@ def main() -> int:
     table = apply(loop.table, read_params(args.params))
     r = loop.run(table, args.duration, stop_on_fall=False)
     q0 = np.array(r.info["q0"])
-    _, u0 = loop.initial_state(dict(zip(table.names, table.values(), strict=True)))
+    _, u0 = loop.initial_state(table)
     loop.close()
     plant, names = loop.plant, loop.names
     every = 5  # excitation samples every 5 ms, linear between

@@ -106,15 +106,35 @@ def test_compiled_step_holds_a_standing_posture_and_muscles_at_rest(plant, tmp_p
 
 @pytest.mark.skipif(not opensim_available(), reason="opensim (OpenSim 4.6) is not installed: pip install -e .[test]")
 @pytest.mark.skipif(not MODEL.exists(), reason="reference model not available")
-def test_release_against_opensim_is_reported():
-    """The deviations are reported in docs/plant.md; the bounds here only catch regressions."""
+def test_release_matches_opensim_within_the_issues_bounds():
+    """Released from the paper's initial state (excitation 0.01) for 0.5 s, against OpenSim 4.6 at
+    accuracy 1e-10: pelvis height within 5 mm and every angle within 2 deg (docs/plant.md)."""
     sys.path.insert(0, str(ROOT / "scripts"))
     from release_parity import compare
 
-    out = compare(0.3)
+    out = compare(0.5, accuracy=1e-10)
     dev = {k: float(v.split()[0]) for k, v in out["max_deviation"].items()}
-    assert dev["pelvis_ty"] < 30 and dev["pelvis_tx"] < 30  # mm
-    assert max(dev[k] for k in dev if k not in ("pelvis_tx", "pelvis_ty")) < 20  # deg
+    assert dev["pelvis_ty"] < 5.0  # mm
+    assert max(dev[k] for k in dev if k not in ("pelvis_tx", "pelvis_ty")) < 2.0  # deg
+
+
+@pytest.mark.skipif(not opensim_available(), reason="opensim (OpenSim 4.6) is not installed: pip install -e .[test]")
+@pytest.mark.skipif(not MODEL.exists(), reason="reference model not available")
+def test_step_size_table_orders_the_integrators():
+    """From the paper's initial load, 0.5 s: ours at the scenarios' step within the issue's bounds
+    of the 1e-10 reference; OpenSim's own integrators ordered by their accuracy."""
+    sys.path.insert(0, str(ROOT / "scripts"))
+    from netspec.plant import load_plant
+    from runtime.initial_state import read_sto, set_initial_load
+    from step_size_table import PLANT, STO, table
+
+    plant = load_plant(PLANT)
+    q0, u0 = read_sto(STO, plant)
+    rows = table("release", {"q0": set_initial_load(plant, q0, u0, 0.5), "u0": u0, "activation": 0.01}, 0.5)["rows"]
+    ours = rows["ours, skeleton 0.5 ms (the scenarios')"]
+    assert ours["pelvis_ty_mm"] < 5.0 and ours["largest_angle_deg"] < 2.0
+    fine, coarse = rows["OpenSim RungeKuttaMerson 1e-6"], rows["OpenSim RungeKuttaMerson 1e-3"]
+    assert fine["largest_angle_deg"] < 0.1 < coarse["largest_angle_deg"]
 
 
 @pytest.mark.skipif(not opensim_available(), reason="opensim (OpenSim 4.6) is not installed: pip install -e .[test]")
