@@ -4,13 +4,16 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Literal
 
 from pydantic import Field, PrivateAttr
 
-from netspec.errors import Location
+from netspec.errors import Diagnostic, Location
 from netspec.models import Strict
 from netspec.priors import PriorField
+
+if TYPE_CHECKING:
+    from netspec.plant import PlantSpec
 
 
 class InitialState(Strict):
@@ -34,11 +37,14 @@ class InitialState(Strict):
 class Perturbation(Strict):
     """A force on a body, on from ``start`` for ``duration`` s, repeated every ``interval``."""
 
-    body: str = "pelvis"
+    body: str = Field("pelvis", description="the plant body pushed")
+    point: list[float] | None = Field(None, min_length=3, max_length=3,
+                                      description="where on the body, in its frame (m); default its centre of mass")
     start: float = Field(ge=0)
     duration: float = Field(gt=0)
     interval: float | None = Field(None, gt=0)
-    force: list[float] = Field(min_length=2, max_length=3, description="N, in ground")
+    force: list[float] = Field(min_length=2, max_length=3, description="N, in ground (x forward, y up; z must be 0 "
+                               "on a planar plant)")
 
 
 class Measure(Strict):
@@ -198,3 +204,22 @@ def load_scenario(path: str | Path) -> tuple[ScenarioSpec, Path]:
     spec, pos = load_model(path, ScenarioSpec)
     spec._positions, spec._source = pos, str(path)
     return spec, Path(path).resolve().parent
+
+
+def check_perturbations(spec: ScenarioSpec, plant: PlantSpec) -> list[Diagnostic]:
+    """Each perturbation against the plant: its body exists (not the ground), and a planar plant
+    gets no out-of-plane force. Located at the scenario's line."""
+    from netspec.errors import allowed_list, did_you_mean
+
+    bodies = [b for b in plant.bodies if b != "ground"]
+    diags = []
+    for i, pz in enumerate(spec.perturbations):
+        if pz.body not in bodies:
+            diags.append(Diagnostic("unknown-body", f"perturbations[{i}].body {pz.body!r}: no such body in the plant"
+                                    f"{did_you_mean(pz.body, bodies)}", spec.where("perturbations", i, "body"),
+                                    allowed_list(bodies)))
+        if len(pz.force) == 3 and pz.force[2] != 0.0:
+            diags.append(Diagnostic("bad-value", f"perturbations[{i}].force has z = {pz.force[2]:g} N: the plant moves in "
+                                    "the x-y plane only, so the push would be dropped", spec.where("perturbations", i, "force"),
+                                    "a force [x, y] or [x, y, 0]"))
+    return diags

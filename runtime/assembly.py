@@ -27,7 +27,7 @@ from compiler.plant.step import LoweredPlant, default_pins, lower_plant
 from netspec.errors import Diagnostic, Location, SpecError
 from netspec.plant import PlantSpec, load_plant
 from netspec.priors import Prior
-from netspec.scenario import ScenarioSpec, load_scenario
+from netspec.scenario import ScenarioSpec, check_perturbations, load_scenario
 from runtime.initial_state import apply_offsets, read_sto, set_initial_load
 
 EXACT_KNEES: dict = {}  # no pins: the geometry's own knee splines (one object, so the load function is cached once)
@@ -58,6 +58,22 @@ class Assembly:
     @property
     def coordinates(self) -> list[str]:
         return list(self.plant.coordinates)
+
+    @property
+    def pushes(self) -> list[tuple[str, tuple[float, float, float] | None]]:
+        """The distinct (body, point) pairs the scenario's perturbations push, in order of first
+        appearance (a point of ``None``: the body's centre of mass); see :meth:`push_index`."""
+        out: list[tuple[str, tuple[float, float, float] | None]] = []
+        for pz in self.spec.perturbations:
+            key = (pz.body, tuple(pz.point) if pz.point is not None else None)
+            if key not in out:
+                out.append(key)
+        return out
+
+    def push_index(self) -> list[int]:
+        """For each perturbation, the row of :attr:`pushes` (and of a backend's ``perturbation``) it adds to."""
+        keys = self.pushes
+        return [keys.index((pz.body, tuple(pz.point) if pz.point is not None else None)) for pz in self.spec.perturbations]
 
     @property
     def state_file(self) -> Path:
@@ -130,6 +146,9 @@ def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None
     if overrides:
         spec = spec.replace(overrides)
     plant = load_plant(base / spec.plant)
+    bad = check_perturbations(spec, plant)
+    if bad:
+        raise SpecError(bad)
     circuit = compile_spec(base / spec.network)
     network = lower(circuit, spec.dt)
     lp = lower_plant(plant, spec.dt, spec.muscle_substeps, default_pins(plant) if spec.custom_joints == "pinned" else {},

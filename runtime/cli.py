@@ -78,9 +78,10 @@ def cmd_check(args: argparse.Namespace) -> int:
                 from runtime.initial_state import read_sto
 
                 read_sto(base / scenario.initial_state.file, plant)
+                from netspec.scenario import check_perturbations
                 from runtime.measures import check_measures
 
-                bad = check_measures(scenario.measures, plant, base, scenario.where)
+                bad = check_perturbations(scenario, plant) + check_measures(scenario.measures, plant, base, scenario.where)
                 if bad:
                     raise SpecError(bad)
                 print(f"{path}: ok (scenario: {scenario.duration:g} s at {scenario.dt * 1e3:g} ms, {len(scenario.measures)} measures)")

@@ -71,6 +71,7 @@ class ClosedLoop:
         rec = Recorder(be.view, steps)
         rng = np.random.default_rng(spec.seed)
         pushes, noise, force, com = spec.perturbations, be.noise, be.perturbation, be.view.com
+        rows = self.assembly.push_index()
         fell, fall_time, failed, k = False, None, None, 0
         observe, advance, record = be.observe, be.advance, rec.record
         t0 = time.perf_counter()
@@ -80,10 +81,10 @@ class ClosedLoop:
                 progress(t)
             if pushes:
                 force[:] = 0.0
-                for pz in pushes:
+                for pz, row in zip(pushes, rows, strict=True):
                     phase = t - pz.start
                     if phase >= 0 and (phase % pz.interval if pz.interval else phase) < pz.duration:
-                        force += pz.force[:2]
+                        force[row] += pz.force[:2]
             if spec.sensor_noise:
                 noise[:] = rng.normal(0.0, spec.sensor_noise, len(noise))
             observe()

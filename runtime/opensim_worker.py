@@ -320,9 +320,27 @@ class Session:
             fn = osim.Constant(0.01)
             self.ctrl.prescribeControlForActuator(m.getName(), fn)
         model.addController(self.ctrl)
+        # pushes: a force in ground (x, y) at a point of a body (its frame; default its centre of mass)
+        self.pushes = req.get("pushes", [])
+        for k, push in enumerate(self.pushes):
+            body = model.getBodySet().get(push["body"])
+            point = push.get("point")
+            if point is None:
+                com = body.getMassCenter()
+                point = [com.get(0), com.get(1), com.get(2)]
+            pf = osim.PrescribedForce(f"netspec_push_{k}", body)
+            pf.setPointIsInGlobalFrame(False)
+            pf.setForceIsInGlobalFrame(True)
+            pf.setForceFunctions(osim.Constant(0.0), osim.Constant(0.0), osim.Constant(0.0))
+            pf.setPointFunctions(*(osim.Constant(float(v)) for v in point))
+            model.addForce(pf)
         self.state = model.initSystem()
         fcs = self.ctrl.get_ControlFunctions()
         self.functions = [osim.Constant.safeDownCast(fcs.get(i)) for i in range(fcs.getSize())]
+        self.push_functions = []
+        for k in range(len(self.pushes)):
+            ff = osim.PrescribedForce.safeDownCast(model.getForceSet().get(f"netspec_push_{k}")).get_forceFunctions()
+            self.push_functions += [osim.Constant.safeDownCast(ff.get(0)), osim.Constant.safeDownCast(ff.get(1))]
         cs = model.getCoordinateSet()
         self.coords = [cs.get(n) for n in req["coordinates"]]
         fs = model.getForceSet()
@@ -392,8 +410,11 @@ class Session:
         return self._readings()
 
     def step(self, e: np.ndarray) -> np.ndarray:
-        """One control step with excitations ``e`` held over it."""
-        for f, v in zip(self.functions, e, strict=True):
+        """One control step with excitations ``e`` (then each push's force x, y) held over it."""
+        nm = len(self.muscles)
+        for f, v in zip(self.functions, e[:nm], strict=True):
+            f.setValue(float(v))
+        for f, v in zip(self.push_functions, e[nm:], strict=True):
             f.setValue(float(v))
         # a fresh integration from the current state, so no control cached at this time is reused
         # (the integrator is single-step: it keeps no history across control steps to lose)
@@ -406,13 +427,14 @@ def serve(req: dict) -> int:
     """Answer commands on stdin until ``Q`` (``python -m runtime.opensim_worker --serve REQUEST.json``).
 
     A command is one byte and its float64 payload: ``R`` (q0, u0, activation), ``A``
-    (activations), ``S`` (excitations): each answered by the readings; ``Q`` ends. The first line
-    written is ``ready N`` (N: the readings' length).
+    (activations), ``S`` (excitations, then the force x, y of each of the request's ``pushes``):
+    each answered by the readings; ``Q`` ends. The first line written is ``ready N`` (N: the
+    readings' length).
     """
     session = Session(req)
     inp, out = sys.stdin.buffer, sys.stdout.buffer
     nq, nm = len(session.coords), len(session.muscles)
-    sizes = {b"R": 2 * nq + 2, b"A": nm, b"S": nm}
+    sizes = {b"R": 2 * nq + 2, b"A": nm, b"S": nm + 2 * len(session.pushes)}
     width = len(session._readings())
     out.write(f"ready {width}\n".encode())
     out.flush()

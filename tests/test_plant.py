@@ -124,9 +124,10 @@ def test_step_size_table_orders_the_integrators():
     """From the paper's initial load, 0.5 s: ours at the scenarios' step within the issue's bounds
     of the 1e-10 reference; OpenSim's own integrators ordered by their accuracy."""
     sys.path.insert(0, str(ROOT / "scripts"))
+    from step_size_table import PLANT, STO, table
+
     from netspec.plant import load_plant
     from runtime.initial_state import read_sto, set_initial_load
-    from step_size_table import PLANT, STO, table
 
     plant = load_plant(PLANT)
     q0, u0 = read_sto(STO, plant)

@@ -181,11 +181,13 @@ def sense_function(plant: PlantSpec, pins: dict[str, Pin]) -> ca.Function:
                        ["q", "qdot", "muscles"], ["sensors", "grf", "com", "com_velocity"])
 
 
-def point_force_function(plant: PlantSpec, pins: dict[str, Pin], body: str) -> ca.Function:
-    """Generalized forces of a force (x, y, in ground) applied at a body's centre of mass."""
+def point_force_function(plant: PlantSpec, pins: dict[str, Pin], body: str,
+                         point: tuple[float, float, float] | None = None) -> ca.Function:
+    """Generalized forces of a force (x, y, in ground) applied at a point of a body (in its
+    frame; default its centre of mass)."""
     q, f = ca.SX.sym("q", len(plant.coordinates)), ca.SX.sym("f", 2)
     kin = Kinematics(plant, q, pins)
-    point = kin.frames[body].point(list(plant.bodies[body].com))
+    point = kin.frames[body].point(list(plant.bodies[body].com if point is None else point))
     return ca.Function("point_force", [q, f], [ca.mtimes(ca.jacobian(point[:2], q).T, f)])
 
 

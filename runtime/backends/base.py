@@ -2,7 +2,8 @@
 
 A control step, as the loop drives it (:class:`runtime.closed_loop.ClosedLoop`):
 
-1. the loop sets :attr:`PlantBackend.perturbation` (N, on the pelvis, ground x and y) and
+1. the loop sets :attr:`PlantBackend.perturbation` (N, ground x and y, one row per
+   :attr:`runtime.assembly.Assembly.pushes` entry: a body and the point pushed) and
    :attr:`PlantBackend.noise` (proportional noise per sensor channel);
 2. :meth:`PlantBackend.observe`: the network reads the plant at the current state and gives its
    excitations; afterwards :attr:`PlantBackend.view` holds the state at the start of the step
@@ -56,7 +57,7 @@ class PlantBackend(ABC):
     def __init__(self, assembly: Assembly, cache: Path | None = None) -> None:
         self.assembly = assembly
         lay = assembly.layout
-        self.perturbation = np.zeros(2)
+        self.perturbation = np.zeros((max(1, len(assembly.pushes)), 2))  # one unused row without pushes
         self.noise = np.zeros(len(lay.sensors))
         self.build_seconds = 0.0
         self.build_backend = ""

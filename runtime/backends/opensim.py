@@ -14,8 +14,9 @@ for the initial speeds).
 A scenario with ``custom_joints: pinned`` runs a copy of the model whose knee translations are
 the pin's (:func:`pinned_model`), so that the referee can show what the pin alone changes.
 
-Slow (OpenSim runs at about real time); correct is the point. Not yet supported here:
-perturbations (refused with a located error, never ignored).
+Perturbations are OpenSim ``PrescribedForce`` s, one per pushed (body, point), their force set
+each control step with the excitations. Slow (OpenSim runs at about 0.6x real time); correct is
+the point.
 """
 
 from __future__ import annotations
@@ -99,9 +100,6 @@ class OpenSimBackend(PlantBackend):
 
         super().__init__(assembly, cache)
         asm, spec, lay, plant = assembly, assembly.spec, assembly.layout, assembly.plant
-        if spec.perturbations:
-            raise SpecError([Diagnostic("bad-value", "the opensim backend does not apply perturbations yet",
-                                        Location(asm.source), "a scenario without perturbations, or --backend pybullet")])
         n, nm, sides = len(asm.coordinates), len(plant.muscles), len(asm.sides)
         self.n, self.nm = n, nm
         q, qd = ca.SX.sym("q", n), ca.SX.sym("qdot", n)
@@ -127,6 +125,8 @@ class OpenSimBackend(PlantBackend):
             model = self._pinned
         req = {"model": str(model), "coordinates": asm.coordinates, "muscles": list(plant.muscles),
                "dt": spec.dt, "integrator": integrator, "accuracy": accuracy,
+               # each perturbation row: a PrescribedForce (ground x, y) at its body's point
+               "pushes": [{"body": b, "point": None if pt is None else list(pt)} for b, pt in asm.pushes],
                # OpenSim 4.6 refuses min_control below the minimum activation (0.01); the network's
                # excitations never go below 0.01, so the file's 0 changes nothing here
                "overrides": {m: {"Flen": mu.Flen} for m, mu in plant.muscles.items()}}
@@ -190,7 +190,10 @@ class OpenSimBackend(PlantBackend):
         a = self.a
         np.copyto(a["x"], a["x_next"])
         np.copyto(a["prev"], a["stance"])
-        self._call(b"S", a["plant_exc"])
+        if self.assembly.pushes:
+            self._call(b"S", np.concatenate([a["plant_exc"], self.perturbation.ravel()]))
+        else:
+            self._call(b"S", a["plant_exc"])
 
     def close(self) -> None:
         if getattr(self, "proc", None) is not None and self.proc.poll() is None:

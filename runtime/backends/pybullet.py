@@ -327,9 +327,14 @@ class PyBulletBackend(PlantBackend):
         q, qd = ca.SX.sym("q", n), ca.SX.sym("qdot", n)
         xn, ms = ca.SX.sym("x", lay.n_x), ca.SX.sym("muscles", 2 * nm)
         prev, p = ca.SX.sym("stance_prev", sides), ca.SX.sym("p", len(lay.parameters))
-        force, noise = ca.SX.sym("perturbation", 2), ca.SX.sym("noise", len(lay.sensors))
+        rows = max(1, len(asm.pushes))
+        force, noise = ca.SX.sym("perturbation", 2 * rows), ca.SX.sym("noise", len(lay.sensors))
         self.sense = sense_function(plant, lp.pins)
-        push = point_force_function(plant, lp.pins, "pelvis")
+        pushes = [point_force_function(plant, lp.pins, body, point) for body, point in asm.pushes]
+
+        def push(q: ca.SX, force: ca.SX) -> ca.SX:  # each row of the perturbation at its body's point
+            return sum((f(q, force[2 * k:2 * k + 2]) for k, f in enumerate(pushes)), ca.SX.zeros(q.shape[0]))
+
         psens, grf, com, com_v = self.sense(q, qd, ms)
         sig = asm.inputs(q, qd, psens, grf, prev, p)
         # the same channels, noise-free, fill the network's delay lines at the start of a run
@@ -364,7 +369,7 @@ class PyBulletBackend(PlantBackend):
         }
         # raw pointers into self.a: keep them alive
         self._buf, self._trigger = bind(
-            self.step_fn, (self.q, self.qdot, a["x"], a["muscles"], a["prev"], a["p"], self.perturbation, self.noise),
+            self.step_fn, (self.q, self.qdot, a["x"], a["muscles"], a["prev"], a["p"], self.perturbation.reshape(-1), self.noise),
             [a[k] for k in ("tau", "x_next", "muscles_next", "stance", "exc", "probes", "grf", "com", "com_v", "tau_held")])
         a["spheres"] = np.zeros(self.forces_fn.size_out(2), order="F")
         self._fbuf, self._ftrigger = bind(self.forces_fn, (self.q, self.qdot),
