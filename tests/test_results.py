@@ -35,9 +35,9 @@ def test_a_committed_result_replays_as_recorded(path):
         pytest.skip("the OpenSim referee needs opensim and the paper's model (../shared/reference)")
     r, speed, objective = replay(s)
     assert r.fell == s["fell"] and r.failed is None
-    if s["backend"] == "pybullet":  # our own compiled plant: the same machine code, the same numbers
-        assert objective == pytest.approx(s["measures"]["objective"], rel=1e-6)
-        assert speed == pytest.approx(s["speed"], abs=1e-6)
+    if s["backend"] == "pybullet":  # our own compiled plant: the same numbers (to what another CPU may round)
+        assert objective == pytest.approx(s["measures"]["objective"], rel=1e-4)
+        assert speed == pytest.approx(s["speed"], abs=1e-4)
     else:  # another library's integrator: the walk, not the digits
         assert objective == pytest.approx(s["measures"]["objective"], rel=0.02)
         assert speed == pytest.approx(s["speed"], abs=0.02)
