@@ -94,6 +94,13 @@ class Diagnostic:
     def __str__(self) -> str:
         return self.format()
 
+    def as_dict(self) -> dict:
+        """The diagnostic as JSON-ready fields (for ``--json`` output)."""
+        loc = self.location
+        return {"severity": self.severity, "code": self.code, "message": self.message, "allowed": self.allowed,
+                "file": loc.file if loc else None, "line": loc.line if loc and loc.line else None,
+                "col": loc.col if loc and loc.col else None}
+
 
 class SpecError(Exception):
     """Raised with every diagnostic that made a spec (or a parameter file) unusable."""

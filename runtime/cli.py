@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 from collections.abc import Callable, Sequence
@@ -22,6 +23,26 @@ from netspec.errors import Diagnostic, Location, SpecError
 REPO = Path(__file__).resolve().parent.parent
 DEFAULT_SPEC = REPO / "specs" / "networks" / "dirusso2023.yaml"
 
+
+
+def _number(kind: type, least: float | None = None, above: float | None = None) -> Callable[[str], float]:
+    """An argparse ``type`` for a finite number of ``kind`` (int or float), at least ``least`` or
+    above ``above``: a bad value is argparse's usage error (exit 2) naming the option."""
+    def parse(text: str) -> float:
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not {'an integer' if kind is int else 'a number'}") from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+        if least is not None and value < least:
+            raise argparse.ArgumentTypeError(f"{text} is below {least:g} (at least {least:g})")
+        if above is not None and value <= above:
+            raise argparse.ArgumentTypeError(f"{text} is not above {above:g}")
+        return value
+
+    parse.__name__ = kind.__name__  # argparse names the type in its messages
+    return parse
 
 def _print_diags(diags: Sequence[Diagnostic], stream: object = None) -> None:
     out = stream or sys.stderr
@@ -102,7 +123,12 @@ def cmd_compile(args: argparse.Namespace) -> int:
     from compiler.expand import compile_spec
     from netspec.priors import fmt_number
 
-    circuit = compile_spec(args.spec)
+    try:
+        circuit = compile_spec(args.spec)
+    except SpecError as exc:
+        if args.json:  # scripts read stdout: the errors as JSON there too (and on stderr, as always)
+            print(json.dumps({"ok": False, "diagnostics": [d.as_dict() for d in exc.diagnostics]}, indent=2))
+        raise
     _print_diags(circuit.warnings)
     summary = circuit.summary()
     if args.params:
@@ -221,9 +247,10 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         print(f"\r[{'#' * done}{'.' * (30 - done)}] {t:5.1f}/{duration:g} s", end="", file=sys.stderr, flush=True)
 
     rp = simulate(args.scenario, args.out, args.params, args.duration, args.backend, not args.no_report,
-                  progress if show else None)
+                  progress if show else None, strict=args.strict)
     if show:
         print("\r" + " " * 60 + "\r", end="", file=sys.stderr)
+    _print_diags(rp.warnings)
     r, s = rp.run, rp.summary
     state = f"fell at {r.fall_time:.2f} s" if r.fell else (r.failed or "did not fall")
     print(f"wrote {rp.out}/summary.json{', report.html' if rp.report else ''}: {state}, {s['duration']:.2f} s simulated "
@@ -242,21 +269,8 @@ def cmd_optimize(args: argparse.Namespace) -> int:
         check_executor(args.executor)
     except ValueError as exc:
         raise SpecError([Diagnostic("bad-value", str(exc), Location("<command line>"), EXECUTORS)]) from None
-    import math
 
-    bad = []
-    if args.generations < 1:
-        bad.append("--generations must be at least 1")
-    if args.popsize is not None and args.popsize < 2:
-        bad.append("--popsize must be at least 2")
-    if not (math.isfinite(args.sigma) and args.sigma > 0):
-        bad.append("--sigma must be a positive number")
-    if args.seed < 0:
-        bad.append("--seed must be 0 or more")
-    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
-        bad.append("--duration must be a positive number of seconds")
-    if args.workers is not None and args.workers < 1:
-        bad.append("--workers must be at least 1")
+    bad = []  # the numeric options are checked as argparse parses them (_number)
     out = Path(args.out)
     parent = next((p for p in (out, *out.parents) if p.exists()), Path("."))
     if not os.access(parent, os.W_OK) or (out.exists() and not out.is_dir()):
@@ -359,7 +373,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--side", default="first", help="side to draw, or 'all' (default: the first side)")
     p.add_argument("--no-cpg", action="store_true", help="leave out the CPG")
     p.add_argument("--no-balance", action="store_true", help="leave out the balance controller")
-    p.add_argument("--per-row", type=int, default=5, metavar="N", help="muscle columns per row (default 5)")
+    p.add_argument("--per-row", type=_number(int, least=1), default=5, metavar="N", help="muscle columns per row (default 5)")
     p.set_defaults(func=cmd_draw)
 
     p = sub.add_parser("params", help="import and export parameter files (SCONE .par, YAML)")
@@ -383,24 +397,25 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, help="output folder (summary.json, trajectories.npz)")
     p.add_argument("--backend", default="pybullet", help="plant backend (registered: "
                    + ", ".join(_backends()) + "; default pybullet)")
-    p.add_argument("--duration", type=float, help="override the scenario's duration (s)")
+    p.add_argument("--duration", type=_number(float, above=0), help="override the scenario's duration (s)")
     p.add_argument("--no-report", action="store_true", help="skip report.html")
+    p.add_argument("--strict", action="store_true", help="a parameter the --params file lacks is an error, not its prior mean")
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("optimize", help="CMA-ES over a scenario's parameters (checkpointed every generation)")
     p.add_argument("scenario", help="scenario spec (.yaml) with its measures")
     p.add_argument("--out", required=True, help="results folder (best.par, best.yaml, history.csv, summary.json, plots)")
     p.add_argument("--init", help="start from this parameter file (.par or .yaml; default: the priors' means)")
-    p.add_argument("--generations", type=int, default=100, help="stop after this many generations (default 100)")
-    p.add_argument("--popsize", type=int, help="lambda, candidates per generation (default: CMA-ES's 4 + 3 ln n)")
-    p.add_argument("--sigma", type=float, default=1.0, help="initial step, in prior standard deviations (default 1)")
-    p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    p.add_argument("--generations", type=_number(int, least=1), default=100, help="stop after this many generations (default 100)")
+    p.add_argument("--popsize", type=_number(int, least=2), help="lambda, candidates per generation (default: CMA-ES's 4 + 3 ln n)")
+    p.add_argument("--sigma", type=_number(float, above=0), default=1.0, help="initial step, in prior standard deviations (default 1)")
+    p.add_argument("--seed", type=_number(int, least=0), default=1, help="random seed (default 1)")
     p.add_argument("--freeze", action="extend", nargs="+", metavar="PATTERN",
                    help="keep these parameters at their start value: globs over names, or @reflex, @cpg, @balance, @gait, @scenario")
     p.add_argument("--init-std", action="store_true", help="initial stds from the --init file's std column, not the priors")
-    p.add_argument("--duration", type=float, help="simulated seconds per evaluation (default: the scenario's)")
+    p.add_argument("--duration", type=_number(float, above=0), help="simulated seconds per evaluation (default: the scenario's)")
     p.add_argument("--executor", default="process", help="serial, process (default), dask (local cluster) or dask://HOST:PORT")
-    p.add_argument("--workers", type=int, help="worker processes (default: one per core)")
+    p.add_argument("--workers", type=_number(int, least=1), help="worker processes (default: one per core)")
     p.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
     p.set_defaults(func=cmd_optimize)
 
@@ -412,17 +427,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--method", choices=("ipopt", "cma"), default="ipopt", help="IPOPT on the exact gradient (default) or CMA-ES")
     p.add_argument("--freeze", action="extend", nargs="+", metavar="PATTERN",
                    help="keep these parameters at their start value: globs over names, or @reflex, @cpg, @balance, @gait")
-    p.add_argument("--window", nargs=2, type=float, metavar=("T0", "T1"), help="score the steps from T0 to T1 s (default: all)")
+    p.add_argument("--window", nargs=2, type=_number(float, least=0), metavar=("T0", "T1"), help="score the steps from T0 to T1 s (default: all)")
     p.add_argument("--target", choices=("excitation", "activation"), default="excitation",
                    help="the reference's excitations (eq. 12, default) or its activations")
     p.add_argument("--hessian", choices=("limited-memory", "exact"), default="limited-memory",
                    help="IPOPT's Hessian (default limited-memory; exact is for short windows)")
-    p.add_argument("--max-iter", type=int, default=500, help="IPOPT iterations (default 500)")
-    p.add_argument("--max-evals", type=int, default=4000, help="CMA-ES evaluations (default 4000)")
-    p.add_argument("--max-time", type=float, help="wall-clock limit of the solve, s")
-    p.add_argument("--sigma", type=float, default=1.0, help="CMA-ES initial step, in prior standard deviations (default 1)")
-    p.add_argument("--popsize", type=int, help="CMA-ES population (default 4 + 3 ln n)")
-    p.add_argument("--seed", type=int, default=1, help="CMA-ES seed (default 1)")
+    p.add_argument("--max-iter", type=_number(int, least=1), default=500, help="IPOPT iterations (default 500)")
+    p.add_argument("--max-evals", type=_number(int, least=1), default=4000, help="CMA-ES evaluations (default 4000)")
+    p.add_argument("--max-time", type=_number(float, above=0), help="wall-clock limit of the solve, s")
+    p.add_argument("--sigma", type=_number(float, above=0), default=1.0, help="CMA-ES initial step, in prior standard deviations (default 1)")
+    p.add_argument("--popsize", type=_number(int, least=2), help="CMA-ES population (default 4 + 3 ln n)")
+    p.add_argument("--seed", type=_number(int, least=0), default=1, help="CMA-ES seed (default 1)")
     p.add_argument("--no-compile", action="store_true", help="run J in CasADi's virtual machine instead of compiled C")
     p.set_defaults(func=cmd_imitate)
 
@@ -450,7 +465,10 @@ def _backends() -> list[str]:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code (2 for any user mistake)."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # argparse's usage errors (exit 2) and --help (exit 0), as a return code
+        return int(exc.code or 0)
     func: Callable[[argparse.Namespace], int] = args.func
     try:
         return func(args)

@@ -13,7 +13,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from compiler.scone_par import apply, read_params
+from compiler.scone_par import apply, match, read_params
+from netspec.errors import Diagnostic, Location, SpecError
 from netspec.fileio import atomic_write_bytes, atomic_write_text
 from runtime.closed_loop import ClosedLoop
 from runtime.recorder import TRAJECTORY_FILE, RunResult, npz_bytes, trajectory_arrays
@@ -27,13 +28,18 @@ class Replay:
     summary: dict
     run: RunResult
     report: bool
+    #: what the parameter file left to the priors or could not change (printed by the command line)
+    warnings: tuple[Diagnostic, ...] = ()
 
 
 def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = None, duration: float | None = None,
-             backend: str = "pybullet", report: bool = True, progress: Callable[[float, float], None] | None = None
-             ) -> Replay:
+             backend: str = "pybullet", report: bool = True, progress: Callable[[float, float], None] | None = None,
+             strict: bool = False) -> Replay:
     """Replay ``scenario`` with ``params`` (default: the priors' means) for ``duration`` s (default:
     the scenario's) on ``backend``; write the run folder ``out``.
+
+    Parameters the file lacks take their prior means: each is a warning (:attr:`Replay.warnings`)
+    and ``summary.json`` lists them (``filled_from_priors``); with ``strict`` they are an error.
 
     Raises
     ------
@@ -41,10 +47,26 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
         For any mistake in the scenario, its specs or the parameter file (nothing is written).
     """
     loop = ClosedLoop(scenario, backend=backend)
+    warnings: list[Diagnostic] = []
+    filled: list[str] = []
     try:
         table = loop.table
         if params:
-            table = apply(table, read_params(params), strict=True, removed=loop.circuit.removed)
+            pf = read_params(params)
+            m = match(pf, table, loop.circuit.removed)
+            filled = list(m.missing)
+            warnings = [d for d in m.diagnostics if d.severity == "warning" and d.code != "missing-parameter"]
+            if filled:
+                shown = ", ".join(filled[:5]) + (f" and {len(filled) - 5} more" if len(filled) > 5 else "")
+                if strict:
+                    raise SpecError([Diagnostic("missing-parameter", f"{len(filled)} of the circuit's {len(table)} "
+                                                f"parameters are not in the file (--strict): {shown}", Location(pf.where),
+                                                "a file with every name of `netspec compile NETWORK --params`")])
+                warnings.append(Diagnostic("missing-parameter", f"{len(filled)} of the circuit's {len(table)} parameters "
+                                           f"are not in the file and take their prior means: {shown} (all listed in "
+                                           "summary.json, filled_from_priors; --strict makes this an error)",
+                                           Location(pf.where), severity="warning"))
+            table = apply(table, pf, strict=True, removed=loop.circuit.removed)
         duration = duration or loop.spec.duration
         r = loop.run(table, duration, (lambda t: progress(t, duration)) if progress else None)
         g = loop.gait(r)
@@ -58,6 +80,7 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
             "heel_strikes": g.heel_strikes, "wall_time": r.wall_time,
             "realtime_factor": simulated / r.wall_time if r.wall_time else None,
             "build_seconds": r.info["build_seconds"], "compiler_backend": r.info["backend"],
+            "filled_from_priors": filled,
         }
         if loop.spec.measures:
             summary["measures"] = loop.score(r, duration).as_dict()
@@ -76,4 +99,4 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
             atomic_write_text(out / "report.html", html)
     finally:
         loop.close()
-    return Replay(out, summary, r, report)
+    return Replay(out, summary, r, report, tuple(warnings))

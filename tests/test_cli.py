@@ -153,3 +153,71 @@ def test_check_dispatches_on_kind(tmp_path):
                    .replace("../plants/", str(SPECS / "plants") + "/").replace("../networks/", str(SPECS / "networks") + "/"))
     r = run("check", str(bad))
     assert r.returncode == 2 and "error[unknown-key]" in r.stderr and "did you mean 'duration'" in r.stderr
+
+
+NUMERIC_OPTIONS = [  # every numeric option of every command, and values each must refuse
+    (["simulate", "SCENARIO", "--out", "OUT"], "--duration", ["-1", "0", "nan", "inf", "x"]),
+    (["optimize", "SCENARIO", "--out", "OUT"], "--generations", ["0", "-3", "1.5", "x"]),
+    (["optimize", "SCENARIO", "--out", "OUT"], "--popsize", ["1", "nan"]),
+    (["optimize", "SCENARIO", "--out", "OUT"], "--sigma", ["0", "-1", "nan", "inf"]),
+    (["optimize", "SCENARIO", "--out", "OUT"], "--seed", ["-1", "x"]),
+    (["optimize", "SCENARIO", "--out", "OUT"], "--duration", ["0", "nan"]),
+    (["optimize", "SCENARIO", "--out", "OUT"], "--workers", ["0", "2.5"]),
+    (["imitate", "SCENARIO", "--reference", "R", "--init", "I", "--out", "OUT"], "--max-iter", ["0", "x"]),
+    (["imitate", "SCENARIO", "--reference", "R", "--init", "I", "--out", "OUT"], "--max-evals", ["0"]),
+    (["imitate", "SCENARIO", "--reference", "R", "--init", "I", "--out", "OUT"], "--max-time", ["0", "nan"]),
+    (["imitate", "SCENARIO", "--reference", "R", "--init", "I", "--out", "OUT"], "--sigma", ["-1"]),
+    (["imitate", "SCENARIO", "--reference", "R", "--init", "I", "--out", "OUT"], "--popsize", ["1"]),
+    (["imitate", "SCENARIO", "--reference", "R", "--init", "I", "--out", "OUT"], "--seed", ["-2"]),
+    (["draw", str(PAPER_SPEC), "-o", "OUT.svg"], "--per-row", ["0", "x"]),
+]
+
+
+@pytest.mark.parametrize("command, option, values", NUMERIC_OPTIONS, ids=[f"{c[0]} {o}" for c, o, _ in NUMERIC_OPTIONS])
+def test_every_numeric_option_is_checked(tmp_path, capsys, command, option, values):
+    """A bad number exits 2 with a message naming the option, before anything runs or is written."""
+    out = tmp_path / "out"
+    base = [str(out) if a == "OUT" else str(out) + ".svg" if a == "OUT.svg" else a for a in command]
+    for v in values:
+        assert main([*base, option, v]) == 2, (option, v)
+        err = capsys.readouterr().err
+        assert f"argument {option}" in err and "Traceback" not in err, err
+        assert not out.exists() and not (tmp_path / "out.svg").exists()
+
+
+def test_simulate_prints_no_library_noise(tmp_path):
+    """pybullet prints its build time at import; the command line keeps stderr for the user."""
+    scenario = ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"
+    r = subprocess.run([sys.executable, "-m", "runtime.cli", "simulate", str(scenario), "--out", str(tmp_path / "o"),
+                        "--duration", "0.05", "--no-report"], cwd=ROOT, capture_output=True, text=True,
+                       stdin=subprocess.DEVNULL, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert "pybullet build time" not in r.stderr and "pybullet build time" not in r.stdout
+    assert r.stderr.strip() == "", r.stderr
+
+
+def test_compile_json_reports_errors_as_json(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("netspec: 1\nkind: network\nname: x\nmuscles: [a\n")
+    assert main(["compile", str(bad), "--json"]) == 2
+    out = json.loads(capsys.readouterr().out)
+    assert out["ok"] is False and out["diagnostics"][0]["code"] == "yaml-syntax"
+    assert out["diagnostics"][0]["file"] == str(bad) and out["diagnostics"][0]["line"] == 5
+
+
+def test_simulate_says_which_parameters_it_filled_and_strict_refuses(tmp_path, capsys):
+    scenario = ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"
+    full = (ROOT / "specs" / "params" / "spinal.par").read_text().splitlines(keepends=True)
+    partial = tmp_path / "partial.par"
+    partial.write_text("".join(full[:250]))
+    out = tmp_path / "run"
+    assert main(["simulate", str(scenario), "--params", str(partial), "--out", str(out), "--duration", "0.05",
+                 "--no-report"]) == 0
+    err = capsys.readouterr().err
+    assert "warning[missing-parameter]" in err and "6 of the circuit's 256 parameters" in err
+    filled = json.loads((out / "summary.json").read_text())["filled_from_priors"]
+    assert len(filled) == 6 and all(n in err or "more" in err for n in filled[:5])
+    strict = tmp_path / "strict"
+    assert main(["simulate", str(scenario), "--params", str(partial), "--out", str(strict), "--duration", "0.05",
+                 "--strict"]) == 2
+    assert "error[missing-parameter]" in capsys.readouterr().err and not strict.exists()

@@ -157,12 +157,12 @@ def test_resume_refuses_a_changed_problem(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("bad, message", [
-    (["--duration", "0"], "--duration must be a positive"),
-    (["--duration", "-1"], "--duration must be a positive"),
-    (["--workers", "0"], "--workers must be at least 1"),
-    (["--sigma", "nan"], "--sigma must be a positive"),
-    (["--seed", "-1"], "--seed must be 0 or more"),
-    (["--generations", "0"], "--generations must be at least 1"),
+    (["--duration", "0"], "argument --duration: 0 is not above 0"),
+    (["--duration", "-1"], "argument --duration: -1 is not above 0"),
+    (["--workers", "0"], "argument --workers: 0 is below 1"),
+    (["--sigma", "nan"], "argument --sigma: 'nan' is not a finite number"),
+    (["--seed", "-1"], "argument --seed: -1 is below 0"),
+    (["--generations", "0"], "argument --generations: 0 is below 1"),
 ])
 def test_bad_options_exit_2_before_anything_runs(tmp_path, capsys, bad, message):
     out = tmp_path / "x"

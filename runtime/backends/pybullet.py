@@ -26,7 +26,6 @@ from pathlib import Path
 
 import casadi as ca
 import numpy as np
-import pybullet as pb
 
 from compiler.build import bind
 from compiler.plant.geometry import Pin, coupling_functions, couplings, function_value
@@ -34,6 +33,9 @@ from netspec.plant import PlantSpec
 from runtime.assembly import Assembly
 from runtime.backends import PLANT_BACKENDS
 from runtime.backends.base import PlantBackend, View
+from runtime.backends.quiet import import_quietly
+
+pb = import_quietly("pybullet")  # its import prints its build time on stderr, on every run
 
 
 class BulletPlant:
