@@ -17,6 +17,7 @@ CODES: dict[str, str] = {
     "yaml-syntax": "the file is not valid YAML",
     "yaml-key": "a mapping key is not a plain string",
     "not-a-mapping": "the document (or an overlay patch) must be a mapping",
+    "wrong-kind": "a spec of another kind (network, plant, scenario) where one kind is expected",
     "unknown-key": "a key that the schema does not define (typos are caught here)",
     "missing-key": "a required key is absent",
     "wrong-type": "a value has the wrong type",

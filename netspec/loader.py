@@ -286,6 +286,8 @@ def load_spec(path: str | Path) -> LoadedSpec:
     if data is None:
         raise SpecError(diags or [Diagnostic("io-error", "cannot load", Location(str(path)))])
     display = files[0]
+    if (bad := wrong_kind(data, pos, "network", display)) is not None:
+        raise SpecError([bad])
     try:
         spec = NetworkSpec.model_validate(data)
     except pydantic.ValidationError as exc:
@@ -363,6 +365,32 @@ def _placeholder(section: str, value: Any) -> dict[str, Any]:
     return out
 
 
+#: keys only one kind of spec has at its top level, to tell a spec's kind when it does not say
+KIND_KEYS = {"network": ("populations", "rules", "sides"), "plant": ("bodies", "joints", "coordinates"),
+             "scenario": ("initial_state", "measures", "network")}
+
+
+def wrong_kind(data: Any, pos: Positions, expected: str, display: str) -> Diagnostic | None:
+    """One ``wrong-kind`` error when ``data`` is a spec of another kind than ``expected`` (by its
+    ``kind:``, or when it has none by the top-level keys only that kind has), else ``None``."""
+    if not isinstance(data, dict):
+        return None
+    kind = data.get("kind")
+    if not isinstance(kind, str) or kind not in KIND_KEYS:
+        votes = {k: sum(key in data for key in keys) for k, keys in KIND_KEYS.items()}
+        best = max(votes, key=votes.get)
+        if votes[best] < 2 or kind is not None or any(v == votes[best] for k, v in votes.items() if k != best):
+            return None  # no kind said and none clear: the schema's own errors say what is wrong
+        kind, where = best, pos.lookup(()) or Location(display)
+        said = "its keys " + ", ".join(k for k in KIND_KEYS[best] if k in data)
+    else:
+        where, said = pos.lookup(("kind",)) or Location(display), f"kind: {kind}"
+    if kind == expected:
+        return None
+    return Diagnostic("wrong-kind", f"this is a {kind} spec ({said}); a {expected} spec is expected here",
+                      where, f"a {expected} spec (kind: {expected})")
+
+
 def load_model(path: str | Path, model: type[BaseModel]) -> tuple[Any, Positions]:
     """Load one YAML file (no ``extends:``) into ``model``, with the usual diagnostics.
 
@@ -374,6 +402,9 @@ def load_model(path: str | Path, model: type[BaseModel]) -> tuple[Any, Positions
     data, pos, diags = load_yaml(path)
     if diags or data is None:
         raise SpecError(diags)
+    expected = model.model_fields["kind"].default if "kind" in model.model_fields else None
+    if expected is not None and (bad := wrong_kind(data, pos, expected, str(path))) is not None:
+        raise SpecError([bad])
     try:
         return model.model_validate(data), pos
     except pydantic.ValidationError as exc:

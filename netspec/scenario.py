@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Literal
 
 from pydantic import Field, PrivateAttr
 
-from netspec.errors import Diagnostic, Location
+from netspec.errors import Diagnostic, Location, SpecError
 from netspec.models import Strict
 from netspec.priors import PriorField
 
@@ -223,3 +224,34 @@ def check_perturbations(spec: ScenarioSpec, plant: PlantSpec) -> list[Diagnostic
                                     "the x-y plane only, so the push would be dropped", spec.where("perturbations", i, "force"),
                                     "a force [x, y] or [x, y, 0]"))
     return diags
+
+
+def scenario_file(spec: ScenarioSpec, base: Path, *key: str) -> Path:
+    """The file a scenario names at ``key`` (``"network"``, ``"plant"``, ``"initial_state",
+    "file"``), relative to its folder; a missing one is an error at the key's line, with the path
+    as written."""
+    written = spec
+    for k in key:
+        written = getattr(written, k)
+    path = base / str(written)
+    if not path.is_file():
+        raise SpecError([Diagnostic("io-error", f"{'.'.join(key)}: '{written}' does not exist (relative to the "
+                                    "scenario's folder)", spec.where(*key), "an existing file")])
+    return path
+
+
+@contextmanager
+def named_by(spec: ScenarioSpec, *key: str) -> Iterator[None]:
+    """Loading the spec a scenario names at ``key``: a spec of the wrong kind is one error at the
+    scenario's line that names it."""
+    try:
+        yield
+    except SpecError as exc:
+        kinds = [d for d in exc.diagnostics if d.code == "wrong-kind"]
+        if not kinds:
+            raise
+        written = spec
+        for k in key:
+            written = getattr(written, k)
+        raise SpecError([Diagnostic("wrong-kind", f"{'.'.join(key)}: '{written}' {kinds[0].message.removeprefix('this ')}",
+                                    spec.where(*key), kinds[0].allowed)]) from None

@@ -27,7 +27,13 @@ from compiler.plant.step import LoweredPlant, default_pins, lower_plant
 from netspec.errors import Diagnostic, Location, SpecError
 from netspec.plant import PlantSpec, load_plant
 from netspec.priors import Prior
-from netspec.scenario import ScenarioSpec, check_perturbations, load_scenario
+from netspec.scenario import (
+    ScenarioSpec,
+    check_perturbations,
+    load_scenario,
+    named_by,
+    scenario_file,
+)
 from runtime.initial_state import apply_offsets, read_sto, set_initial_load
 
 EXACT_KNEES: dict = {}  # no pins: the geometry's own knee splines (one object, so the load function is cached once)
@@ -145,11 +151,14 @@ def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None
     spec, base = load_scenario(scenario)
     if overrides:
         spec = spec.replace(overrides)
-    plant = load_plant(base / spec.plant)
+    with named_by(spec, "plant"):
+        plant = load_plant(scenario_file(spec, base, "plant"))
     bad = check_perturbations(spec, plant)
     if bad:
         raise SpecError(bad)
-    circuit = compile_spec(base / spec.network)
+    scenario_file(spec, base, "initial_state", "file")
+    with named_by(spec, "network"):
+        circuit = compile_spec(scenario_file(spec, base, "network"))
     network = lower(circuit, spec.dt)
     lp = lower_plant(plant, spec.dt, spec.muscle_substeps, default_pins(plant) if spec.custom_joints == "pinned" else {},
                      spec.muscle_scheme)

@@ -93,12 +93,15 @@ def cmd_check(args: argparse.Namespace) -> int:
 
                 scenario, base = load_scenario(path)
                 from netspec.plant import load_plant
+                from netspec.scenario import named_by, scenario_file
 
-                plant = load_plant(base / scenario.plant)
-                expand(load_spec(base / scenario.network))
+                with named_by(scenario, "plant"):
+                    plant = load_plant(scenario_file(scenario, base, "plant"))
+                with named_by(scenario, "network"):
+                    expand(load_spec(scenario_file(scenario, base, "network")))
                 from runtime.initial_state import read_sto
 
-                read_sto(base / scenario.initial_state.file, plant)
+                read_sto(scenario_file(scenario, base, "initial_state", "file"), plant)
                 from netspec.scenario import check_perturbations
                 from runtime.measures import check_measures
 

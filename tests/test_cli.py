@@ -221,3 +221,40 @@ def test_simulate_says_which_parameters_it_filled_and_strict_refuses(tmp_path, c
     assert main(["simulate", str(scenario), "--params", str(partial), "--out", str(strict), "--duration", "0.05",
                  "--strict"]) == 2
     assert "error[missing-parameter]" in capsys.readouterr().err and not strict.exists()
+
+
+def _scenario_with(tmp_path, **swap: str):
+    """The native scenario copied to tmp_path with its file keys made absolute, then ``swap``ped."""
+    src = (ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml").read_text()
+    files = {"plant": "../plants/gait9dof18musc.yaml", "network": "../examples/dirusso2023_native.yaml",
+             "file": "../initial_states/f0918_init_walk_20170205.sto"}
+    for key, rel in files.items():
+        src = src.replace(f"{key}: {rel}", f"{key}: {swap.get(key, (ROOT / 'specs' / 'scenarios' / rel).resolve())}")
+    path = tmp_path / "scenario.yaml"
+    path.write_text(src)
+    return path, src.splitlines()
+
+
+@pytest.mark.parametrize("command", ["check", "simulate"])
+@pytest.mark.parametrize("key, value, code, words", [
+    ("network", str(ROOT / "specs" / "plants" / "gait9dof18musc.yaml"), "wrong-kind", "is a plant spec (kind: plant); a network"),
+    ("plant", str(PAPER_SPEC), "wrong-kind", "is a network spec (its keys populations, rules, sides); a plant"),
+    ("network", "missing/net.yaml", "io-error", "network: 'missing/net.yaml' does not exist"),
+    ("plant", "missing/plant.yaml", "io-error", "plant: 'missing/plant.yaml' does not exist"),
+    ("file", "missing/start.sto", "io-error", "initial_state.file: 'missing/start.sto' does not exist"),
+])
+def test_a_scenario_naming_the_wrong_file_is_one_error_at_its_line(tmp_path, capsys, command, key, value, code, words):
+    scenario, lines = _scenario_with(tmp_path, **{key: value})
+    line = next(i for i, t in enumerate(lines, 1) if t.strip().startswith(f"{key}: {value}"))
+    args = [command, str(scenario)] + (["--out", str(tmp_path / "out")] if command == "simulate" else [])
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err  # one root error, not hundreds
+    assert err[0].startswith(f"{scenario}:{line}:") and f"error[{code}]" in err[0] and words in err[0], err[0]
+    assert not (tmp_path / "out").exists()
+
+
+def test_simulate_on_a_network_spec_is_one_error(tmp_path, capsys):
+    assert main(["simulate", str(PAPER_SPEC), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "error[wrong-kind]" in err[0] and "a scenario spec is expected here" in err[0]
