@@ -255,3 +255,18 @@ def named_by(spec: ScenarioSpec, *key: str) -> Iterator[None]:
             written = getattr(written, k)
         raise SpecError([Diagnostic("wrong-kind", f"{'.'.join(key)}: '{written}' {kinds[0].message.removeprefix('this ')}",
                                     spec.where(*key), kinds[0].allowed)]) from None
+
+
+def check_driven_muscles(spec: ScenarioSpec, plant: PlantSpec, network_muscles: list[str]) -> list[Diagnostic]:
+    """Every muscle of the plant needs a motoneuron in the network (``network_muscles``: the
+    network's muscles with their side suffixes, e.g. ``soleus_r``); one error at the scenario's
+    ``network:`` line otherwise. A plant muscle the network should leave alone has to leave the
+    plant spec (or get a motoneuron whose inputs hold it at minimum excitation): netspec never
+    drives a muscle by default (docs/tutorial.md)."""
+    missing = [m for m in plant.muscles if m not in network_muscles]
+    if not missing:
+        return []
+    return [Diagnostic("unknown-muscle", f"network: '{spec.network}' drives no motoneuron for the plant's muscles "
+                       f"{', '.join(missing)}", spec.where("network"),
+                       "a network whose muscles and sides cover the plant's: " + ", ".join(network_muscles[:12])
+                       + (" ..." if len(network_muscles) > 12 else ""))]

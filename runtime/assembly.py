@@ -24,11 +24,12 @@ from compiler.params import Parameter, ParameterTable
 from compiler.plant.gait import GaitMachine, gait_machine
 from compiler.plant.signals import PlantSignals, network_inputs
 from compiler.plant.step import LoweredPlant, default_pins, lower_plant
-from netspec.errors import Diagnostic, Location, SpecError
+from netspec.errors import SpecError
 from netspec.plant import PlantSpec, load_plant
 from netspec.priors import Prior
 from netspec.scenario import (
     ScenarioSpec,
+    check_driven_muscles,
     check_perturbations,
     load_scenario,
     named_by,
@@ -163,10 +164,9 @@ def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None
     lp = lower_plant(plant, spec.dt, spec.muscle_substeps, default_pins(plant) if spec.custom_joints == "pinned" else {},
                      spec.muscle_scheme)
     lay = network.layout
-    missing = [m for m in lp.muscles if m not in lay.muscles]
-    if missing:
-        raise SpecError([Diagnostic("unknown-muscle", f"the network drives no motoneuron for the plant's muscles {missing}",
-                                    Location(str(scenario)), "a network whose muscles and sides cover the plant's")])
+    bad = check_driven_muscles(spec, plant, list(lay.muscles))
+    if bad:
+        raise SpecError(bad)
     machine = gait_machine(circuit.graph.graph.get("gait"), plant, lp.pins,
                            [sd.suffix for sd in circuit.spec.sides.names.values()], lay.parameters, str(base / spec.network),
                            spec.stance_threshold)

@@ -98,14 +98,20 @@ def cmd_check(args: argparse.Namespace) -> int:
                 with named_by(scenario, "plant"):
                     plant = load_plant(scenario_file(scenario, base, "plant"))
                 with named_by(scenario, "network"):
-                    expand(load_spec(scenario_file(scenario, base, "network")))
+                    network = load_spec(scenario_file(scenario, base, "network"))
+                    expand(network)
+                from netspec.scenario import check_driven_muscles
+
+                sides = [sd.suffix for sd in network.spec.sides.names.values()]
+                driven = [f"{m}{sx}" for sx in sides for m in network.spec.muscles]
                 from runtime.initial_state import read_sto
 
                 read_sto(scenario_file(scenario, base, "initial_state", "file"), plant)
                 from netspec.scenario import check_perturbations
                 from runtime.measures import check_measures
 
-                bad = check_perturbations(scenario, plant) + check_measures(scenario.measures, plant, base, scenario.where)
+                bad = (check_driven_muscles(scenario, plant, driven) + check_perturbations(scenario, plant)
+                       + check_measures(scenario.measures, plant, base, scenario.where))
                 if bad:
                     raise SpecError(bad)
                 print(f"{path}: ok (scenario: {scenario.duration:g} s at {scenario.dt * 1e3:g} ms, {len(scenario.measures)} measures)")

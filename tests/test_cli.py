@@ -258,3 +258,22 @@ def test_simulate_on_a_network_spec_is_one_error(tmp_path, capsys):
     assert main(["simulate", str(PAPER_SPEC), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "error[wrong-kind]" in err[0] and "a scenario spec is expected here" in err[0]
+
+
+@pytest.mark.parametrize("command", ["check", "simulate"])
+def test_a_plant_muscle_the_network_does_not_drive_is_refused_by_check_too(tmp_path, capsys, command):
+    plant_src = (ROOT / "specs" / "plants" / "gait9dof18musc.yaml").read_text()
+    start = plant_src.index("\n  soleus_r:\n") + 1
+    end = plant_src.index("\n  ", plant_src.index("\n  soleus_r:\n") + 12)
+    while plant_src[end + 3] == " ":  # to the end of soleus_r's block
+        end = plant_src.index("\n  ", end + 1)
+    block = plant_src[start:end + 1].replace("soleus_r:", "soleus2_r:", 1)
+    plant = tmp_path / "plant.yaml"
+    plant.write_text(plant_src[:start] + block + plant_src[start:])
+    scenario, lines = _scenario_with(tmp_path, plant=str(plant))
+    line = next(i for i, t in enumerate(lines, 1) if t.startswith("network:"))
+    args = [command, str(scenario)] + (["--out", str(tmp_path / "out")] if command == "simulate" else [])
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"{scenario}:{line}:") and "error[unknown-muscle]" in err[0], err
+    assert "soleus2_r" in err[0] and not (tmp_path / "out").exists()
