@@ -131,6 +131,14 @@ class BodyMeasure(Measure):
     acceleration: Band | None = None
 
 
+class ReferenceRun(Strict):
+    """A replay that makes a reference trajectory: a scenario and a parameter file (both relative
+    to the scenario that names them), simulated for the scenario's duration."""
+
+    scenario: str
+    params: str
+
+
 class MimicMeasure(Measure):
     """Mean squared difference between the run's states and a reference trajectory (SCONE's
     MimicMeasure), averaged over time; a run that stops early pays ``peak_error_limit`` per
@@ -142,6 +150,9 @@ class MimicMeasure(Measure):
 
     kind: Literal["mimic"]
     file: str = Field(description="reference: a trajectories.npz of `netspec simulate` or an OpenSim .sto")
+    generate: ReferenceRun | None = Field(None, description="how to make `file` when it does not exist: a replay "
+                                          "(`netspec simulate`) written to its folder; `file` must then be a "
+                                          "trajectories.npz")
     include: list[str] = Field(default_factory=lambda: ["*"], description="glob patterns of channels")
     exclude: list[str] = Field(default_factory=list)
     average_error_limit: float = Field(1.0, gt=0)

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import fnmatch
 import math
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -47,7 +48,7 @@ from netspec.scenario import (
     Measure,
     MimicMeasure,
 )
-from runtime.recorder import load_trajectory
+from runtime.recorder import TRAJECTORY_FILE, load_trajectory
 
 UCHIDA_BASAL = 1.2  # W/kg of body mass (Uchida 2016; SCONE's basal rate)
 AEROBIC = 1.5       # Umberger's aerobic scaling factor (SCONE: aerobic conditions)
@@ -419,14 +420,31 @@ class Mimic(MeasureKind[MimicMeasure]):
     model = MimicMeasure
 
     def check(self, m: MimicMeasure, plant: PlantSpec, base: Path, where: Where) -> list[Diagnostic]:
+        if m.generate is not None:
+            diags = [Diagnostic("io-error", f"generate.{k}: '{getattr(m.generate, k)}' does not exist (relative to the "
+                                "scenario's folder)", where("generate", k), "an existing file")
+                     for k in ("scenario", "params") if not (base / getattr(m.generate, k)).is_file()]
+            if Path(m.file).name != TRAJECTORY_FILE:
+                diags.append(Diagnostic("bad-value", f"file: '{m.file}' cannot be generated: a replay writes "
+                                        f"{TRAJECTORY_FILE}", where("file"), f"a path ending in {TRAJECTORY_FILE}"))
+            return diags
         if (base / m.file).exists():
             return []
         return [Diagnostic("io-error", f"no reference trajectory {m.file}", where("file"),
-                           "a trajectories.npz of netspec simulate or an OpenSim .sto, relative to the scenario")]
+                           "a trajectories.npz of netspec simulate or an OpenSim .sto, relative to the scenario "
+                           "(or generate: {scenario, params} to make it)")]
 
     def prepare(self, m: MimicMeasure, ev: Evaluator, where: Where) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-        """Channel name -> (time, values) of the reference trajectory."""
+        """Channel name -> (time, values) of the reference trajectory, made first by its
+        ``generate:`` replay when the file does not exist yet."""
         path = ev.base / m.file
+        if not path.exists() and m.generate is not None:
+            from runtime.simulate import simulate
+
+            print(f"mimic reference {m.file} not found: making it (netspec simulate {m.generate.scenario} "
+                  f"--params {m.generate.params} --out {Path(m.file).parent}, relative to the scenario)", file=sys.stderr,
+                  flush=True)
+            simulate(ev.base / m.generate.scenario, path.parent, ev.base / m.generate.params, report=False)
         if not path.exists():
             raise SpecError([Diagnostic("io-error", f"no reference trajectory {path}", where("file"),
                                         "a trajectories.npz or .sto file")])

@@ -277,3 +277,14 @@ def test_a_plant_muscle_the_network_does_not_drive_is_refused_by_check_too(tmp_p
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"{scenario}:{line}:") and "error[unknown-muscle]" in err[0], err
     assert "soleus2_r" in err[0] and not (tmp_path / "out").exists()
+
+
+BUNDLED = sorted(p for d in ("networks", "plants", "scenarios", "examples", "pathologies")
+                 for p in (ROOT / "specs" / d).glob("*.yaml"))
+
+
+@pytest.mark.parametrize("spec", BUNDLED, ids=[str(p.relative_to(ROOT / "specs")) for p in BUNDLED])
+def test_every_bundled_spec_passes_check(spec, capsys):
+    """From a clean clone: nothing to generate first (the mimic scenario's reference is made by its
+    generate: replay when a run needs it)."""
+    assert main(["check", str(spec)]) == 0, capsys.readouterr().err

@@ -14,8 +14,8 @@ from compiler.scone_par import apply, read_params
 from runtime.closed_loop import ClosedLoop
 
 MODEL = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
-#: the mimic stage's reference is regenerated, never stored (results/README.md): not replayed here
-SUMMARIES = sorted(p for p in (ROOT / "results").rglob("*replay*.json") if "mimic" not in json.loads(p.read_text())["scenario"])
+#: the mimic stage's reference is regenerated on first use (its scenario's generate:), never stored
+SUMMARIES = sorted((ROOT / "results").rglob("*replay*.json"))
 
 
 def replay(summary: dict) -> tuple:

@@ -25,7 +25,9 @@ fall_height: 0.85
 stance_threshold: 0.1
 # measure_mimic_unstable.scone's terms, with the gait term of the paper's text in place of its StepMeasure
 measures:
-  - {kind: mimic, name: Mimic, weight: 10, file: ../../out/ong_reference/trajectories.npz, include: ["*.activation"]}
+  # the reference is the committed Ong re-optimization's gait, replayed into out/ the first time it is needed
+  - {kind: mimic, name: Mimic, weight: 10, file: ../../out/ong_reference/trajectories.npz, include: ["*.activation"],
+     generate: {scenario: ong2019_walk.yaml, params: ../../results/ong_reopt/best.par}}
   - {kind: gait, name: Gait, weight: 100, threshold: 0.05, min_velocity: 1.10, max_velocity: 1.25}
   - kind: effort
     name: Effort
