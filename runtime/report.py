@@ -55,7 +55,6 @@ def make_report(summary: dict, data: dict, plant, frames: int = 120) -> str:  # 
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.animation import FuncAnimation, PillowWriter
 
     t, q, grf = data["time"], data["q"], data["grf"]
     names = list(data["coordinates"])
@@ -131,7 +130,7 @@ def make_report(summary: dict, data: dict, plant, frames: int = 120) -> str:  # 
     images.append(("Inputs to the right motoneurons: CPG, reflexes, balance (the paper's figure 8)", _png(fig)))
 
     # stick figure
-    anim = _stick_figure(plant, q, t, frames, plt, FuncAnimation, PillowWriter)
+    anim = _stick_figure(plant, q, t, frames)
     rows = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(_fmt(v))}</td></tr>" for k, v in summary.items()
                    if k not in ("heel_strikes", "measures"))
     if summary.get("measures"):
@@ -155,8 +154,12 @@ def _fmt(v: object) -> str:
     return str(v)
 
 
-def _stick_figure(plant, q, t, frames, plt, FuncAnimation, PillowWriter) -> str:  # noqa: ANN001
+def _stick_figure(plant, q: np.ndarray, t: np.ndarray, frames: int) -> str:  # noqa: ANN001 - a PlantSpec
+    """An animated GIF (data URL) of the sagittal stick figure, 2 m of ground around the pelvis,
+    20 frames per second, drawn straight onto Pillow images (matplotlib's animation took 10 s of a
+    10 s run's report; this takes well under one)."""
     import casadi as ca
+    from PIL import Image, ImageDraw
 
     from compiler.plant.geometry import Kinematics
 
@@ -167,28 +170,27 @@ def _stick_figure(plant, q, t, frames, plt, FuncAnimation, PillowWriter) -> str:
     bodies = sorted({b for c in chains for b in c if b in kin.frames})
     f = ca.Function("o", [qs], [ca.horzcat(*[kin.frames[b].o for b in bodies]).T])
     idx = np.linspace(0, len(t) - 1, min(frames, len(t))).astype(int)
-    pts = [np.array(f(q[i])) for i in idx]
-    fig, ax = plt.subplots(figsize=(6, 4))
-    lines = [ax.plot([], [], "-o", color=c, lw=2, ms=3)[0] for c in ("#B23A48", "#4C9BE8")]
-    label = ax.text(0.02, 0.95, "", transform=ax.transAxes)
-    ax.axhline(0, color="#777777", lw=1)
-    ax.set_aspect("equal")
-    ax.set_ylim(-0.1, 1.6)
+    scale = 235.0  # px per m, both axes: 2 m around the pelvis, the ground at 0.1 m up to 1.6 m
+    width, height = int(2.0 * scale), int(1.7 * scale)
+    colors = ("#B23A48", "#4C9BE8")
+    images = []
+    for i in idx:
+        p = np.array(f(q[i]))
+        x0 = p[bodies.index("pelvis"), 0] - 1.0
 
-    def draw(k: int) -> list:
-        p = pts[k]
-        for line, chain in zip(lines, chains, strict=True):
-            ch = [b for b in chain if b in bodies]
-            line.set_data([p[bodies.index(b), 0] for b in ch], [p[bodies.index(b), 1] for b in ch])
-        x = p[bodies.index("pelvis"), 0]
-        ax.set_xlim(x - 1.0, x + 1.0)
-        label.set_text(f"t = {t[idx[k]]:.2f} s")
-        return [*lines, label]
+        def px(x: float, y: float, x0: float = x0) -> tuple[float, float]:
+            return (x - x0) * scale, height - (y + 0.1) * scale
 
-    anim = FuncAnimation(fig, draw, frames=len(pts), blit=False)
-    buf = Path(__import__("tempfile").mkstemp(suffix=".gif")[1])
-    anim.save(buf, writer=PillowWriter(fps=20))
-    plt.close(fig)
-    data = buf.read_bytes()
-    buf.unlink()
-    return "data:image/gif;base64," + base64.b64encode(data).decode()
+        im = Image.new("RGB", (width, height), "white")
+        d = ImageDraw.Draw(im)
+        d.line([px(x0, 0.0), px(x0 + 2.0, 0.0)], fill="#777777", width=1)
+        for chain, color in zip(chains, colors, strict=True):
+            pts = [px(*p[bodies.index(b), :2]) for b in chain if b in bodies]
+            d.line(pts, fill=color, width=3, joint="curve")
+            for u, v in pts:
+                d.ellipse([u - 3, v - 3, u + 3, v + 3], fill=color)
+        d.text((8, 8), f"t = {t[i]:.2f} s", fill="black")
+        images.append(im.convert("P", palette=Image.Palette.ADAPTIVE, colors=16))
+    buf = io.BytesIO()
+    images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=50, loop=0)
+    return "data:image/gif;base64," + base64.b64encode(buf.getvalue()).decode()
