@@ -6,6 +6,7 @@ A diagnostic carries a stable code (the table below; ``docs/spec-reference.md`` 
 
 from __future__ import annotations
 
+import unicodedata
 from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Literal
@@ -90,6 +91,10 @@ class Diagnostic:
         text = f"{where}{self.severity}[{self.code}]: {self.message}"
         if self.allowed:
             text += f"; allowed: {self.allowed}"
+        odd = sorted({c for c in self.message if ord(c) > 127 or (not c.isprintable() and c not in "\n")})
+        if odd:  # a look-alike or invisible character prints as its neighbour would: name it
+            text += "; note: the text above contains " + ", ".join(
+                f"U+{ord(c):04X} {unicodedata.name(c, 'control character')}" for c in odd)
         return text
 
     def __str__(self) -> str:

@@ -170,6 +170,65 @@ def load_yaml(path: str | Path, display: str | None = None) -> tuple[Any, Positi
     return loads_yaml(text, file)
 
 
+#: characters that look like YAML's own or like a space, and what they are mistaken for
+#: (typographic quotes and dashes are left out: prose in descriptions uses them legitimately)
+LOOK_ALIKES = {"\u00a0": "a space", "\u2007": "a space", "\u202f": "a space", "\u3000": "a space", "\u200b": "nothing",
+               "\ufeff": "nothing", "\uff1a": "':'", "\ufe55": "':'", "\u2236": "':'", "\uff0c": "','",
+               "\uff3b": "'['", "\uff3d": "']'", "\uff5b": "'{'", "\uff5d": "'}'"}
+
+
+def _cause(text: str, line: int, what: str) -> tuple[str, int, int] | None:
+    """The real cause of a YAML syntax error reported at 0-based ``line``, where it can be found:
+    ``(message, line, col)`` (0-based) or None. Looks, in this order, for a tab in an indentation,
+    a look-alike or invisible character on the lines up to the error, and an unclosed quote or
+    bracket opened before it."""
+    import unicodedata
+
+    lines = text.split("\n")
+    upto = lines[: line + 1]
+    for i in range(len(upto) - 1, max(-1, line - 3), -1):  # the error's line and the two before it
+        ln = upto[i]
+        indent = ln[: len(ln) - len(ln.lstrip(" \t"))]
+        if "\t" in indent:
+            return "a tab in the indentation: YAML indents with spaces only", i, indent.index("\t")
+        for j, c in enumerate(ln):
+            if c in LOOK_ALIKES or (ord(c) > 127 and unicodedata.category(c) in ("Zs", "Cf", "Cc")):
+                name = unicodedata.name(c, "an invisible character")
+                like = LOOK_ALIKES.get(c, "a space")
+                return f"U+{ord(c):04X} {name}, which looks like {like} but is not one to YAML; type it again", i, j
+    if "quoted scalar" in what or "end of stream" in what or "flow" in what:
+        stack: list[tuple[str, int, int]] = []
+        for i, ln in enumerate(lines[: line + 1]):
+            j, quote = 0, None
+            while j < len(ln):
+                c = ln[j]
+                if quote:
+                    if c == quote and not (quote == '"' and j and ln[j - 1] == "\\"):
+                        if quote == "'" and j + 1 < len(ln) and ln[j + 1] == "'":
+                            j += 1  # '' inside single quotes
+                        else:
+                            stack.pop()
+                            quote = None
+                elif c == "#" and (j == 0 or ln[j - 1] in " \t"):
+                    break
+                elif c in "'\"" and (j == 0 or ln[j - 1] in " \t[{,:-"):
+                    quote = c
+                    stack.append((c, i, j))
+                elif c in "[{":
+                    stack.append((c, i, j))
+                elif c in "]}" and stack and stack[-1][0] == {"]": "[", "}": "{"}[c]:
+                    stack.pop()
+                elif c in "]}" and stack and stack[-1][0] in "[{":
+                    top, ti, tj = stack[-1]
+                    return f"'{c}' closes the '{top}' opened at line {ti + 1}, column {tj + 1}", i, j
+                j += 1
+        if stack:
+            c, i, j = stack[-1] if stack[-1][0] in "'\"" else stack[0]
+            kind = "quote" if c in "'\"" else "bracket"
+            return f"the {kind} {c} opened here is never closed", i, j
+    return None
+
+
 def loads_yaml(text: str, file: str = "<string>") -> tuple[Any, Positions, list[Diagnostic]]:
     """Like :func:`load_yaml`, from a string."""
     try:
@@ -179,6 +238,11 @@ def loads_yaml(text: str, file: str = "<string>") -> tuple[Any, Positions, list[
         what = exc.problem or exc.context or "invalid YAML"
         if exc.context and exc.problem:
             what = f"{exc.problem} ({exc.context})"
+        cause = _cause(text, mark.line, what) if mark is not None else None
+        if cause is not None:
+            message, line, col = cause
+            return None, Positions(), [Diagnostic("yaml-syntax", f"{message} (YAML: {what} at line {mark.line + 1})",
+                                                  Location(file, line + 1, col + 1))]
         if "block end" in what or "mapping values are not allowed" in what:
             what += "; check the indentation of this line and the one before"
         return None, Positions(), [Diagnostic("yaml-syntax", what, _loc(file, mark))]

@@ -288,3 +288,11 @@ def test_every_bundled_spec_passes_check(spec, capsys):
     """From a clean clone: nothing to generate first (the mimic scenario's reference is made by its
     generate: replay when a run needs it)."""
     assert main(["check", str(spec)]) == 0, capsys.readouterr().err
+
+
+def test_a_look_alike_character_is_named_by_its_code_point(tmp_path, capsys):
+    spec = tmp_path / "overlay.yaml"
+    spec.write_text(f"extends: {PAPER_SPEC}\nrul\u0435s: {{}}\n")  # a Cyrillic e in 'rules'
+    assert main(["check", str(spec)]) == 2
+    err = capsys.readouterr().err
+    assert "did you mean 'rules'" in err and "U+0435 CYRILLIC SMALL LETTER IE" in err

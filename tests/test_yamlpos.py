@@ -1,3 +1,5 @@
+import pytest
+
 from netspec.errors import Location
 from netspec.yamlpos import loads_yaml
 
@@ -31,7 +33,22 @@ def test_syntax_error_location():
     data, _, diags = loads_yaml("a: [1, 2\nb: 3\n", "f.yaml")
     assert data is None
     assert diags[0].code == "yaml-syntax"
-    assert diags[0].location.line == 2
+    # at the bracket left open, not where the parser gave up (line 2)
+    assert (diags[0].location.line, diags[0].location.col) == (1, 4) and "never closed" in diags[0].message
+
+
+@pytest.mark.parametrize("text, line, col, words", [
+    ("a:\n\tb: 1\n", 2, 1, "a tab in the indentation"),
+    ("a:\n  b: 1\n \u00a0c: 2\n", 3, 2, "U+00A0 NO-BREAK SPACE"),
+    ("a:\n  b\uff1a 1\n  c: 2\n", 2, 4, "U+FF1A FULLWIDTH COLON"),
+    ("a: 'open\nb: 1\nc: 2\nd: 3\n", 1, 4, "the quote ' opened here is never closed"),
+    ("a: {b: 1,\nc: 2\n", 1, 4, "the bracket { opened here is never closed"),
+    ("a: [b, c}\n", 1, 9, "'}' closes the '[' opened at line 1, column 4"),
+])
+def test_syntax_errors_point_at_their_cause(text, line, col, words):
+    _, _, diags = loads_yaml(text, "f.yaml")
+    d = diags[0]
+    assert d.code == "yaml-syntax" and (d.location.line, d.location.col) == (line, col) and words in d.message, d
 
 
 def test_exponent_floats_and_empty_document():
