@@ -1,7 +1,9 @@
 """Documentation generated from the models and registries (derive, do not restate).
 
-``docs/spec-reference.md`` and ``docs/netspec.schema.json`` are written by
-``netspec reference`` and ``netspec schema``; a test fails when either is out of date.
+``docs/spec-reference.md`` (every spec kind: network, plant, scenario) and the JSON Schemas
+``docs/netspec.schema.json`` (network), ``docs/plant.schema.json`` and
+``docs/scenario.schema.json`` are written by ``netspec reference`` and ``netspec schema [--kind
+KIND]``; a test fails when any is out of date.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ from typing import Any
 from pydantic import BaseModel
 from pydantic_core import PydanticUndefined
 
-from netspec import models
+from netspec import models, plant, scenario
 from netspec.errors import CODES
 from netspec.priors import Prior
 from netspec.registry import (
@@ -55,11 +57,33 @@ SECTIONS: list[type[BaseModel]] = [
 ]
 
 
-def json_schema() -> dict[str, Any]:
-    """JSON Schema of a network spec."""
-    schema = models.NetworkSpec.model_json_schema(mode="validation")
+#: The plant spec's models (``netspec import-osim`` writes these from an OpenSim 3 model).
+PLANT_SECTIONS: list[type[BaseModel]] = [
+    plant.PlantSpec, plant.Body, plant.Coordinate, plant.Joint, plant.Axis, plant.Constant, plant.Linear, plant.Spline,
+    plant.ThelenMuscle, plant.PathPoint, plant.ContactSphere, plant.HalfSpace, plant.HuntCrossley, plant.LimitForce,
+]
+
+#: The scenario spec's models: a network on a plant, its start, its pushes and its objective.
+SCENARIO_SECTIONS: list[type[BaseModel]] = [
+    scenario.ScenarioSpec, scenario.InitialState, scenario.Perturbation, scenario.Measure, scenario.GaitMeasure,
+    scenario.EffortMeasure, scenario.DofLimitMeasure, scenario.BodyMeasure, scenario.Band, scenario.MimicMeasure,
+    scenario.ReferenceRun,
+]
+
+#: kind -> (root model, the reference's sections, schema title)
+KINDS: dict[str, tuple[type[BaseModel], list[type[BaseModel]], str]] = {
+    "network": (models.NetworkSpec, SECTIONS, "netspec network spec"),
+    "plant": (plant.PlantSpec, PLANT_SECTIONS, "netspec plant spec"),
+    "scenario": (scenario.ScenarioSpec, SCENARIO_SECTIONS, "netspec scenario spec"),
+}
+
+
+def json_schema(kind: str = "network") -> dict[str, Any]:
+    """JSON Schema of a spec of ``kind`` (network, plant or scenario)."""
+    root, _, title = KINDS[kind]
+    schema = root.model_json_schema(mode="validation")
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
-    schema["title"] = "netspec network spec"
+    schema["title"] = title
     return schema
 
 
@@ -124,7 +148,22 @@ def spec_reference() -> str:
         "Inside a `{...}` flow mapping, quote it: a comma ends a value there.",
         "",
     ]
-    for model in SECTIONS:
+    intros = {
+        "network": "A **network spec** (`kind: network`, the default) states the circuit: sides, populations, muscles "
+                   "and their roles, pathway rules, CPG, balance, gait machine, patches.",
+        "plant": "A **plant spec** (`kind: plant`) is the musculoskeletal model, as `netspec import-osim` writes it "
+                 "from an OpenSim 3 model: bodies, coordinates, joints, Thelen muscles and their paths, contact, "
+                 "coordinate limits, every constant stated.",
+        "scenario": "A **scenario spec** (`kind: scenario`) puts a network on a plant: its files, the start, the "
+                    "step settings, the perturbations and the objective (measures, SCONE's semantics). Paths are "
+                    "relative to the scenario's folder.",
+    }
+    models_in_order = [(kind, m) for kind, (_, sections, _) in KINDS.items() for m in sections]
+    current = None
+    for kind, model in models_in_order:
+        if kind != current:
+            lines += [f"# {kind.capitalize()} specs", "", intros[kind], ""]
+            current = kind
         lines += [f"## {model.__name__}", "", (model.__doc__ or "").strip().split("\n\n")[0].replace("\n", " "), ""]
         rows = []
         for name, field in model.model_fields.items():

@@ -18,11 +18,15 @@ Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
 
 
 class Constant(Strict):
+    """A constant function of a coordinate (a joint axis or a moving point that does not move)."""
+
     kind: Literal["constant"] = "constant"
     value: float
 
 
 class Linear(Strict):
+    """A linear function of a coordinate: ``slope * q + intercept``."""
+
     kind: Literal["linear"] = "linear"
     slope: float
     intercept: float = 0.0
@@ -40,12 +44,16 @@ Function = Annotated[Constant | Linear | Spline, Field(discriminator="kind")]
 
 
 class Body(Strict):
+    """A rigid body: its mass, centre of mass and inertia about it, in its own frame."""
+
     mass: float = Field(ge=0, description="kg")
     com: Vec3 = Field(description="centre of mass in the body frame (m)")
     inertia: list[float] = Field(min_length=6, max_length=6, description="xx yy zz xy xz yz about the COM (kg m^2)")
 
 
 class Coordinate(Strict):
+    """A generalized coordinate: rotational (rad) or translational (m), its range, default and whether it is locked."""
+
     motion: Literal["rotational", "translational"]
     range: list[float] = Field(min_length=2, max_length=2, description="rad or m")
     default: float = 0.0
@@ -117,12 +125,16 @@ class ThelenMuscle(Strict):
 
 
 class ContactSphere(Strict):
+    """A contact sphere fixed to a body (Hunt-Crossley contact with the ground)."""
+
     body: str
     location: Vec3
     radius: float = Field(gt=0)
 
 
 class HalfSpace(Strict):
+    """The ground: a contact half space fixed to a body (usually ``ground``), its normal along the rotated x axis."""
+
     body: str
     location: Vec3
     orientation: Vec3
@@ -161,6 +173,8 @@ class LimitForce(Strict):
 
 
 class PlantSpec(Strict):
+    """A musculoskeletal plant: an OpenSim 3 model as netspec simulates it, every constant stated."""
+
     netspec: Literal[1] = 1
     kind: Literal["plant"] = "plant"
     name: str

@@ -164,8 +164,10 @@ AnyMeasure = Annotated[GaitMeasure | EffortMeasure | DofLimitMeasure | BodyMeasu
 
 
 class ScenarioSpec(Strict):
+    """A network on a plant: the files, the start, the step settings, the pushes and the objective."""
+
     netspec: int = 1
-    kind: str = "scenario"
+    kind: Literal["scenario"] = "scenario"
     name: str
     description: str | None = None
     plant: str = Field(description="plant spec, relative to this file")

@@ -333,7 +333,7 @@ def cmd_imitate(args: argparse.Namespace) -> int:
 def cmd_schema(args: argparse.Namespace) -> int:
     from netspec.docgen import json_schema
 
-    text = json.dumps(json_schema(), indent=2) + "\n"
+    text = json.dumps(json_schema(args.kind), indent=2) + "\n"
     if args.output:
         from netspec.fileio import atomic_write_text
 
@@ -457,6 +457,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("schema", help="JSON Schema of the spec language (for editor completion)")
     p.add_argument("-o", "--output", help="output file (default: stdout)")
+    p.add_argument("--kind", choices=["network", "plant", "scenario"], default="network",
+                   help="which spec kind (default network; docs/ holds one schema per kind)")
     p.set_defaults(func=cmd_schema)
 
     p = sub.add_parser("reference", help="write the spec reference (Markdown) generated from the models")

@@ -117,6 +117,19 @@ def test_schema_accepts_the_bundled_specs(tmp_path):
     bad = yaml.safe_load(PAPER_SPEC.read_text())
     bad["muscles"]["gastroc"]["colour"] = "red"
     assert list(validator.iter_errors(bad))
+    for kind, folder in (("plant", "plants"), ("scenario", "scenarios")):  # every kind's schema, its bundled specs
+        assert main(["schema", "--kind", kind, "-o", str(out)]) == 0
+        validator = jsonschema.Draft202012Validator(json.loads(out.read_text()))
+        files = sorted((SPECS / folder).glob("*.yaml"))
+        assert files
+        from netspec.yamlpos import load_yaml  # netspec's YAML: 0.60e6 is a number (PyYAML reads a string)
+
+        for f in files:
+            errors = list(validator.iter_errors(load_yaml(f)[0]))
+            assert not errors, (f, errors[:3])
+        bad = load_yaml(files[0])[0]
+        bad["colour"] = "red"
+        assert list(validator.iter_errors(bad))
 
 
 def test_usage_errors_exit_2():
@@ -202,7 +215,7 @@ def test_compile_json_reports_errors_as_json(tmp_path, capsys):
     assert main(["compile", str(bad), "--json"]) == 2
     out = json.loads(capsys.readouterr().out)
     assert out["ok"] is False and out["diagnostics"][0]["code"] == "yaml-syntax"
-    assert out["diagnostics"][0]["file"] == str(bad) and out["diagnostics"][0]["line"] == 5
+    assert out["diagnostics"][0]["file"] == str(bad) and out["diagnostics"][0]["line"] == 4  # the [ left open
 
 
 def test_simulate_says_which_parameters_it_filled_and_strict_refuses(tmp_path, capsys):
