@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import difflib
 import fnmatch
+import re
 from collections import Counter
 from dataclasses import dataclass, field, replace
 from functools import cached_property
@@ -39,6 +40,7 @@ from netspec.checks import REFLEX_CHANNELS, inhibit_default, reflex_states, sign
 from netspec.errors import Diagnostic, Location, SpecError, allowed_list
 from netspec.loader import LoadedSpec, load_spec
 from netspec.models import (
+    PARAMETER_NAME,
     AddPatch,
     EdgeSpec,
     Muscle,
@@ -699,6 +701,11 @@ class _Builder:
         used |= {d.get(k) for _, d in self.g.nodes(data=True) for k in ("offset_parameter", "omega_parameter", "phase_offset_parameter")}
         used |= set(gait_params)
         params = [p for n, p in self.params.items() if n in used]
+        for p in params:  # a name a .par file cannot hold (a space from a template, say) is refused here
+            if not re.match(PARAMETER_NAME, p.name):
+                self.error("bad-value", f"parameter name {p.name!r} (from {p.origin}) cannot be written to a .par file",
+                           p.location, "letters, digits and _ . + - > only (a .par file splits its columns on spaces); "
+                           "names are made by the naming: templates and a rule's parameter:")
         if any(d.severity == "error" for d in self.diags):
             unique = {d.format(): d for d in self.diags}
             raise SpecError(sorted(unique.values(), key=lambda d: (d.location or Location(""), d.code)))

@@ -16,6 +16,13 @@ from netspec.priors import PriorField
 
 Name = Annotated[str, StringConstraints(pattern=r"^[A-Za-z][A-Za-z0-9_]*$")]
 PopulationName = Annotated[str, StringConstraints(pattern=r"^[A-Za-z][A-Za-z0-9_+]*$")]
+#: a spinal segment, part of every parameter name (``L5``)
+Segment = Annotated[str, StringConstraints(pattern=r"^[A-Za-z0-9][A-Za-z0-9_]*$")]
+#: a side's suffix, part of every muscle and neuron name (``_r``)
+Suffix = Annotated[str, StringConstraints(pattern=r"^[A-Za-z0-9_]+$")]
+#: what a parameter name may contain: a .par file splits its columns on whitespace and skips lines
+#: that start with #; SCONE's names use letters, digits and _ . + - > (``P0.ALL.PF->soleus.ALL.MN.w``)
+PARAMETER_NAME = r"^[A-Za-z0-9_][A-Za-z0-9_.+\->]*$"
 Globs = Annotated[
     list[str],
     Field(min_length=1, description="names or glob patterns (fnmatch: *, ?, [abc])"),
@@ -66,7 +73,7 @@ class Muscle(Strict):
     antagonists: list[Name] = Field(default_factory=list, description="muscles it inhibits")
     synergists: list[Name] = Field(default_factory=list, description="muscles sharing its action")
     delay: float = Field(ge=0, description="one-way neural delay of its afferents in s")
-    segment: str | None = Field(None, description="spinal segment (default: defaults.segment)")
+    segment: Segment | None = Field(None, description="spinal segment (default: defaults.segment)")
     tags: list[str] = Field(default_factory=list, description="free-form tags for rule conditions")
     description: str | None = None
 
@@ -111,7 +118,7 @@ class Rule(Strict):
 class Side(Strict):
     """One side of the body."""
 
-    suffix: str = Field(description="appended to muscle names on this side, e.g. _r")
+    suffix: Suffix = Field(description="appended to muscle names on this side, e.g. _r")
 
 
 class Sides(Strict):
@@ -280,7 +287,7 @@ class Defaults(Strict):
     """Values used where a population, muscle or rule does not give its own."""
 
     tau: float = Field(0.01, gt=0, description="neuron time constant in s")
-    segment: str = Field("L5", description="spinal segment of every muscle")
+    segment: Segment = Field("L5", description="spinal segment of every muscle")
     excite: PriorField = Field("0.5~0.1<0,2>", description="prior of excitatory weights")
     inhibit: PriorField | None = Field(
         None, description="prior of inhibitory weights (default: the mirror of excite)"

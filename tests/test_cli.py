@@ -105,6 +105,9 @@ def test_schema_accepts_the_bundled_specs(tmp_path):
     jsonschema = pytest.importorskip("jsonschema")
     import yaml
 
+    # netspec's YAML reader: 0.60e6 is a number there (PyYAML reads a string)
+    from netspec.yamlpos import load_yaml
+
     out = tmp_path / "s.json"
     assert main(["schema", "-o", str(out)]) == 0
     schema = json.loads(out.read_text())
@@ -122,8 +125,6 @@ def test_schema_accepts_the_bundled_specs(tmp_path):
         validator = jsonschema.Draft202012Validator(json.loads(out.read_text()))
         files = sorted((SPECS / folder).glob("*.yaml"))
         assert files
-        from netspec.yamlpos import load_yaml  # netspec's YAML: 0.60e6 is a number (PyYAML reads a string)
-
         for f in files:
             errors = list(validator.iter_errors(load_yaml(f)[0]))
             assert not errors, (f, errors[:3])
@@ -309,3 +310,28 @@ def test_a_look_alike_character_is_named_by_its_code_point(tmp_path, capsys):
     assert main(["check", str(spec)]) == 2
     err = capsys.readouterr().err
     assert "did you mean 'rules'" in err and "U+0435 CYRILLIC SMALL LETTER IE" in err
+
+
+NETWORKS = sorted(p for d in ("networks", "examples", "pathologies") for p in (ROOT / "specs" / d).glob("*.yaml"))
+
+
+@pytest.mark.parametrize("spec", NETWORKS, ids=[p.name for p in NETWORKS])
+def test_params_export_import_round_trips_for_every_bundled_network(spec, tmp_path, capsys):
+    first, table, second = tmp_path / "a.par", tmp_path / "a.yaml", tmp_path / "b.par"
+    assert main(["params", "export", "--spec", str(spec), "-o", str(first)]) == 0
+    assert main(["params", "import", str(first), "--spec", str(spec), "-o", str(table)]) == 0
+    assert main(["params", "export", str(table), "-o", str(second)]) == 0
+    assert first.read_bytes() == second.read_bytes()
+    capsys.readouterr()
+
+
+@pytest.mark.parametrize("body, words", [
+    ('defaults: {segment: "L 5"}', "defaults.segment"),
+    ('sides: {names: {right: {suffix: "_r x"}}}', "sides.names.right.suffix"),
+    ('naming: {omega: "phase oscillator.omega"}', "'phase oscillator.omega' (from cpg.omega) cannot be written to a .par file"),
+])
+def test_a_name_a_par_file_cannot_hold_is_refused(tmp_path, capsys, body, words):
+    spec = tmp_path / "overlay.yaml"
+    spec.write_text(f"extends: {PAPER_SPEC}\n{body}\n")
+    assert main(["check", str(spec)]) == 2
+    assert words in capsys.readouterr().err
