@@ -290,6 +290,34 @@ def muscle_not_own_relation(ctx: Context) -> Iterator[Diagnostic]:
                                      ctx.where("muscles", name, field, i), "other muscles")
 
 
+def muscle_relations_consistent(ctx: Context) -> Iterator[Diagnostic]:
+    """A muscle lists another at most once in its antagonists and synergists, and never in both
+    (``duplicate-name``, ``contradiction``): a repeat would be dropped silently, and a muscle
+    cannot both oppose and share an action.
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        muscles:
+          soleus: {role: extensor, antagonists: [tib_ant, tib_ant], delay: 0.02}
+          gastroc: {role: both, antagonists: [tib_ant], synergists: [tib_ant], delay: 0.02}
+    """
+    for name, m in ctx.spec.muscles.items():
+        for field in ("antagonists", "synergists"):
+            first: dict[str, int] = {}
+            for i, other in enumerate(getattr(m, field)):
+                if other in first:
+                    yield Diagnostic("duplicate-name", f"muscles.{name}.{field}[{i}] '{other}' is listed twice "
+                                     f"(first at [{first[other]}])", ctx.where("muscles", name, field, i), "each muscle once")
+                first.setdefault(other, i)
+        for i, other in enumerate(m.synergists):
+            if other in m.antagonists:
+                yield Diagnostic("contradiction", f"muscles.{name}.synergists[{i}] '{other}' is also one of its "
+                                 "antagonists", ctx.where("muscles", name, "synergists", i),
+                                 "a muscle either opposes this one (antagonists) or shares its action (synergists)")
+
+
 def muscles_exist(ctx: Context) -> Iterator[Diagnostic]:
     """A muscle named by another muscle's antagonists or synergists, by the balance PD or as a
     reflex's source is defined (a reflex's source may also be a balance signal) (``unknown-muscle``).
@@ -787,6 +815,7 @@ CHECKERS: list[Checker] = [
     # sides and muscles
     side_suffixes_distinct,
     muscle_not_own_relation,
+    muscle_relations_consistent,
     muscles_exist,
     muscle_globs_match,
     # populations that are referred to

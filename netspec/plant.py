@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from netspec.models import Strict
 
@@ -36,8 +36,16 @@ class Spline(Strict):
     """OpenSim's SimmSpline: a cubic spline with Forsythe-Malcolm-Moler end conditions."""
 
     kind: Literal["spline"] = "spline"
-    x: list[float] = Field(min_length=2)
-    y: list[float] = Field(min_length=2)
+    x: list[float] = Field(min_length=2, description="knots, strictly increasing")
+    y: list[float] = Field(min_length=2, description="values at the knots, as many as x")
+
+    @model_validator(mode="after")
+    def _knots(self) -> Spline:
+        if len(self.x) != len(self.y):
+            raise ValueError(f"x has {len(self.x)} knots and y {len(self.y)} values: one value per knot")
+        if any(b <= a for a, b in zip(self.x, self.x[1:], strict=False)):
+            raise ValueError("the knots x must increase strictly")
+        return self
 
 
 Function = Annotated[Constant | Linear | Spline, Field(discriminator="kind")]

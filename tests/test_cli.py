@@ -335,3 +335,25 @@ def test_a_name_a_par_file_cannot_hold_is_refused(tmp_path, capsys, body, words)
     spec.write_text(f"extends: {PAPER_SPEC}\n{body}\n")
     assert main(["check", str(spec)]) == 2
     assert words in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("body, code, words", [
+    ("muscles:\n  soleus: {antagonists: [tib_ant, tib_ant]}", "duplicate-name", "'tib_ant' is listed twice"),
+    ("muscles:\n  gastroc: {synergists: [tib_ant]}", "contradiction", "'tib_ant' is also one of its antagonists"),
+])
+def test_contradictions_in_lists_are_errors(tmp_path, capsys, body, code, words):
+    spec = tmp_path / "overlay.yaml"
+    spec.write_text(f"extends: {PAPER_SPEC}\n{body}\n")
+    assert main(["check", str(spec)]) == 2
+    err = capsys.readouterr().err
+    assert f"{spec}:3:" in err and f"error[{code}]" in err and words in err
+
+
+def test_a_spline_with_more_values_than_knots_is_an_error(tmp_path, capsys):
+    src = (ROOT / "specs" / "plants" / "gait9dof18musc.yaml").read_text()
+    i = src.index("y: [", src.index("kind: spline"))
+    j = src.index("]", i)
+    plant = tmp_path / "plant.yaml"
+    plant.write_text(src[:j] + ", 0.5" + src[j:])
+    assert main(["check", str(plant)]) == 2
+    assert "one value per knot" in capsys.readouterr().err
