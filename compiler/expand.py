@@ -160,6 +160,8 @@ class _Builder:
         self.removed_rules: set[str] = set()
         self.shared = self.spec.sides.share_parameters
         self.inhibit = inhibit_default(self.spec)
+        #: (maker, other maker, same connection) -> [first name, how many names, where]
+        self.collisions: dict[tuple, list] = {}
 
     # -- helpers ---------------------------------------------------------------------
     def error(self, code: str, msg: str, loc: Location | None, allowed: str | None = None) -> None:
@@ -181,15 +183,17 @@ class _Builder:
             if self.param_owner[name] != owner:
                 other = self.param_owner[name]
                 same_pair = owner[1:] == other[1:] and owner[0] != other[0]
-                self.error(
-                    "duplicate-parameter",
-                    f"parameter name '{name}' is produced by {owner[0]} and by {other[0]}"
-                    + (" for the same connection (give one rule a parameter: template with {rule})" if same_pair
-                       else " for different connections"),
-                    self.where(*loc_path, "parameter") if loc_path[0] == "rules" and self.rules.get(loc_path[-1]) is not None
-                    and self.rules[loc_path[-1]].parameter else self.where(*loc_path),
-                    "distinct names (check the naming templates or the rule's parameter:)",
-                )
+                own_template = loc_path[0] == "rules" and self.rules.get(loc_path[-1]) is not None \
+                    and self.rules[loc_path[-1]].parameter
+                if own_template:
+                    where = self.where(*loc_path, "parameter")
+                elif "weight" in self.spec.naming.model_fields_set:  # the spec's own naming: the root cause
+                    where = self.where("naming", "weight")
+                else:
+                    where = self.where(*loc_path)
+                key = (owner[0], other[0], same_pair)
+                first = self.collisions.setdefault(key, [name, 0, where])
+                first[1] += 1  # one error per pair of rules, counting the names (not one per muscle)
                 return name
             p = self.params[name]
             if side and side not in p.sides:
@@ -701,6 +705,22 @@ class _Builder:
         used |= {d.get(k) for _, d in self.g.nodes(data=True) for k in ("offset_parameter", "omega_parameter", "phase_offset_parameter")}
         used |= set(gait_params)
         params = [p for n, p in self.params.items() if n in used]
+        template = self.where("naming", "weight") if "weight" in self.spec.naming.model_fields_set else None
+        by_template = [(k, v) for k, v in self.collisions.items() if template is not None and v[2] == template]
+        if by_template:  # the spec's own weight template is the root: one error at its line
+            total = sum(v[1] for _, v in by_template)
+            pairs = "; ".join(f"'{name}' from {mine} and {other}" for (mine, other, _), (name, _, _) in by_template[:3])
+            self.error("duplicate-parameter", f"naming.weight gives {total} parameters the name of another, from "
+                       f"{len(by_template)} pairs of rules: {pairs}" + (" ..." if len(by_template) > 3 else ""),
+                       template, "a template that tells the connections apart (e.g. with {src_segment}, {dst_pop})")
+        for (mine, other, same_pair), (name, count, where) in self.collisions.items():
+            if template is not None and where == template:
+                continue
+            more = f" (and {count - 1} more names like it)" if count > 1 else ""
+            self.error("duplicate-parameter", f"parameter name '{name}'{more} is produced by {mine} and by {other}"
+                       + (" for the same connection (give one rule a parameter: template with {rule})" if same_pair
+                          else " for different connections"),
+                       where, "distinct names (check the naming templates or the rule's parameter:)")
         for p in params:  # a name a .par file cannot hold (a space from a template, say) is refused here
             if not re.match(PARAMETER_NAME, p.name):
                 self.error("bad-value", f"parameter name {p.name!r} (from {p.origin}) cannot be written to a .par file",

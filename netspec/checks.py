@@ -539,25 +539,34 @@ def weight_signs_match_actions(ctx: Context) -> Iterator[Diagnostic]:
                      target: {role: antagonist, population: MN}, prior: "0.5~0.1<0,2>"}
     """
     spec = ctx.spec
+    default = {"excite": spec.defaults.excite, "inhibit": inhibit_default(spec)}
+    bad_default = {a: sign_problem(p, a) for a, p in default.items()}
+    # a rule or edge that takes a default prior with a problem is that default's problem: reported
+    # once, at the default (one root error, not one per rule)
     for name, r, path in ctx.rules():
-        prior = r.prior or (spec.defaults.excite if r.action == "excite" else inhibit_default(spec))
-        problem = sign_problem(prior, r.action)
+        if r.prior is None and bad_default[r.action]:
+            continue
+        problem = sign_problem(r.prior or default[r.action], r.action)
         if problem:
             yield Diagnostic("sign-conflict", f"rule {name} ({r.action}): {problem}",
                              ctx.where(*path, "prior") if r.prior else ctx.where(*path, "action"))
     for e, path in ctx.added_edges():
-        prior = e.prior or (spec.defaults.excite if e.action == "excite" else inhibit_default(spec))
-        problem = sign_problem(prior, e.action)
+        if e.prior is None and bad_default[e.action]:
+            continue
+        problem = sign_problem(e.prior or default[e.action], e.action)
         if problem:
             yield Diagnostic("sign-conflict", f"added edge {e.source}->{e.target}: {problem}",
                              ctx.where(*path, "prior") if e.prior else ctx.where(*path, "action"))
-    problem = sign_problem(spec.defaults.excite, "excite")
-    if problem:
-        yield Diagnostic("sign-conflict", f"defaults.excite: {problem}", ctx.where("defaults", "excite"))
-    if spec.defaults.inhibit is not None:
-        problem = sign_problem(spec.defaults.inhibit, "inhibit")
-        if problem:
-            yield Diagnostic("sign-conflict", f"defaults.inhibit: {problem}", ctx.where("defaults", "inhibit"))
+    users = {a: sum(1 for _, r, _ in ctx.rules() if r.prior is None and r.action == a)
+             + sum(1 for e, _ in ctx.added_edges() if e.prior is None and e.action == a) for a in default}
+    mirrored = spec.defaults.inhibit is None
+    if bad_default["excite"]:
+        also = f" (the default of {users['excite']} excitatory rules"
+        also += f" and, mirrored, of {users['inhibit']} inhibitory ones)" if mirrored and bad_default["inhibit"] else ")"
+        yield Diagnostic("sign-conflict", f"defaults.excite: {bad_default['excite']}{also}", ctx.where("defaults", "excite"))
+    if bad_default["inhibit"] and not mirrored:
+        yield Diagnostic("sign-conflict", f"defaults.inhibit: {bad_default['inhibit']} (the default of "
+                         f"{users['inhibit']} inhibitory rules)", ctx.where("defaults", "inhibit"))
 
 
 def gait_states_registered(ctx: Context) -> Iterator[Diagnostic]:

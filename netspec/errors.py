@@ -19,6 +19,7 @@ CODES: dict[str, str] = {
     "yaml-key": "a mapping key is not a plain string",
     "not-a-mapping": "the document (or an overlay patch) must be a mapping",
     "wrong-kind": "a spec of another kind (network, plant, scenario) where one kind is expected",
+    "empty-file": "a spec file with nothing in it but blank lines and comments",
     "unknown-key": "a key that the schema does not define (typos are caught here)",
     "missing-key": "a required key is absent",
     "wrong-type": "a value has the wrong type",

@@ -111,6 +111,9 @@ def _load_chain(
     diags.extend(errs)
     if data is None or errs:
         return None, pos, (display,)
+    if data == {}:
+        diags.append(_empty(display))
+        return None, pos, (display,)
     if not isinstance(data, dict):
         diags.append(Diagnostic("not-a-mapping", "a spec must be a YAML mapping", pos.lookup(()), "key: value pairs"))
         return None, pos, (display,)
@@ -365,6 +368,11 @@ def _placeholder(section: str, value: Any) -> dict[str, Any]:
     return out
 
 
+def _empty(file: str) -> Diagnostic:
+    return Diagnostic("empty-file", "the file is empty: nothing but blank lines and comments", Location(file, 1, 1),
+                      "a spec (docs/spec-reference.md; `netspec reference` lists every key)")
+
+
 #: keys only one kind of spec has at its top level, to tell a spec's kind when it does not say
 KIND_KEYS = {"network": ("populations", "rules", "sides"), "plant": ("bodies", "joints", "coordinates"),
              "scenario": ("initial_state", "measures", "network")}
@@ -402,6 +410,8 @@ def load_model(path: str | Path, model: type[BaseModel]) -> tuple[Any, Positions
     data, pos, diags = load_yaml(path)
     if diags or data is None:
         raise SpecError(diags)
+    if data == {}:
+        raise SpecError([_empty(str(path))])
     expected = model.model_fields["kind"].default if "kind" in model.model_fields else None
     if expected is not None and (bad := wrong_kind(data, pos, expected, str(path))) is not None:
         raise SpecError([bad])

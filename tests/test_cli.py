@@ -357,3 +357,19 @@ def test_a_spline_with_more_values_than_knots_is_an_error(tmp_path, capsys):
     plant.write_text(src[:j] + ", 0.5" + src[j:])
     assert main(["check", str(plant)]) == 2
     assert "one value per knot" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("text, code, line, words", [
+    ("", "empty-file", 1, "the file is empty"),
+    ("# only a comment\n\n", "empty-file", 1, "the file is empty"),
+    (f"extends: {PAPER_SPEC}\ndefaults: {{excite: '0.5~0.1'}}\n", "sign-conflict", 2, "the default of 8 excitatory rules"),
+    (f"extends: {PAPER_SPEC}\nnaming: {{weight: '{{src}}.{{src_pop}}->{{dst}}.w'}}\n", "duplicate-parameter", 2,
+     "naming.weight gives 90 parameters the name of another"),
+])
+def test_one_root_error_at_the_roots_line(tmp_path, capsys, text, code, line, words):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(text)
+    assert main(["check", str(spec)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    assert err[0].startswith(f"{spec}:{line}:") and f"error[{code}]" in err[0] and words in err[0], err[0]
