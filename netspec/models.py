@@ -19,7 +19,7 @@ PopulationName = Annotated[str, StringConstraints(pattern=r"^[A-Za-z][A-Za-z0-9_
 #: a spinal segment, part of every parameter name (``L5``)
 Segment = Annotated[str, StringConstraints(pattern=r"^[A-Za-z0-9][A-Za-z0-9_]*$")]
 #: a side's suffix, part of every muscle and neuron name (``_r``)
-Suffix = Annotated[str, StringConstraints(pattern=r"^[A-Za-z0-9_]+$")]
+Suffix = Annotated[str, StringConstraints(pattern=r"^[A-Za-z0-9_]*$")]
 #: what a parameter name may contain: a .par file splits its columns on whitespace and skips lines
 #: that start with #; SCONE's names use letters, digits and _ . + - > (``P0.ALL.PF->soleus.ALL.MN.w``)
 PARAMETER_NAME = r"^[A-Za-z0-9_][A-Za-z0-9_.+\->]*$"
