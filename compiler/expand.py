@@ -52,7 +52,7 @@ from netspec.models import (
     SetPatch,
 )
 from netspec.priors import Prior
-from netspec.registry import BALANCE_SIGNALS, RECEPTORS, state_mask
+from netspec.registry import ACTIVATIONS, BALANCE_SIGNALS, RECEPTORS, state_mask
 
 SIGN = {"excite": 1, "inhibit": -1}
 LAYER = {"rhythm": 0, "pattern": 1, "sensory": 2, "inter": 3, "motor": 4, "balance": 1, "reflex": 1}
@@ -569,6 +569,7 @@ class _Builder:
         generators always stay.
         """
         pruned: Counter[str] = Counter()
+        silent: Counter[str] = Counter()
         while True:
             dead = [
                 n for n, d in self.g.nodes(data=True)
@@ -576,9 +577,23 @@ class _Builder:
                 and (self.g.out_degree(n) == 0 or (d["kind"] == "inter" and self.g.in_degree(n) == 0))
             ]
             if not dead:
-                break
+                quiet = self.never_firing()
+                if not quiet:
+                    break
+                silent.update(self.g.nodes[n]["population"] for n in quiet)
+                self.g.remove_nodes_from(quiet)
+                continue
             pruned.update(self.g.nodes[n]["population"] for n in dead)
             self.g.remove_nodes_from(dead)
+        for pop, n in silent.items():
+            path = ("patches",) if self.spec.patches else (("populations", pop) if pop in self.spec.populations else ("cpg",))
+            self.diags.append(Diagnostic(
+                "pruned-neuron",
+                f"{n} {pop} neuron(s) dropped{' after the patches' if self.spec.patches else ''}: no input from "
+                "outside the circuit reaches them (their inputs come only from neurons that never fire, e.g. a "
+                "loop of interneurons fed by nothing else), so their output stays 0",
+                self.where(*path, key=True), severity="warning",
+            ))
         for pop, n in pruned.items():
             if self.spec.patches:  # most likely the patches' doing: point at them
                 path: tuple = ("patches",)
@@ -591,6 +606,29 @@ class _Builder:
                 f"{n} {pop} neuron(s) dropped{why}: they receive no input or reach no other neuron",
                 self.where(*path, key=True), severity="warning",
             ))
+
+    def never_firing(self) -> list[str]:
+        """Interneurons no input from outside the circuit can reach: every path into them starts at
+        a neuron that never fires. A neuron fires on its own if it reads the plant or the rhythm
+        (sensory, pattern, rhythm, balance and reflex nodes), has an offset, or its activation is
+        not 0 at 0 input (a sigmoid); the others fire only when a firing neuron drives them."""
+        import numpy as np
+
+        def fires_alone(d: dict) -> bool:
+            if d["kind"] not in ("inter", "motor"):
+                return True
+            act = ACTIVATIONS.get(d["activation"])
+            return bool(d.get("offset_parameter")) or act is None or float(act.fn(0.0, np)) != 0.0
+
+        live = {n for n, d in self.g.nodes(data=True) if fires_alone(d)}
+        frontier = list(live)
+        while frontier:
+            n = frontier.pop()
+            for m in self.g.successors(n):
+                if m not in live:
+                    live.add(m)
+                    frontier.append(m)
+        return [n for n, d in self.g.nodes(data=True) if d["kind"] == "inter" and n not in live]
 
     # -- gait machine and direct reflexes --------------------------------------------
     def expand_gait(self) -> list[str]:

@@ -322,3 +322,18 @@ def test_compile_is_deterministic():
     b = compile_spec(PAPER_SPEC)
     assert a.parameters.names == b.parameters.names
     assert list(a.graph.edges(keys=True)) == list(b.graph.edges(keys=True))
+
+
+def test_an_interneuron_loop_fed_by_nothing_is_pruned_with_a_warning(tmp_path):
+    """Without the Ia afferents' and the Renshaw cells' inputs, the Ia interneurons only inhibit
+    each other: they can never fire, so they are dropped (a structural prune keeps them: each has
+    an input)."""
+    from compiler.expand import compile_spec
+
+    paper = PAPER_SPEC
+    spec = tmp_path / "loop.yaml"
+    spec.write_text(f"extends: {paper}\nrules:\n  Ia_to_interneuron: null\n  RC_reciprocal_Ia: null\n")
+    c = compile_spec(spec)
+    assert not any(d["population"] == "IN_Ia" for _, d in c.graph.nodes(data=True))
+    assert c.graph.number_of_nodes() == compile_spec(paper).graph.number_of_nodes() - 18
+    assert any(w.code == "pruned-neuron" and "18 IN_Ia" in w.message and "never fire" in w.message for w in c.warnings)
