@@ -76,6 +76,8 @@ def _merge(
             bpos.keys.setdefault(here, cpos.keys.get(here) or Location(""))
             continue
         if value is None:
+            if key in base:
+                bpos.deleted[here] = cpos.keys.get(here) or cpos.values.get(here) or Location("")
             base.pop(key, None)
             bpos.update_under(here, Positions())
             bpos.values.pop(here, None)
@@ -298,11 +300,40 @@ def load_spec(path: str | Path) -> LoadedSpec:
         diags.extend(_partial_reference_checks(data, pos, files))
         raise SpecError(_sorted(diags)) from None
     loaded = LoadedSpec(spec, pos, files)
-    found = check_references(loaded)
+    found = _at_deletions(check_references(loaded), pos)
     diags.extend(found)
     if any(d.severity == "error" for d in diags):
         raise SpecError(_sorted(diags))
     return LoadedSpec(spec, pos, files, tuple(_sorted(diags)))
+
+
+#: diagnostic codes of a name that refers to nothing, and what the name is
+_DANGLING = {"unknown-muscle": "muscles", "unknown-population": "populations", "unknown-rule": "rules"}
+
+
+def _at_deletions(diags: list[Diagnostic], pos: Positions) -> list[Diagnostic]:
+    """References to something an overlay deleted (``muscles: {bifemsh: null}``), reported once
+    at the overlay's line that deleted it, saying what still refers to it, instead of one error
+    per reference inside the base file (with a did-you-mean pointing elsewhere)."""
+    gone = {(path[0], path[1]): loc for path, loc in pos.deleted.items() if len(path) == 2}
+    if not gone:
+        return diags
+    refs: dict[tuple[str, str], list[Diagnostic]] = {}
+    out = []
+    for d in diags:
+        section = _DANGLING.get(d.code)
+        name = next((n for (sec, n) in gone if sec == section and f"'{n}'" in d.message), None)
+        if d.severity == "error" and name is not None:
+            refs.setdefault((section, name), []).append(d)
+        else:
+            out.append(d)
+    for (section, name), found in refs.items():
+        what = "; ".join(f"{d.message.split(':')[0]} ({d.location})" for d in found[:4])
+        more = f" and {len(found) - 4} more" if len(found) > 4 else ""
+        out.append(Diagnostic(found[0].code, f"{section}.{name} is deleted here, but {len(found)} reference(s) to it "
+                              f"remain: {what}{more}", gone[(section, name)],
+                              "delete or change those references in this overlay too (null or a new value)"))
+    return out
 
 
 # ---------------------------------------------------------------- partial check of an invalid spec

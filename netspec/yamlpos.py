@@ -26,6 +26,8 @@ class Positions:
 
     values: dict[PathT, Location] = field(default_factory=dict)
     keys: dict[PathT, Location] = field(default_factory=dict)
+    #: what an overlay deleted with ``null``: path -> where the ``null`` was written
+    deleted: dict[PathT, Location] = field(default_factory=dict)
 
     def lookup(self, path: PathT, prefer_key: bool = False) -> Location | None:
         """The location of ``path``, or of its nearest ancestor that has one.

@@ -373,3 +373,16 @@ def test_one_root_error_at_the_roots_line(tmp_path, capsys, text, code, line, wo
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1, err
     assert err[0].startswith(f"{spec}:{line}:") and f"error[{code}]" in err[0] and words in err[0], err[0]
+
+
+@pytest.mark.parametrize("body, code, words", [
+    ("muscles:\n  bifemsh: null", "unknown-muscle", "muscles.bifemsh is deleted here, but 2 reference(s) to it remain"),
+    ("populations:\n  IN_Ib+: null", "unknown-population", "populations.IN_Ib+ is deleted here, but 2 reference(s)"),
+])
+def test_a_deletion_is_reported_at_the_overlays_line(tmp_path, capsys, body, code, words):
+    spec = tmp_path / "overlay.yaml"
+    spec.write_text(f"extends: {PAPER_SPEC}\n{body}\n")
+    assert main(["check", str(spec)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"{spec}:3:3:") and f"error[{code}]" in err[0] and words in err[0], err
+    assert "did you mean" not in err[0]
