@@ -18,14 +18,12 @@ import math
 import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Literal
-
-from pydantic import BaseModel, ConfigDict, Field
 
 from compiler.params import ParameterTable
 from netspec.errors import Diagnostic, Location, SpecError
 from netspec.fileio import atomic_write_text
 from netspec.loader import load_model
+from netspec.paramfile import ParameterFileModel
 from netspec.priors import fmt_number
 
 #: Initial-state offsets of a SCONE scenario (``<coordinate>.offset``, ``<coordinate>_u.offset``).
@@ -161,28 +159,9 @@ def write_par(pf: ParFile, path: str | Path) -> None:
 # ---------------------------------------------------------------- YAML parameter files
 
 
-class _Entry(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-    value: float
-    mean: float | None = None
-    std: float | None = Field(None, ge=0)
-    group: Literal["reflex", "cpg", "balance", "gait", "scenario", ""] = ""
-
-
-class ParameterFileModel(BaseModel):
-    """A netspec parameter file (YAML)."""
-
-    model_config = ConfigDict(extra="forbid")
-    netspec_parameters: Literal[1] = 1
-    spec: str | None = Field(None, description="the spec these parameters were matched against")
-    source: str | None = Field(None, description="where they came from (e.g. a SCONE .par file)")
-    newline: Literal["lf", "crlf"] = Field("lf", description="line ending when exported to .par")
-    parameters: dict[str, _Entry] = Field(min_length=1)
-
-
 def read_yaml_params(path: str | Path) -> ParFile:
     """Read a YAML parameter file written by :func:`format_yaml_params` (or by hand)."""
-    model, pos = load_model(path, ParameterFileModel)
+    model, pos = load_model(path, ParameterFileModel)  # the model lives with the language (netspec.paramfile)
     rows = []
     for name, e in model.parameters.items():
         loc = pos.lookup(("parameters", name), prefer_key=True)

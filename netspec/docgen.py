@@ -1,8 +1,8 @@
 """Documentation generated from the models and registries (derive, do not restate).
 
-``docs/spec-reference.md`` (every spec kind: network, plant, scenario) and the JSON Schemas
-``docs/netspec.schema.json`` (network), ``docs/plant.schema.json`` and
-``docs/scenario.schema.json`` are written by ``netspec reference`` and ``netspec schema [--kind
+``docs/spec-reference.md`` (every file kind: network, plant, scenario, parameters) and the JSON
+Schemas ``docs/netspec.schema.json`` (network), ``docs/plant.schema.json``,
+``docs/scenario.schema.json`` and ``docs/parameters.schema.json`` are written by ``netspec reference`` and ``netspec schema [--kind
 KIND]``; a test fails when any is out of date.
 """
 
@@ -14,7 +14,7 @@ from typing import Any
 from pydantic import BaseModel
 from pydantic_core import PydanticUndefined
 
-from netspec import models, plant, scenario
+from netspec import models, paramfile, plant, scenario
 from netspec.errors import CODES
 from netspec.priors import Prior
 from netspec.registry import (
@@ -70,11 +70,18 @@ SCENARIO_SECTIONS: list[type[BaseModel]] = [
     scenario.ReferenceRun,
 ]
 
+#: The YAML parameter file's models (``netspec params import``, ``optimize``'s ``best.yaml``).
+PARAMETER_SECTIONS: list[type[BaseModel]] = [paramfile.ParameterFileModel, paramfile.ParameterEntry]
+
+#: kind -> the reference's part title
+TITLES = {"network": "Network specs", "plant": "Plant specs", "scenario": "Scenario specs", "parameters": "Parameter files"}
+
 #: kind -> (root model, the reference's sections, schema title)
 KINDS: dict[str, tuple[type[BaseModel], list[type[BaseModel]], str]] = {
     "network": (models.NetworkSpec, SECTIONS, "netspec network spec"),
     "plant": (plant.PlantSpec, PLANT_SECTIONS, "netspec plant spec"),
     "scenario": (scenario.ScenarioSpec, SCENARIO_SECTIONS, "netspec scenario spec"),
+    "parameters": (paramfile.ParameterFileModel, PARAMETER_SECTIONS, "netspec parameter file"),
 }
 
 
@@ -157,12 +164,14 @@ def spec_reference() -> str:
         "scenario": "A **scenario spec** (`kind: scenario`) puts a network on a plant: its files, the start, the "
                     "step settings, the perturbations and the objective (measures, SCONE's semantics). Paths are "
                     "relative to the scenario's folder.",
+        "parameters": "A **parameter file** in YAML (`netspec_parameters: 1`), as `netspec params import` and "
+                      "`netspec optimize` write it; a `.par` file (SCONE's) holds the same rows (docs/tutorial.md).",
     }
     models_in_order = [(kind, m) for kind, (_, sections, _) in KINDS.items() for m in sections]
     current = None
     for kind, model in models_in_order:
         if kind != current:
-            lines += [f"# {kind.capitalize()} specs", "", intros[kind], ""]
+            lines += [f"# {TITLES[kind]}", "", intros[kind], ""]
             current = kind
         lines += [f"## {model.__name__}", "", (model.__doc__ or "").strip().split("\n\n")[0].replace("\n", " "), ""]
         rows = []

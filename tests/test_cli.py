@@ -120,10 +120,11 @@ def test_schema_accepts_the_bundled_specs(tmp_path):
     bad = yaml.safe_load(PAPER_SPEC.read_text())
     bad["muscles"]["gastroc"]["colour"] = "red"
     assert list(validator.iter_errors(bad))
-    for kind, folder in (("plant", "plants"), ("scenario", "scenarios")):  # every kind's schema, its bundled specs
+    for kind, folder in (("plant", SPECS / "plants"), ("scenario", SPECS / "scenarios"),
+                         ("parameters", ROOT / "results")):  # every kind's schema, its bundled files
         assert main(["schema", "--kind", kind, "-o", str(out)]) == 0
         validator = jsonschema.Draft202012Validator(json.loads(out.read_text()))
-        files = sorted((SPECS / folder).glob("*.yaml"))
+        files = sorted(folder.rglob("*.yaml"))
         assert files
         for f in files:
             errors = list(validator.iter_errors(load_yaml(f)[0]))

@@ -14,7 +14,8 @@ def test_spec_reference_is_up_to_date():
     )
 
 
-@pytest.mark.parametrize("kind, name", [("network", "netspec"), ("plant", "plant"), ("scenario", "scenario")])
+@pytest.mark.parametrize("kind, name", [("network", "netspec"), ("plant", "plant"), ("scenario", "scenario"),
+                                        ("parameters", "parameters")])
 def test_each_kinds_schema_is_up_to_date(kind, name):
     assert json.loads((ROOT / "docs" / f"{name}.schema.json").read_text()) == json_schema(kind), (
         f"run: netspec schema --kind {kind} -o docs/{name}.schema.json"
@@ -25,10 +26,10 @@ def test_reference_lists_every_model_field_and_code():
     text = spec_reference()
     for key in ("`antagonists`", "`share_parameters`", "`phase_offset`", "`factor`", "`spindle_velocity`", "`patch-selects-nothing`"):
         assert key in text
-    from netspec.docgen import KINDS
+    from netspec.docgen import KINDS, TITLES
 
     for kind, (_, sections, _) in KINDS.items():  # every field of every spec kind
-        assert f"# {kind.capitalize()} specs" in text
+        assert f"# {TITLES[kind]}" in text
         for model in sections:
             assert f"## {model.__name__}" in text
             for field in model.model_fields:
