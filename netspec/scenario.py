@@ -168,6 +168,7 @@ class ScenarioSpec(Strict):
 
     netspec: int = 1
     kind: Literal["scenario"] = "scenario"
+    extends: str | None = Field(None, description="a scenario this one changes (its path, relative to this file)")
     name: str
     description: str | None = None
     plant: str = Field(description="plant spec, relative to this file")
@@ -192,12 +193,18 @@ class ScenarioSpec(Strict):
     perturbations: list[Perturbation] = Field(default_factory=list)
     _positions: object = PrivateAttr(None)  # where each value was written (for located errors)
     _source: str = PrivateAttr("<scenario>")
+    _files: tuple = PrivateAttr(())  # the file, then the ones it extends
     measures: list[AnyMeasure] = Field(default_factory=list, description="the objective: a sum of weighted terms")
 
     @property
     def source(self) -> str:
         """The file this scenario was loaded from (``<scenario>`` when built in code)."""
         return self._source
+
+    @property
+    def files(self) -> tuple[str, ...]:
+        """The files this scenario was read from: itself, then what it extends."""
+        return self._files or (self._source,)
 
     def where(self, *path: str | int) -> Location:
         """Where the value at ``path`` (keys and indices) was written; the file itself when unknown."""
@@ -207,17 +214,70 @@ class ScenarioSpec(Strict):
     def replace(self, overrides: Mapping[str, object]) -> ScenarioSpec:
         """A copy with top-level fields replaced, validated as the spec is; locations are kept."""
         new = ScenarioSpec.model_validate({**self.model_dump(), **overrides})
-        new._positions, new._source = self._positions, self._source
+        new._positions, new._source, new._files = self._positions, self._source, self._files
         return new
 
 
-def load_scenario(path: str | Path) -> tuple[ScenarioSpec, Path]:
-    """Load and validate a scenario spec; returns it and its folder (for relative paths)."""
-    from netspec.loader import load_model
+#: the scenario's keys that hold file paths (relative to the file that wrote them)
+PATH_KEYS: tuple[tuple[str | int, ...], ...] = (("plant",), ("network",), ("initial_state", "file"))
 
-    spec, pos = load_model(path, ScenarioSpec)
-    spec._positions, spec._source = pos, str(path)
-    return spec, Path(path).resolve().parent
+
+def _path_keys(data: dict) -> list[tuple[str | int, ...]]:
+    keys = [k for k in PATH_KEYS if _get(data, k) is not None]
+    for i, m in enumerate(data.get("measures") or []):
+        if isinstance(m, dict):
+            keys += [("measures", i, *k) for k in (("file",), ("generate", "scenario"), ("generate", "params"))
+                     if _get(m, k) is not None]
+    return keys
+
+
+def _get(data: object, path: tuple) -> object:
+    for k in path:
+        if isinstance(data, dict) and k in data:
+            data = data[k]
+        elif isinstance(data, list) and isinstance(k, int) and k < len(data):
+            data = data[k]
+        else:
+            return None
+    return data
+
+
+def load_scenario(path: str | Path) -> tuple[ScenarioSpec, Path]:
+    """Load and validate a scenario spec; returns it and its folder (for relative paths).
+
+    A scenario may ``extends:`` another and change a few keys (mappings merge key by key, a list
+    or a value replaces the base's, ``null`` deletes), as network overlays do; each file path
+    stays relative to the file that wrote it.
+    """
+    import os
+
+    import pydantic
+
+    from netspec.loader import _load_chain, _sorted, pydantic_diagnostics, wrong_kind
+
+    path = Path(path)
+    diags: list[Diagnostic] = []
+    data, pos, files = _load_chain(path, (), diags, None)
+    if data is None:
+        raise SpecError(diags or [Diagnostic("io-error", "cannot load", Location(str(path)))])
+    if (bad := wrong_kind(data, pos, "scenario", files[0])) is not None:
+        raise SpecError([bad])
+    top = path.resolve().parent
+    for key in _path_keys(data):  # a path a base file wrote: relative to the base, made relative to this file
+        loc = pos.lookup(key)
+        value = _get(data, key)
+        if loc is not None and loc.file and isinstance(value, str) and Path(loc.file).resolve() != path.resolve():
+            where = Path(loc.file).resolve().parent
+            target = data
+            for k in key[:-1]:
+                target = target[k]
+            target[key[-1]] = os.path.relpath(where / value, top)
+    try:
+        spec = ScenarioSpec.model_validate(data)
+    except pydantic.ValidationError as exc:
+        raise SpecError(_sorted(pydantic_diagnostics(exc, pos, ScenarioSpec, files[0]))) from None
+    spec._positions, spec._source, spec._files = pos, str(path), tuple(files)
+    return spec, top
 
 
 def check_perturbations(spec: ScenarioSpec, plant: PlantSpec) -> list[Diagnostic]:

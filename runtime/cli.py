@@ -61,8 +61,9 @@ def _spec_arg(p: argparse.ArgumentParser, many: bool = False) -> None:
 # ---------------------------------------------------------------- commands
 
 
-def _kind_of(path: str) -> str:
-    """The ``kind:`` a spec file declares (network when absent or unreadable)."""
+def _kind_of(path: str, depth: int = 0) -> str:
+    """The ``kind:`` a spec file declares, or the one of the file it ``extends:`` (network when
+    neither says or the file is unreadable)."""
     import re
 
     try:
@@ -70,7 +71,19 @@ def _kind_of(path: str) -> str:
     except OSError:
         return "network"
     m = re.search(r"^kind:\s*(\w+)", head, flags=re.M)
-    return m.group(1) if m else "network"
+    if m:
+        return m.group(1)
+    base = re.search(r"^extends:\s*['\"]?([^'\"#\n]+?)['\"]?\s*(#.*)?$", head, flags=re.M)
+    if base and depth < 20:
+        return _kind_of(str(Path(path).parent / base.group(1).strip()), depth + 1)
+    return "network"
+
+
+def _check_network_option(args: argparse.Namespace) -> None:
+    """``--network`` names an existing file (the scenario would report it at its own line)."""
+    if getattr(args, "network", None) and not Path(args.network).is_file():
+        raise SpecError([Diagnostic("io-error", f"--network: '{args.network}' does not exist", Location("<command line>"),
+                                    "a network spec or overlay (e.g. specs/pathologies/hyperreflexia.yaml)")])
 
 
 def cmd_check(args: argparse.Namespace) -> int:
@@ -255,8 +268,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         done = int(30 * t / duration)
         print(f"\r[{'#' * done}{'.' * (30 - done)}] {t:5.1f}/{duration:g} s", end="", file=sys.stderr, flush=True)
 
+    _check_network_option(args)
     rp = simulate(args.scenario, args.out, args.params, args.duration, args.backend, not args.no_report,
-                  progress if show else None, strict=args.strict)
+                  progress if show else None, strict=args.strict, network=args.network)
     if show:
         print("\r" + " " * 60 + "\r", end="", file=sys.stderr)
     _print_diags(rp.warnings)
@@ -279,6 +293,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise SpecError([Diagnostic("bad-value", str(exc), Location("<command line>"), EXECUTORS)]) from None
 
+    _check_network_option(args)
     bad = []  # the numeric options are checked as argparse parses them (_number)
     out = Path(args.out)
     parent = next((p for p in (out, *out.parents) if p.exists()), Path("."))
@@ -288,7 +303,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
         raise SpecError([Diagnostic("bad-value", b, Location("<command line>")) for b in bad])
     settings = Settings(scenario=args.scenario, init=args.init, generations=args.generations, popsize=args.popsize,
                         sigma=args.sigma, seed=args.seed, freeze=list(args.freeze or []), duration=args.duration,
-                        init_std=args.init_std)
+                        init_std=args.init_std, network=args.network)
     opt = Optimization(settings, args.out, resume=args.resume)
     st = opt.state
     print(f"{'resuming' if args.resume else 'starting'} {args.out}: {len(opt.free)} of {len(opt.table)} parameters free, "
@@ -409,12 +424,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--duration", type=_number(float, above=0), help="override the scenario's duration (s)")
     p.add_argument("--no-report", action="store_true", help="skip report.html")
     p.add_argument("--strict", action="store_true", help="a parameter the --params file lacks is an error, not its prior mean")
+    p.add_argument("--network", help="run the scenario with this network instead of its own (an overlay, e.g. "
+                   "specs/pathologies/hyperreflexia.yaml)")
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("optimize", help="CMA-ES over a scenario's parameters (checkpointed every generation)")
     p.add_argument("scenario", help="scenario spec (.yaml) with its measures")
     p.add_argument("--out", required=True, help="results folder (best.par, best.yaml, history.csv, summary.json, plots)")
     p.add_argument("--init", help="start from this parameter file (.par or .yaml; default: the priors' means)")
+    p.add_argument("--network", help="optimize the scenario with this network instead of its own (an overlay)")
     p.add_argument("--generations", type=_number(int, least=1), default=100, help="stop after this many generations (default 100)")
     p.add_argument("--popsize", type=_number(int, least=2), help="lambda, candidates per generation (default: CMA-ES's 4 + 3 ln n)")
     p.add_argument("--sigma", type=_number(float, above=0), default=1.0, help="initial step, in prior standard deviations (default 1)")

@@ -53,12 +53,19 @@ class Settings:
     freeze: list[str] = field(default_factory=list)
     duration: float | None = None
     init_std: bool = False
+    network: str | None = None  # another network for the scenario (an overlay: a variant without a copied file)
 
     def shape(self) -> dict:
         """The settings a resumed run must share. The scenario and --init paths are not among
         them (a path may be spelled differently from another folder or clone): what they hold is
         checked instead, through the problem's identity (file hashes, base values)."""
         return {k: v for k, v in asdict(self).items() if k not in ("generations", "scenario", "init")}
+
+
+def network_override(network: str | None) -> dict:
+    """The scenario override that swaps its network for ``network`` (a path from the current
+    folder, made absolute: the scenario reads its paths from its own folder)."""
+    return {"network": str(Path(network).resolve())} if network else {}
 
 
 def reason_of(failed: str) -> str:
@@ -95,7 +102,7 @@ class Optimization:
             raise SpecError([Diagnostic("io-error", f"no checkpoint to resume in {self.out}", Location(str(ck)),
                                         "the --out folder of an earlier run")])
         self.settings_scenario = settings.scenario
-        self.loop = ClosedLoop(settings.scenario)
+        self.loop = ClosedLoop(settings.scenario, overrides=network_override(settings.network))
         table = self.loop.table
         init_std = {}
         if settings.init:
@@ -114,7 +121,7 @@ class Optimization:
         if not self.free:
             raise SpecError([Diagnostic("bad-value", "every parameter is fixed or frozen: nothing to optimize", Location("<command line>"))])
         self.problem = Problem(str(Path(settings.scenario).resolve()), dict(zip(table.names, map(float, table.values()), strict=True)),
-                               tuple(self.free), settings.duration)
+                               tuple(self.free), settings.duration, network_override(settings.network).get("network"))
         if resume:
             try:
                 with open(ck, "rb") as fh:
@@ -181,7 +188,7 @@ class Optimization:
 
         files = {}
         base = self.loop.base
-        paths = [self.settings_scenario, base / self.loop.spec.plant, base / self.loop.spec.network,
+        paths = [*self.loop.spec.files, base / self.loop.spec.plant, base / self.loop.spec.network,
                  base / self.loop.spec.initial_state.file]
         paths += [base / m.file for m in self.loop.spec.measures if getattr(m, "file", None)]  # mimic references
         for rel in paths:

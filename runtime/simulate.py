@@ -34,7 +34,7 @@ class Replay:
 
 def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = None, duration: float | None = None,
              backend: str = "pybullet", report: bool = True, progress: Callable[[float, float], None] | None = None,
-             strict: bool = False) -> Replay:
+             strict: bool = False, network: str | Path | None = None) -> Replay:
     """Replay ``scenario`` with ``params`` (default: the priors' means) for ``duration`` s (default:
     the scenario's) on ``backend``; write the run folder ``out``.
 
@@ -46,7 +46,8 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
     SpecError
         For any mistake in the scenario, its specs or the parameter file (nothing is written).
     """
-    loop = ClosedLoop(scenario, backend=backend)
+    overrides = {"network": str(Path(network).resolve())} if network else None  # a variant, no copied scenario
+    loop = ClosedLoop(scenario, backend=backend, overrides=overrides)
     warnings: list[Diagnostic] = []
     filled: list[str] = []
     try:
@@ -72,7 +73,8 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
         g = loop.gait(r)
         simulated = float(r.time[-1] + loop.spec.dt) if len(r.time) else 0.0
         summary = {
-            "scenario": str(scenario), "params": None if params is None else str(params), "backend": backend,
+            "scenario": str(scenario), "network": str(network) if network else None,
+            "params": None if params is None else str(params), "backend": backend,
             "fell": r.fell, "fall_time": r.fall_time,
             "failed": r.failed, "duration": simulated, "requested_duration": duration, "speed": g.speed,
             "step_length": g.step_length, "step_duration": g.step_duration, "stride_length": g.stride_length,

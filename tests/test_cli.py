@@ -387,3 +387,30 @@ def test_a_deletion_is_reported_at_the_overlays_line(tmp_path, capsys, body, cod
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"{spec}:3:3:") and f"error[{code}]" in err[0] and words in err[0], err
     assert "did you mean" not in err[0]
+
+
+def test_variants_without_copied_files(tmp_path, capsys):
+    """A scenario that extends another and changes a few keys; simulate and optimize --network."""
+    walk = ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"
+    variant = tmp_path / "short.yaml"  # in another folder: the base's paths stay relative to the base
+    variant.write_text(f"extends: {walk}\nname: short\nduration: 0.1\n")
+    assert main(["check", str(variant)]) == 0
+    spinal = ROOT / "specs" / "params" / "spinal.par"
+    assert main(["simulate", str(variant), "--params", str(spinal), "--out", str(tmp_path / "a"), "--no-report"]) == 0
+    a = json.loads((tmp_path / "a" / "summary.json").read_text())
+    assert a["requested_duration"] == 0.1
+    overlay = ROOT / "specs" / "pathologies" / "no_renshaw.yaml"
+    assert main(["simulate", str(variant), "--params", str(spinal), "--network", str(overlay), "--out", str(tmp_path / "b"),
+                 "--no-report"]) == 0
+    b = json.loads((tmp_path / "b" / "summary.json").read_text())
+    assert b["network"] == str(overlay) and b["speed"] != a["speed"]  # another circuit, another gait
+    bad = tmp_path / "typo.yaml"
+    bad.write_text(f"extends: {walk}\nduraton: 0.1\n")
+    assert main(["check", str(bad)]) == 2
+    assert f"{bad}:2:1:" in capsys.readouterr().err
+    assert main(["simulate", str(variant), "--network", "nope.yaml", "--out", str(tmp_path / "c")]) == 2
+    assert "--network: 'nope.yaml' does not exist" in capsys.readouterr().err
+    out = tmp_path / "opt"
+    assert main(["optimize", str(variant), "--network", str(overlay), "--out", str(out), "--generations", "1",
+                 "--popsize", "2", "--executor", "serial", "--init", str(spinal)]) == 0
+    assert json.loads((out / "summary.json").read_text())["settings"]["network"] == str(overlay)
