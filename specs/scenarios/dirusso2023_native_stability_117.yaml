@@ -1,0 +1,42 @@
+# dirusso2023_native_stability.yaml with the gait measure's window around the native replay's
+# speed (1.166 m/s, 16 steps in 10 s: the paper's SCONE fork replaying spinal.par, issue 10) in
+# place of the text's 1.10-1.25: the second stage of re-optimizing spinal.par on the paper's plant,
+# started from results/native_stability (docs/fidelity.md). Everything else identical.
+netspec: 1
+kind: scenario
+name: dirusso2023_native_stability_117
+plant: ../plants/gait9dof18musc.yaml
+network: ../examples/dirusso2023_native.yaml
+initial_state:
+  file: ../initial_states/f0918_init_walk_20170205.sto
+  offsets: 0~0.01<-0.5,0.5>
+  exclude: [pelvis_tx, pelvis_ty]
+  load: 0.5
+duration: 10
+dt: 0.001
+plant_substeps: 2
+fall_height: 0.85
+sensor_noise: 0.01      # the paper's noise_p (SCONE's NoiseController proportional_noise = 0.01)
+seed: 0
+perturbations:
+  - {body: pelvis, start: 3.0, duration: 0.2, force: [-100, 0, 0]}
+  - {body: pelvis, start: 4.0, duration: 0.2, force: [100, 0, 0]}
+# The paper's objective (import/measures/measure.scone), term by term, with the speed window of its text
+measures:
+  - {kind: gait, name: Gait, weight: 100, threshold: 0.05, min_velocity: 1.14, max_velocity: 1.20}  # the native replay's 1.166
+  - kind: effort
+    name: Effort
+    weight: 1
+    measure_type: uchida2016
+    use_cost_of_transport: true
+    specific_tension: 0.60e6
+    slow_twitch_ratios: {hamstrings*: 0.499, bifemsh*: 0.529, glut_max*: 0.55, iliopsoas*: 0.5, rect_fem*: 0.387,
+                         vasti*: 0.484, gastroc*: 0.546, soleus*: 0.759, tib_ant*: 0.721}
+  - {kind: effort, name: SquaredActivation, weight: 0.5, measure_type: squared_activation, use_cost_of_transport: true}
+  - {kind: dof_limit, name: AnkleLimits, weight: 0.1, dofs: [ankle_angle_l, ankle_angle_r], squared_force_penalty: 1}
+  - {kind: dof_limit, name: KneeLimits, weight: 0.1, dofs: [knee_angle_l, knee_angle_r], squared_force_penalty: 1}
+  - {kind: dof_limit, name: HipLimits, weight: 0.1, dofs: [hip_flexion_l, hip_flexion_r], squared_force_penalty: 1}
+  - {kind: body, name: HeadStabilityY, weight: 0.25, body: head, direction: [0, 1, 0],
+     acceleration: {min: -4.903325, max: 4.903325, squared_penalty: 1}}
+  - {kind: body, name: HeadStabilityX, weight: 0.25, body: head, direction: [1, 0, 0],
+     acceleration: {min: -2.4516625, max: 2.4516625, squared_penalty: 1}}
