@@ -79,6 +79,11 @@ def _kind_of(path: str, depth: int = 0) -> str:
     return "network"
 
 
+#: OpenSim 4.6 Manager's integrators
+OPENSIM_INTEGRATORS = ["SemiExplicitEuler2", "RungeKuttaMerson", "RungeKuttaFeldberg", "RungeKutta3", "RungeKutta2",
+                       "ExplicitEuler", "Verlet", "CPodes"]
+
+
 def _check_network_option(args: argparse.Namespace) -> None:
     """``--network`` names an existing file (the scenario would report it at its own line)."""
     if getattr(args, "network", None) and not Path(args.network).is_file():
@@ -269,8 +274,13 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         print(f"\r[{'#' * done}{'.' * (30 - done)}] {t:5.1f}/{duration:g} s", end="", file=sys.stderr, flush=True)
 
     _check_network_option(args)
+    options = {k: v for k, v in (("integrator", args.integrator), ("accuracy", args.accuracy)) if v is not None}
+    if options and args.backend != "opensim":
+        raise SpecError([Diagnostic("bad-value", f"--integrator and --accuracy set the OpenSim referee's integrator; "
+                                    f"the {args.backend} backend has none to set", Location("<command line>"),
+                                    "--backend opensim with them")])
     rp = simulate(args.scenario, args.out, args.params, args.duration, args.backend, not args.no_report,
-                  progress if show else None, strict=args.strict, network=args.network)
+                  progress if show else None, strict=args.strict, network=args.network, backend_options=options)
     if show:
         print("\r" + " " * 60 + "\r", end="", file=sys.stderr)
     _print_diags(rp.warnings)
@@ -426,6 +436,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--strict", action="store_true", help="a parameter the --params file lacks is an error, not its prior mean")
     p.add_argument("--network", help="run the scenario with this network instead of its own (an overlay, e.g. "
                    "specs/pathologies/hyperreflexia.yaml)")
+    p.add_argument("--integrator", choices=OPENSIM_INTEGRATORS,
+                   help="the OpenSim referee's integrator (--backend opensim; default SemiExplicitEuler2, the paper's)")
+    p.add_argument("--accuracy", type=_number(float, above=0),
+                   help="the OpenSim referee's integrator accuracy (--backend opensim; default 1e-3, the paper's)")
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("optimize", help="CMA-ES over a scenario's parameters (checkpointed every generation)")

@@ -42,17 +42,18 @@ class ClosedLoop:
     """A scenario made runnable: build once, then :meth:`run` with any parameter table."""
 
     def __init__(self, scenario: str | Path, cache: Path | None = None, overrides: Mapping[str, object] | None = None,
-                 backend: str = "pybullet") -> None:
+                 backend: str = "pybullet", backend_options: Mapping[str, object] | None = None) -> None:
         """Build the closed loop of a scenario spec on the plant backend named ``backend``;
         ``overrides`` replace top-level fields of the spec (e.g. ``{"plant_substeps": 1}`` for a
-        benchmark), validated as the spec is."""
+        benchmark), validated as the spec is; ``backend_options`` go to the backend's constructor
+        (the OpenSim referee's ``integrator`` and ``accuracy``)."""
         make = backend_class(backend, Location("<command line>"), "--backend")  # before any build
         self.assembly: Assembly = assemble(scenario, overrides)
         asm = self.assembly
         self.spec, self.base, self.plant, self.circuit = asm.spec, asm.base, asm.plant, asm.circuit
         self.table, self.layout, self.lowered_plant, self.machine = asm.table, asm.layout, asm.lowered_plant, asm.machine
         self.names = asm.coordinates
-        self.backend: PlantBackend = make(asm, cache)
+        self.backend: PlantBackend = make(asm, cache, **dict(backend_options or {}))
         self.build_seconds = self.backend.build_seconds
 
     # ------------------------------------------------------------------ running

@@ -34,7 +34,8 @@ class Replay:
 
 def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = None, duration: float | None = None,
              backend: str = "pybullet", report: bool = True, progress: Callable[[float, float], None] | None = None,
-             strict: bool = False, network: str | Path | None = None) -> Replay:
+             strict: bool = False, network: str | Path | None = None,
+             backend_options: dict | None = None) -> Replay:
     """Replay ``scenario`` with ``params`` (default: the priors' means) for ``duration`` s (default:
     the scenario's) on ``backend``; write the run folder ``out``.
 
@@ -47,7 +48,7 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
         For any mistake in the scenario, its specs or the parameter file (nothing is written).
     """
     overrides = {"network": str(Path(network).resolve())} if network else None  # a variant, no copied scenario
-    loop = ClosedLoop(scenario, backend=backend, overrides=overrides)
+    loop = ClosedLoop(scenario, backend=backend, overrides=overrides, backend_options=backend_options)
     warnings: list[Diagnostic] = []
     filled: list[str] = []
     try:
@@ -75,6 +76,7 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
         summary = {
             "scenario": str(scenario), "network": str(network) if network else None,
             "params": None if params is None else str(params), "backend": backend,
+            "backend_options": dict(backend_options or {}),
             "fell": r.fell, "fall_time": r.fall_time,
             "failed": r.failed, "duration": simulated, "requested_duration": duration, "speed": g.speed,
             "step_length": g.step_length, "step_duration": g.step_duration, "stride_length": g.stride_length,

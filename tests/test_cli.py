@@ -414,3 +414,11 @@ def test_variants_without_copied_files(tmp_path, capsys):
     assert main(["optimize", str(variant), "--network", str(overlay), "--out", str(out), "--generations", "1",
                  "--popsize", "2", "--executor", "serial", "--init", str(spinal)]) == 0
     assert json.loads((out / "summary.json").read_text())["settings"]["network"] == str(overlay)
+
+
+def test_referee_options_need_the_referee(tmp_path, capsys):
+    scenario = ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"
+    assert main(["simulate", str(scenario), "--out", str(tmp_path / "o"), "--accuracy", "1e-6"]) == 2
+    assert "--backend opensim with them" in capsys.readouterr().err and not (tmp_path / "o").exists()
+    assert main(["simulate", str(scenario), "--out", str(tmp_path / "o"), "--backend", "opensim", "--integrator", "Euler"]) == 2
+    assert "argument --integrator" in capsys.readouterr().err

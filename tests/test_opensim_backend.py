@@ -136,3 +136,13 @@ def test_a_start_opensim_cannot_equilibrate_is_a_failed_run_not_a_dead_worker():
         assert not ok.failed and np.isfinite(ok.q).all()
     finally:
         loop.close()
+
+
+def test_the_referees_integrator_is_an_option(tmp_path):
+    from runtime.cli import main
+
+    out = tmp_path / "acc"
+    assert main(["simulate", str(SCENARIO), "--params", str(SPINAL), "--out", str(out), "--duration", "0.05",
+                 "--backend", "opensim", "--integrator", "RungeKuttaMerson", "--accuracy", "1e-6", "--no-report"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["backend_options"] == {"integrator": "RungeKuttaMerson", "accuracy": 1e-6} and not s["fell"]
