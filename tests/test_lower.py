@@ -310,8 +310,9 @@ def random_spec(seed: int) -> str:
     lines.append("muscles:")
     for i, m in enumerate(names):
         ants = [x for x in names if x != m and rng.uniform() < 0.5] or [names[(i + 1) % n]]
+        syn = names[(i + 2) % n] if n > 2 and names[(i + 2) % n] not in ants else ""  # never both (a contradiction)
         lines.append(f"  {m}: {{role: {rng.choice(['extensor', 'flexor', 'both'])}, antagonists: [{', '.join(ants)}], "
-                     f"synergists: [{names[(i + 2) % n] if n > 2 else ''}], delay: {rng.choice([0.0, 0.005, 0.01, 0.02])}}}".replace("synergists: [], ", ""))
+                     f"synergists: [{syn}], delay: {rng.choice([0.0, 0.005, 0.01, 0.02])}}}".replace("synergists: [], ", ""))
     lines.append("rules:")
     sources, targets = ["SN_Ia", "SN_II", "SN_Ib", "SN_F", "IN_A", "IN_B", "MN"], ["IN_A", "IN_B", "MN", "SN_Ib"]
     for r in range(int(rng.integers(4, 12))):

@@ -66,7 +66,8 @@ def test_an_unknown_body_is_a_located_error(tmp_path, capsys):
         err = capsys.readouterr()
         msg = err.out + err.err
         assert "unknown-body" in msg and "pelvs" in msg and "did you mean 'pelvis'" in msg
-        assert f"{bad}:{text.splitlines().index('  - {body: pelvs, start: 1, duration: 0.1, force: [50, 0]}') + 1}:" in msg
+        line = text.splitlines().index("  - {body: pelvs, start: 1, duration: 0.1, force: [50, 0]}") + 1
+        assert f"{bad.name}:{line}:" in msg
         with pytest.raises(SpecError):
             ClosedLoop(bad)
         z = text.replace("body: pelvs", "body: pelvis").replace("force: [50, 0]", "force: [50, 0, 10]")
