@@ -11,6 +11,8 @@ SPECS = ROOT / "specs"
 PAPER_SPEC = SPECS / "networks" / "dirusso2023.yaml"
 REFERENCE = ROOT.parent / "shared" / "reference" / "dirusso2023"
 INIT = REFERENCE / "import" / "initializations"
+#: the paper's OpenSim model (the referee's plant)
+MODEL = REFERENCE / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
 
 
 def reference_file(path: Path) -> Path:

@@ -9,9 +9,7 @@ import sys
 
 import pytest
 
-from tests.conftest import ROOT
-
-MODEL = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
+from tests.conftest import MODEL, ROOT
 
 
 def run(script: str, *args: str) -> dict:

@@ -8,7 +8,7 @@ import sys
 import casadi as ca
 import numpy as np
 import pytest
-from conftest import REFERENCE, ROOT
+from conftest import MODEL, ROOT
 
 from compiler.plant.contact import forces_function, smooth_step, sphere_force
 from compiler.plant.geometry import Kinematics
@@ -16,7 +16,6 @@ from netspec.plant import ContactSphere, load_plant
 from runtime.opensim_ref import opensim_available
 
 PLANT = ROOT / "specs" / "plants" / "gait9dof18musc.yaml"
-MODEL = REFERENCE / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,7 @@ import sys
 import casadi as ca
 import numpy as np
 import pytest
-from conftest import REFERENCE, ROOT
+from conftest import MODEL, ROOT
 
 from compiler.plant.geometry import (
     Kinematics,
@@ -20,7 +20,6 @@ from netspec.plant import Spline, load_plant
 from runtime.opensim_ref import opensim_available
 
 PLANT = ROOT / "specs" / "plants" / "gait9dof18musc.yaml"
-MODEL = REFERENCE / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
 
 
 @pytest.fixture(scope="module")

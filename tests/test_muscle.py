@@ -7,14 +7,13 @@ import sys
 import casadi as ca
 import numpy as np
 import pytest
-from conftest import REFERENCE, ROOT
+from conftest import MODEL, ROOT
 
 from compiler.plant.muscle import Thelen, muscle_step
 from netspec.plant import load_plant
 from runtime.opensim_ref import opensim_available
 
 PLANT = ROOT / "specs" / "plants" / "gait9dof18musc.yaml"
-MODEL = REFERENCE / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
 def needs_opensim(test):
     test = pytest.mark.skipif(not opensim_available(), reason="opensim (OpenSim 4.6) is not installed: pip install -e .[test]")(test)
     return pytest.mark.skipif(not MODEL.exists(), reason="reference model not available")(test)

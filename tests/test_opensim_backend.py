@@ -6,11 +6,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import MODEL
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIO = ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"
 SPINAL = ROOT / "specs" / "params" / "spinal.par"
-MODEL = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
 
 pytestmark = [
     pytest.mark.skipif(importlib.util.find_spec("opensim") is None, reason="OpenSim is not installed (pip install opensim)"),

@@ -5,14 +5,13 @@ from __future__ import annotations
 import textwrap
 
 import pytest
-from conftest import REFERENCE, ROOT, reference_file
+from conftest import MODEL, ROOT, reference_file
 
 from netspec.errors import SpecError
 from netspec.osim import THELEN_DEFAULTS_33, import_osim, plant_yaml
 from netspec.plant import load_plant
 from runtime.cli import main
 
-MODEL = REFERENCE / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
 PLANT = ROOT / "specs" / "plants" / "gait9dof18musc.yaml"
 
 

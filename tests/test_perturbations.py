@@ -7,7 +7,7 @@ import importlib.util
 
 import numpy as np
 import pytest
-from conftest import ROOT
+from conftest import MODEL, ROOT
 
 from compiler.scone_par import apply, read_params
 from netspec.errors import SpecError
@@ -16,7 +16,6 @@ from runtime.closed_loop import ClosedLoop
 
 SCENARIO = ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"  # the two plants agree closest here
 PARAMS = ROOT / "specs" / "params" / "spinal.par"
-MODEL = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
 
 
 def push(body: str, point: list[float] | None = None, force: float = 150.0) -> dict:

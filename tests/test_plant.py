@@ -7,7 +7,7 @@ import sys
 import casadi as ca
 import numpy as np
 import pytest
-from conftest import REFERENCE, ROOT
+from conftest import MODEL, REFERENCE, ROOT
 
 from compiler.plant.geometry import Kinematics
 from compiler.plant.step import default_pins
@@ -18,7 +18,6 @@ from runtime.opensim_ref import opensim_available
 
 PLANT = ROOT / "specs" / "plants" / "gait9dof18musc.yaml"
 STO = REFERENCE / "import" / "initializations" / "f0918_init_walk_20170205.sto"
-MODEL = REFERENCE / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
 
 
 @pytest.fixture(scope="module")

@@ -8,12 +8,11 @@ import importlib.util
 import json
 
 import pytest
-from conftest import ROOT
+from conftest import MODEL, ROOT
 
 from compiler.scone_par import apply, read_params
 from runtime.closed_loop import ClosedLoop
 
-MODEL = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
 #: the mimic stage's reference is regenerated on first use (its scenario's generate:), never stored
 SUMMARIES = sorted((ROOT / "results").rglob("*replay*.json"))
 
