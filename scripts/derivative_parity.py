@@ -25,6 +25,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from compiler.plant.contact import contact_generalized_forces, limit_generalized_forces  # noqa: E402
+from compiler.plant.dynamics import lagrangian  # noqa: E402
 from compiler.plant.geometry import Kinematics, force_jacobian, mtu_length  # noqa: E402
 from compiler.plant.muscle import Thelen  # noqa: E402
 from netspec.plant import PlantSpec, load_plant  # noqa: E402
@@ -46,18 +47,7 @@ def derivative_function(plant: PlantSpec) -> ca.Function:
     vce = ca.vertcat(*(th.fiber_velocity(a[k], lce[k], lengths[k]) for k, th in enumerate(ths)))
     tau = -ca.mtimes(force_jacobian(kin, muscles).T, forces)
     tau = tau + contact_generalized_forces(plant, kin, u)[0] + limit_generalized_forces(plant, kin, u)
-    M, V = ca.SX.zeros(len(names), len(names)), ca.SX(0)
-    for name, b in plant.bodies.items():
-        if b.mass == 0 or name not in kin.frames:
-            continue
-        p = kin.frames[name].point(list(b.com))
-        jv = ca.jacobian(p, q)
-        R = kin.frames[name].R
-        jw = ca.jacobian(ca.atan2(R[1, 0], R[0, 0]), q)  # planar: rotation about z
-        M = M + b.mass * ca.mtimes(jv.T, jv) + b.inertia[2] * ca.mtimes(jw.T, jw)
-        V = V - b.mass * ca.dot(ca.DM(plant.gravity), p)
-    T = 0.5 * ca.mtimes([u.T, M, u])
-    rhs = tau - (ca.mtimes(ca.jacobian(ca.mtimes(M, u), q), u) - ca.gradient(T, q) + ca.gradient(V, q))
+    M, rhs = lagrangian(kin, u, tau)
     free = [i for i, c in enumerate(plant.coordinates.values()) if not c.locked]
     udot = ca.solve(M[free, free], rhs[free])
     return ca.Function("derivative", [q, u, a, lce], [udot, vce])

@@ -171,24 +171,13 @@ def test_moving_fiber_equilibrium_matches_opensims_equilibrate_muscles(plant, ac
 
 
 def _lagrangian(plant, pins):
-    """``(M(q), tau - bias(q, qdot))`` of the spline-knee (or pinned) skeleton from the CasADi
-    kinematics: M = sum over bodies of m Jv^T Jv + Jw^T I Jw (COM Jacobians, inertia about the
-    COM), the bias (velocity terms and gravity) from Lagrange's equations."""
+    """``(M(q), tau - bias(q, qdot))`` of the spline-knee (or pinned) skeleton
+    (:func:`compiler.plant.dynamics.lagrangian`)."""
+    from compiler.plant.dynamics import lagrangian
+
     names = list(plant.coordinates)
     q, qd, tau = (ca.SX.sym(n, len(names)) for n in ("q", "qd", "tau"))
-    kin = Kinematics(plant, q, pins)
-    M, V = ca.SX.zeros(len(names), len(names)), 0
-    for name, b in plant.bodies.items():
-        if b.mass == 0 or name not in kin.frames:
-            continue
-        p = kin.frames[name].point(list(b.com))
-        jv = ca.jacobian(p, q)
-        R = kin.frames[name].R
-        jw = ca.jacobian(ca.atan2(R[1, 0], R[0, 0]), q)  # planar: rotation about z
-        M = M + b.mass * ca.mtimes(jv.T, jv) + b.inertia[2] * ca.mtimes(jw.T, jw)
-        V = V - b.mass * ca.dot(ca.DM(plant.gravity), p)
-    T = 0.5 * ca.mtimes([qd.T, M, qd])
-    rhs = tau - (ca.mtimes(ca.jacobian(ca.mtimes(M, qd), q), qd) - ca.gradient(T, q) + ca.gradient(V, q))
+    M, rhs = lagrangian(Kinematics(plant, q, pins), qd, tau)
     return ca.Function("lagrangian", [q, qd, tau], [M, rhs])
 
 
