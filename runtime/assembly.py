@@ -139,6 +139,12 @@ def _parameter_table(spec: ScenarioSpec, plant: PlantSpec, circuit: Circuit) -> 
     return ParameterTable(rows)
 
 
+def network_override(network: str | Path | None) -> dict:
+    """The scenario override that swaps its network for ``network`` (a path from the current
+    folder, made absolute: the scenario reads its paths from its own folder); empty without one."""
+    return {"network": str(Path(network).resolve())} if network else {}
+
+
 def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None) -> Assembly:
     """Load and lower a scenario. ``overrides`` replace top-level fields of the spec (e.g.
     ``{"plant_substeps": 1}`` for a benchmark), validated as the spec is.

@@ -62,12 +62,6 @@ class Settings:
         return {k: v for k, v in asdict(self).items() if k not in ("generations", "scenario", "init")}
 
 
-def network_override(network: str | None) -> dict:
-    """The scenario override that swaps its network for ``network`` (a path from the current
-    folder, made absolute: the scenario reads its paths from its own folder)."""
-    return {"network": str(Path(network).resolve())} if network else {}
-
-
 def reason_of(failed: str) -> str:
     """A failure's category: its text without numbers (``non-finite state at t = 1.2 s`` ->
     ``non-finite state at t = # s``)."""
@@ -91,6 +85,7 @@ class Optimization:
 
     def __init__(self, settings: Settings, out: str | Path, resume: bool = False) -> None:
         from compiler.scone_par import apply, read_params
+        from runtime.assembly import network_override
         from runtime.closed_loop import ClosedLoop
 
         self.out = Path(out)

@@ -16,6 +16,7 @@ from pathlib import Path
 from compiler.scone_par import apply, match, read_params
 from netspec.errors import Diagnostic, Location, SpecError
 from netspec.fileio import atomic_write_bytes, atomic_write_text
+from runtime.assembly import network_override
 from runtime.closed_loop import ClosedLoop
 from runtime.recorder import TRAJECTORY_FILE, RunResult, npz_bytes, trajectory_arrays
 
@@ -47,8 +48,7 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
     SpecError
         For any mistake in the scenario, its specs or the parameter file (nothing is written).
     """
-    overrides = {"network": str(Path(network).resolve())} if network else None  # a variant, no copied scenario
-    loop = ClosedLoop(scenario, backend=backend, overrides=overrides, backend_options=backend_options)
+    loop = ClosedLoop(scenario, backend=backend, overrides=network_override(network), backend_options=backend_options)
     warnings: list[Diagnostic] = []
     filled: list[str] = []
     try:
