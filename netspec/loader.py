@@ -431,25 +431,25 @@ def wrong_kind(data: Any, pos: Positions, expected: str, display: str) -> Diagno
 
 
 def load_model(path: str | Path, model: type[BaseModel]) -> tuple[Any, Positions]:
-    """Load one YAML file (no ``extends:``) into ``model``, with the usual diagnostics.
+    """Load one YAML file into ``model`` (a file that ``extends:`` another is merged onto it, as
+    network overlays are), with the usual diagnostics.
 
     Raises
     ------
     SpecError
         YAML, schema and type errors with their locations.
     """
-    data, pos, diags = load_yaml(path)
+    diags = []
+    data, pos, files = _load_chain(Path(path), (), diags, None)  # an extends: chain merges as overlays do
     if diags or data is None:
-        raise SpecError(diags)
-    if data == {}:
-        raise SpecError([_empty(str(path))])
+        raise SpecError(diags or [Diagnostic("io-error", "cannot load", Location(str(path)))])
     expected = model.model_fields["kind"].default if "kind" in model.model_fields else None
     if expected is not None and (bad := wrong_kind(data, pos, expected, str(path))) is not None:
         raise SpecError([bad])
     try:
         return model.model_validate(data), pos
     except pydantic.ValidationError as exc:
-        raise SpecError(pydantic_diagnostics(exc, pos, model, str(path))) from None
+        raise SpecError(pydantic_diagnostics(exc, pos, model, files[0])) from None
 
 
 def _partial_reference_checks(data: dict[str, Any], pos: Positions, files: tuple[str, ...]) -> list[Diagnostic]:

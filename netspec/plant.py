@@ -185,6 +185,8 @@ class PlantSpec(Strict):
 
     netspec: Literal[1] = 1
     kind: Literal["plant"] = "plant"
+    extends: str | None = Field(None, description="a plant spec this one changes (a plant overlay: its values merge "
+                                "onto the base's key by key, e.g. a weakened muscle's max_isometric_force)")
     name: str
     source: str = Field(description="the model file this was imported from")
     semantics: str = Field(description="which OpenSim version's defaults the constants follow")

@@ -294,7 +294,7 @@ def test_a_plant_muscle_the_network_does_not_drive_is_refused_by_check_too(tmp_p
     assert "soleus2_r" in err[0] and not (tmp_path / "out").exists()
 
 
-BUNDLED = sorted(p for d in ("networks", "plants", "scenarios", "examples", "pathologies")
+BUNDLED = sorted(p for d in ("networks", "plants", "scenarios", "examples", "pathologies", "pathologies/plants")
                  for p in (ROOT / "specs" / d).glob("*.yaml"))
 
 
@@ -422,3 +422,28 @@ def test_referee_options_need_the_referee(tmp_path, capsys):
     assert "--backend opensim with them" in capsys.readouterr().err and not (tmp_path / "o").exists()
     assert main(["simulate", str(scenario), "--out", str(tmp_path / "o"), "--backend", "opensim", "--integrator", "Euler"]) == 2
     assert "argument --integrator" in capsys.readouterr().err
+
+
+def test_a_plant_overlay_changes_the_plant_and_the_gait(tmp_path, capsys):
+    """specs/pathologies/plants/plantar_flexor_weakness.yaml: the right soleus and gastrocnemius
+    at 40 % of their force, merged onto the paper's plant; a scenario names it in plant:."""
+    from netspec.plant import load_plant
+
+    weak = ROOT / "specs" / "pathologies" / "plants" / "plantar_flexor_weakness.yaml"
+    base, plant = load_plant(ROOT / "specs" / "plants" / "gait9dof18musc.yaml"), load_plant(weak)
+    for m in plant.muscles:
+        ratio = plant.muscles[m].max_isometric_force / base.muscles[m].max_isometric_force
+        assert ratio == pytest.approx(0.4 if m in ("soleus_r", "gastroc_r") else 1.0, abs=1e-6), m
+    scenario = tmp_path / "weak.yaml"
+    stability = ROOT / "specs" / "scenarios" / "dirusso2023_native_stability.yaml"
+    scenario.write_text(f"extends: {stability}\nname: weak\nplant: {weak}\nduration: 2\n")
+    best = ROOT / "results" / "native_stability" / "best.par"
+    for name, path in (("healthy", stability), ("weak", scenario)):
+        assert main(["simulate", str(path), "--params", str(best), "--out", str(tmp_path / name), "--duration", "2",
+                     "--no-report"]) == 0
+    healthy, weakened = (json.loads((tmp_path / n / "summary.json").read_text()) for n in ("healthy", "weak"))
+    assert abs(healthy["speed"] - weakened["speed"]) > 0.02
+    bad = tmp_path / "typo.yaml"
+    bad.write_text(f"extends: {weak}\nmuscles:\n  soleus_r: {{max_isometric_forse: 1}}\n")
+    assert main(["check", str(bad)]) == 2
+    assert f"{bad}:3:" in capsys.readouterr().err

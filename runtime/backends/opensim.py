@@ -88,6 +88,14 @@ def pinned_model(source: Path, pins: dict, dest: Path, samples: int = 601) -> Pa
     return dest
 
 
+#: the Thelen muscle constants the plant spec states and the referee sets on OpenSim's model, so
+#: that OpenSim 3.3's defaults (Flen 1.8) and a plant overlay's changes (a weakened muscle) reach it
+MUSCLE_CONSTANTS = ("max_isometric_force", "optimal_fiber_length", "tendon_slack_length", "pennation_angle_at_optimal",
+                    "max_contraction_velocity", "activation_time_constant", "deactivation_time_constant",
+                    "FmaxTendonStrain", "FmaxMuscleStrain", "KshapeActive", "KshapePassive", "Af", "Flen",
+                    "fv_linear_extrap_threshold", "maximum_pennation_angle", "minimum_activation")
+
+
 @PLANT_BACKENDS.implement("opensim")
 class OpenSimBackend(PlantBackend):
     """OpenSim in the loop (see the module's docstring)."""
@@ -129,7 +137,7 @@ class OpenSimBackend(PlantBackend):
                "pushes": [{"body": b, "point": None if pt is None else list(pt)} for b, pt in asm.pushes],
                # OpenSim 4.6 refuses min_control below the minimum activation (0.01); the network's
                # excitations never go below 0.01, so the file's 0 changes nothing here
-               "overrides": {m: {"Flen": mu.Flen} for m, mu in plant.muscles.items()}}
+               "overrides": {m: {k: getattr(mu, k) for k in MUSCLE_CONSTANTS} for m, mu in plant.muscles.items()}}
         self._req = tempfile.NamedTemporaryFile("w", suffix=".json", delete=False)
         json.dump(req, self._req)
         self._req.close()
