@@ -90,16 +90,13 @@ def sphere_forces(plant: PlantSpec, kin: Kinematics, qdot: ca.SX) -> list[tuple[
                                                           hc.dynamic_friction, hc.transition_velocity)
                 done.append((g, sph, force, point, depth, raw))
         if hc.separation == "simbody" and len(done) > 1:
-            centres = [kin.frames[geo.body].point(list(geo.location)) for _, geo in members]
-            mean = sum(centres, ca.SX.zeros(3)) / len(centres)
-            spread = [sum((ca.fabs(cc[a] - mean[a]) for cc in centres), ca.SX(0)) for a in range(3)]
-            first = ca.if_else(spread[0] > spread[1], spread[0], spread[1])
-
-            def low_end(sph: ContactSphere, spread: list = spread, first: ca.SX = first) -> ca.SX:
-                cc = kin.frames[sph.body].point(list(sph.location))
-                return ca.if_else(spread[2] > first, cc[2], ca.if_else(spread[0] > spread[1], cc[0], cc[1])) - sph.radius
-
-            ends = [low_end(sph) for _, sph, *_ in done]
+            centres = {g: kin.frames[geo.body].point(list(geo.location)) for g, geo in members}
+            mean = sum(centres.values(), ca.SX.zeros(3)) / len(centres)
+            spread = [sum((ca.fabs(c[a] - mean[a]) for c in centres.values()), ca.SX(0)) for a in range(3)]
+            x_or_y = ca.if_else(spread[0] > spread[1], 0, 1)
+            z_wins = spread[2] > ca.if_else(x_or_y == 0, spread[0], spread[1])
+            ends = [ca.if_else(z_wins, centres[g][2], ca.if_else(x_or_y == 0, centres[g][0], centres[g][1])) - sph.radius
+                    for g, sph, *_ in done]
             # a contact in touch whose Hunt-Crossley force is not positive ends the visit
             ends_visit = [ca.logic_and(depth > 0.0, raw <= 0.0) for *_, depth, raw in done]
             kept = []
