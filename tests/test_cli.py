@@ -305,11 +305,17 @@ def test_every_bundled_spec_passes_check(spec, capsys):
     assert main(["check", str(spec)]) == 0, capsys.readouterr().err
 
 
-def test_a_look_alike_character_is_named_by_its_code_point(tmp_path, capsys):
+def _check_overlay(tmp_path, capsys, body: str) -> tuple:
+    """Check an overlay of the paper's network whose own text is ``body`` (after its extends: line);
+    it must be refused: returns the overlay's path and what check printed on stderr."""
     spec = tmp_path / "overlay.yaml"
-    spec.write_text(f"extends: {PAPER_SPEC}\nrul\u0435s: {{}}\n")  # a Cyrillic e in 'rules'
+    spec.write_text(f"extends: {PAPER_SPEC}\n{body}\n")
     assert main(["check", str(spec)]) == 2
-    err = capsys.readouterr().err
+    return spec, capsys.readouterr().err
+
+
+def test_a_look_alike_character_is_named_by_its_code_point(tmp_path, capsys):
+    _, err = _check_overlay(tmp_path, capsys, "rul\u0435s: {}")  # a Cyrillic e in 'rules'
     assert "did you mean 'rules'" in err and "U+0435 CYRILLIC SMALL LETTER IE" in err
 
 
@@ -332,10 +338,7 @@ def test_params_export_import_round_trips_for_every_bundled_network(spec, tmp_pa
     ('naming: {omega: "phase oscillator.omega"}', "'phase oscillator.omega' (from cpg.omega) cannot be written to a .par file"),
 ])
 def test_a_name_a_par_file_cannot_hold_is_refused(tmp_path, capsys, body, words):
-    spec = tmp_path / "overlay.yaml"
-    spec.write_text(f"extends: {PAPER_SPEC}\n{body}\n")
-    assert main(["check", str(spec)]) == 2
-    assert words in capsys.readouterr().err
+    assert words in _check_overlay(tmp_path, capsys, body)[1]
 
 
 @pytest.mark.parametrize("body, code, words", [
@@ -343,10 +346,7 @@ def test_a_name_a_par_file_cannot_hold_is_refused(tmp_path, capsys, body, words)
     ("muscles:\n  gastroc: {synergists: [tib_ant]}", "contradiction", "'tib_ant' is also one of its antagonists"),
 ])
 def test_contradictions_in_lists_are_errors(tmp_path, capsys, body, code, words):
-    spec = tmp_path / "overlay.yaml"
-    spec.write_text(f"extends: {PAPER_SPEC}\n{body}\n")
-    assert main(["check", str(spec)]) == 2
-    err = capsys.readouterr().err
+    spec, err = _check_overlay(tmp_path, capsys, body)
     assert f"{spec}:3:" in err and f"error[{code}]" in err and words in err
 
 
@@ -381,10 +381,8 @@ def test_one_root_error_at_the_roots_line(tmp_path, capsys, text, code, line, wo
     ("populations:\n  IN_Ib+: null", "unknown-population", "populations.IN_Ib+ is deleted here, but 2 reference(s)"),
 ])
 def test_a_deletion_is_reported_at_the_overlays_line(tmp_path, capsys, body, code, words):
-    spec = tmp_path / "overlay.yaml"
-    spec.write_text(f"extends: {PAPER_SPEC}\n{body}\n")
-    assert main(["check", str(spec)]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
+    spec, printed = _check_overlay(tmp_path, capsys, body)
+    err = printed.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"{spec}:3:3:") and f"error[{code}]" in err[0] and words in err[0], err
     assert "did you mean" not in err[0]
 
