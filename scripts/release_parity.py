@@ -1,5 +1,5 @@
 """The whole model released from the paper's initial state with minimal excitation: our plant
-(PyBullet skeleton with a pin knee, compiled muscles, contact and limits) against OpenSim 4.6's
+(PyBullet skeleton with the exact knee, compiled muscles, contact and limits) against OpenSim 4.6's
 forward simulation of the same .osim (variable-step, accuracy 1e-6 unless ``--accuracy``), both
 starting from OpenSim's equilibrated fiber lengths. Reports every coordinate's largest deviation
 and its deviation at the end; ``--plant-substeps`` and ``--muscle-substeps`` set our steps.
@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -20,39 +19,28 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+sys.path.insert(0, str(ROOT / "scripts"))
+
+from step_size_table import opensim, ours  # noqa: E402
+
 from netspec.plant import load_plant  # noqa: E402
-from runtime.backends.pybullet import PlantSimulator  # noqa: E402
 from runtime.initial_state import read_sto  # noqa: E402
-from runtime.opensim_ref import run  # noqa: E402
 
 PLANT = ROOT / "specs" / "plants" / "gait9dof18musc.yaml"
 REF = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import"
-MODEL = REF / "models" / "gait9dof18musc_Thelen_20170320.osim"
 STO = REF / "initializations" / "f0918_init_walk_20170205.sto"
 
 
-def compare(duration: float = 0.5, dt: float = 0.001, plant_substeps: int = 2, accuracy: float = 1e-6,
-            muscle_substeps: int = 4) -> dict:
+def compare(duration: float = 0.5, plant_substeps: int = 2, accuracy: float = 1e-6, muscle_substeps: int = 4) -> dict:
+    """The release at 1 ms control steps, both plants from OpenSim's equilibrated fibers (the
+    runs themselves are :mod:`step_size_table`'s)."""
     plant = load_plant(PLANT)
     names = list(plant.coordinates)
     q0, u0 = read_sto(STO, plant)
-    t0 = time.perf_counter()
-    ref = run({"task": "forward", "model": str(MODEL), "coordinates": names, "q0": q0.tolist(), "u0": u0.tolist(),
-               "excitation": 0.01, "activation": 0.01, "dt": dt, "duration": duration, "accuracy": accuracy,
-               "overrides": {m: {"Flen": plant.muscles[m].Flen} for m in plant.muscles}})
-    osim_s = time.perf_counter() - t0
-    sim = PlantSimulator(plant, dt, muscle_substeps, plant_substeps=plant_substeps)
-    sim.reset(q0, u0, 0.01, ref["fiber_lengths"])
-    sim.excitation[:] = 0.01
-    traj = [sim.q.copy()]
-    t0 = time.perf_counter()
-    for _ in range(int(round(duration / dt))):
-        sim.step()
-        traj.append(sim.bullet.read()[0].copy())
-    ours_s = time.perf_counter() - t0
-    sim.close()
-    ours = np.array(traj)
-    dev = np.abs(ours - ref["q"])
+    case = {"q0": q0, "u0": u0, "activation": 0.01}  # pelvis as in the file: no initial load
+    ref, osim_s = opensim(case, names, plant, duration, "RungeKuttaMerson", accuracy, None)
+    ours_q, ours_s = ours(case, plant, duration, ref["fiber_lengths"], plant_substeps, muscle_substeps, "trapezoidal", False)
+    dev = np.abs(ours_q - ref["q"])
     out = {"duration_s": duration, "plant_substeps": plant_substeps, "muscle_substeps": muscle_substeps,
            "opensim_accuracy": accuracy, "opensim_wall_s": round(osim_s, 3), "ours_wall_s": round(ours_s, 3),
            "max_deviation": {}, "deviation_at_end": {}}
