@@ -303,9 +303,7 @@ def scenario_file(spec: ScenarioSpec, base: Path, *key: str) -> Path:
     """The file a scenario names at ``key`` (``"network"``, ``"plant"``, ``"initial_state",
     "file"``), relative to its folder; a missing one is an error at the key's line, with the path
     as written."""
-    written = spec
-    for k in key:
-        written = getattr(written, k)
+    written = _get(spec.model_dump(), key)
     path = base / str(written)
     if not path.is_file():
         raise SpecError([Diagnostic("io-error", f"{'.'.join(key)}: '{written}' does not exist (relative to the "
@@ -323,9 +321,7 @@ def named_by(spec: ScenarioSpec, *key: str) -> Iterator[None]:
         kinds = [d for d in exc.diagnostics if d.code == "wrong-kind"]
         if not kinds:
             raise
-        written = spec
-        for k in key:
-            written = getattr(written, k)
+        written = _get(spec.model_dump(), key)
         raise SpecError([Diagnostic("wrong-kind", f"{'.'.join(key)}: '{written}' {kinds[0].message.removeprefix('this ')}",
                                     spec.where(*key), kinds[0].allowed)]) from None
 
