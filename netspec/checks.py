@@ -543,22 +543,18 @@ def weight_signs_match_actions(ctx: Context) -> Iterator[Diagnostic]:
     bad_default = {a: sign_problem(p, a) for a, p in default.items()}
     # a rule or edge that takes a default prior with a problem is that default's problem: reported
     # once, at the default (one root error, not one per rule)
-    for name, r, path in ctx.rules():
-        if r.prior is None and bad_default[r.action]:
-            continue
+    users = {a: 0 for a in default}  # rules and edges that take each default prior
+    entries = [(f"rule {name} ({r.action})", r, path) for name, r, path in ctx.rules()]
+    entries += [(f"added edge {e.source}->{e.target}", e, path) for e, path in ctx.added_edges()]
+    for label, r, path in entries:
+        if r.prior is None:
+            users[r.action] += 1
+            if bad_default[r.action]:
+                continue
         problem = sign_problem(r.prior or default[r.action], r.action)
         if problem:
-            yield Diagnostic("sign-conflict", f"rule {name} ({r.action}): {problem}",
+            yield Diagnostic("sign-conflict", f"{label}: {problem}",
                              ctx.where(*path, "prior") if r.prior else ctx.where(*path, "action"))
-    for e, path in ctx.added_edges():
-        if e.prior is None and bad_default[e.action]:
-            continue
-        problem = sign_problem(e.prior or default[e.action], e.action)
-        if problem:
-            yield Diagnostic("sign-conflict", f"added edge {e.source}->{e.target}: {problem}",
-                             ctx.where(*path, "prior") if e.prior else ctx.where(*path, "action"))
-    users = {a: sum(1 for _, r, _ in ctx.rules() if r.prior is None and r.action == a)
-             + sum(1 for e, _ in ctx.added_edges() if e.prior is None and e.action == a) for a in default}
     mirrored = spec.defaults.inhibit is None
     if bad_default["excite"]:
         also = f" (the default of {users['excite']} excitatory rules"
