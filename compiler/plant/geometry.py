@@ -280,11 +280,12 @@ class Kinematics:
         return Frame(R, o)
 
 
-def _moving_location(kin: Kinematics, pt: PathPoint) -> ca.SX:
-    """A moving point's location in its body: OpenSim (3.3's MovingPathPoint and 4.x) evaluates
-    its functions at its coordinate clamped to the coordinate's range."""
+def _moving_location(kin: Kinematics, pt: PathPoint, at: ca.SX | None = None) -> ca.SX:
+    """A moving point's location in its body with its coordinate at ``at`` (default its value):
+    OpenSim (3.3's MovingPathPoint and 4.x) evaluates the functions at the coordinate clamped to
+    the coordinate's range."""
     lo, hi = kin.plant.coordinates[pt.coordinate].range
-    qc = ca.fmin(ca.fmax(kin.coord(pt.coordinate), lo), hi)
+    qc = ca.fmin(ca.fmax(kin.coord(pt.coordinate) if at is None else at, lo), hi)
     return ca.vertcat(*(function_value(getattr(pt, a), qc) for a in "xyz"))
 
 
@@ -325,16 +326,10 @@ def force_jacobian(kin: Kinematics, muscles: list[str]) -> ca.SX:
     frozen = ca.SX.sym("frozen", q.shape[0])  # q as the derivative does not see it
     x = ca.SX.sym("x")
 
-    def moving(pt: PathPoint) -> ca.SX:
+    def moving(pt: PathPoint) -> ca.SX:  # the clamped position, moving with the unclamped slope
         i = kin.names.index(pt.coordinate)
-        lo, hi = kin.plant.coordinates[pt.coordinate].range
-        qc = ca.fmin(ca.fmax(frozen[i], lo), hi)
-        out = []
-        for a in "xyz":
-            fn = getattr(pt, a)
-            slope = ca.substitute(ca.jacobian(function_value(fn, x), x), x, frozen[i])
-            out.append(function_value(fn, qc) + slope * (q[i] - frozen[i]))
-        return ca.vertcat(*out)
+        slope = ca.vertcat(*(ca.substitute(ca.jacobian(function_value(getattr(pt, a), x), x), x, frozen[i]) for a in "xyz"))
+        return _moving_location(kin, pt, frozen[i]) + slope * (q[i] - frozen[i])
 
     lengths = ca.vertcat(*(mtu_length(kin, m, moving) for m in muscles))
     return ca.substitute(ca.jacobian(lengths, q), frozen, q)
