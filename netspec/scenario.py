@@ -185,7 +185,12 @@ class ScenarioSpec(Strict):
         "exact", description="the knees: exact (the tibia translates on the femur as the model's splines say, in every "
         "backend) or pinned (a fixed axis fitted by least squares, as the results optimized before 2026-12-15 were)")
     plant_substeps: int = Field(1, ge=1, description="skeleton and contact steps per control step (contact "
-                                "forces recomputed each; muscles and network once per control step)")
+                                "forces recomputed each; the network once per control step)")
+    muscle_forces: Literal["held", "substep"] = Field(
+        "held", description="held: the muscles step once per control step and their forces are held over the plant "
+        "substeps (what every result optimized before 2026-12-16 used); substep: the muscles step with the skeleton at "
+        "every plant substep (geometry, fibers and forces recomputed each; muscle_substeps shared equally among them), "
+        "under the network's excitation held over the control step, as OpenSim integrates them")
     fall_height: float = Field(0.85, gt=0, lt=1, description="a fall: COM height below this fraction of its start")
     stance_threshold: float = Field(0.1, gt=0, description="vertical GRF in body weights that makes a leg a stance leg")
     sensor_noise: float = Field(0.0, ge=0, description="proportional noise on every sensor channel (std)")
@@ -297,6 +302,16 @@ def check_perturbations(spec: ScenarioSpec, plant: PlantSpec) -> list[Diagnostic
                                     "the x-y plane only, so the push would be dropped", spec.where("perturbations", i, "force"),
                                     "a force [x, y] or [x, y, 0]"))
     return diags
+
+
+def check_step_settings(spec: ScenarioSpec) -> list[Diagnostic]:
+    """With ``muscle_forces: substep`` each plant substep takes an equal share of the muscle steps."""
+    if spec.muscle_forces == "substep" and spec.muscle_substeps % spec.plant_substeps:
+        return [Diagnostic("bad-value", f"muscle_substeps {spec.muscle_substeps} cannot be shared equally among "
+                           f"plant_substeps {spec.plant_substeps} (muscle_forces: substep steps the muscles with each "
+                           "plant substep)", spec.where("muscle_substeps"),
+                           f"a multiple of {spec.plant_substeps}, or muscle_forces: held")]
+    return []
 
 
 def scenario_file(spec: ScenarioSpec, base: Path, *key: str) -> Path:

@@ -31,6 +31,7 @@ from netspec.scenario import (
     ScenarioSpec,
     check_driven_muscles,
     check_perturbations,
+    check_step_settings,
     load_scenario,
     named_by,
     scenario_file,
@@ -160,15 +161,18 @@ def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None
         spec = spec.replace(overrides)
     with named_by(spec, "plant"):
         plant = load_plant(scenario_file(spec, base, "plant"))
-    bad = check_perturbations(spec, plant)
+    bad = check_perturbations(spec, plant) + check_step_settings(spec)
     if bad:
         raise SpecError(bad)
     scenario_file(spec, base, "initial_state", "file")
     with named_by(spec, "network"):
         circuit = compile_spec(scenario_file(spec, base, "network"))
     network = lower(circuit, spec.dt)
-    lp = lower_plant(plant, spec.dt, spec.muscle_substeps, default_pins(plant) if spec.custom_joints == "pinned" else {},
-                     spec.muscle_scheme)
+    # held forces: the muscles step over the control step; substep: over each plant substep, with their share
+    coupled = spec.muscle_forces == "substep"
+    lp = lower_plant(plant, spec.dt / spec.plant_substeps if coupled else spec.dt,
+                     spec.muscle_substeps // spec.plant_substeps if coupled else spec.muscle_substeps,
+                     default_pins(plant) if spec.custom_joints == "pinned" else {}, spec.muscle_scheme)
     lay = network.layout
     bad = check_driven_muscles(spec, plant, list(lay.muscles))
     if bad:

@@ -125,10 +125,11 @@ def cmd_check(args: argparse.Namespace) -> int:
                 from runtime.initial_state import read_sto
 
                 read_sto(scenario_file(scenario, base, "initial_state", "file"), plant)
-                from netspec.scenario import check_perturbations
+                from netspec.scenario import check_perturbations, check_step_settings
                 from runtime.measures import check_measures
 
                 bad = (check_driven_muscles(scenario, plant, driven) + check_perturbations(scenario, plant)
+                       + check_step_settings(scenario)
                        + check_measures(scenario.measures, plant, base, scenario.where))
                 if bad:
                     raise SpecError(bad)

@@ -31,7 +31,8 @@ REF = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import"
 STO = REF / "initializations" / "f0918_init_walk_20170205.sto"
 
 
-def compare(duration: float = 0.5, plant_substeps: int = 2, accuracy: float = 1e-6, muscle_substeps: int = 4) -> dict:
+def compare(duration: float = 0.5, plant_substeps: int = 2, accuracy: float = 1e-6, muscle_substeps: int = 4,
+            engine: str = "pybullet", muscle_forces: str = "held") -> dict:
     """The release at 1 ms control steps, both plants from OpenSim's equilibrated fibers (the
     runs themselves are :mod:`step_size_table`'s)."""
     plant = load_plant(PLANT)
@@ -39,9 +40,10 @@ def compare(duration: float = 0.5, plant_substeps: int = 2, accuracy: float = 1e
     q0, u0 = read_sto(STO, plant)
     case = {"q0": q0, "u0": u0, "activation": 0.01}  # pelvis as in the file: no initial load
     ref, osim_s = opensim(case, names, plant, duration, "RungeKuttaMerson", accuracy, None)
-    ours_q, ours_s = ours(case, plant, duration, ref["fiber_lengths"], plant_substeps, muscle_substeps, "trapezoidal", False)
+    ours_q, ours_s = ours(case, plant, duration, ref["fiber_lengths"], plant_substeps, muscle_substeps, "trapezoidal", False,
+                          engine, muscle_forces)
     dev = np.abs(ours_q - ref["q"])
-    out = {"duration_s": duration, "plant_substeps": plant_substeps, "muscle_substeps": muscle_substeps,
+    out = {"engine": engine, "muscle_forces": muscle_forces, "duration_s": duration, "plant_substeps": plant_substeps, "muscle_substeps": muscle_substeps,
            "opensim_accuracy": accuracy, "opensim_wall_s": round(osim_s, 3), "ours_wall_s": round(ours_s, 3),
            "max_deviation": {}, "deviation_at_end": {}}
     for j, n in enumerate(names):
@@ -58,8 +60,13 @@ def main() -> int:
     ap.add_argument("--plant-substeps", type=int, default=2)
     ap.add_argument("--muscle-substeps", type=int, default=4)
     ap.add_argument("--accuracy", type=float, default=1e-6)
+    ap.add_argument("--engine", choices=["pybullet", "compiled"], default="pybullet",
+                    help="the skeleton: PyBullet's, or the compiled backend's")
+    ap.add_argument("--muscle-forces", choices=["held", "substep"], default="held",
+                    help="the muscles stepped once per control step (held) or with each skeleton substep")
     args = ap.parse_args()
-    out = compare(args.duration, plant_substeps=args.plant_substeps, accuracy=args.accuracy, muscle_substeps=args.muscle_substeps)
+    out = compare(args.duration, plant_substeps=args.plant_substeps, accuracy=args.accuracy, muscle_substeps=args.muscle_substeps,
+                  engine=args.engine, muscle_forces=args.muscle_forces)
     print(json.dumps(out, indent=None if args.json else 2))
     return 0
 

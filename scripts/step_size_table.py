@@ -13,7 +13,9 @@ equilibrated fiber lengths (at the initial speeds):
 
 The reference is OpenSim 4.6 with RungeKuttaMerson at accuracy 1e-10. Rows: our plant with the
 skeleton stepped at 1, 0.5 (the scenarios' setting), 0.25 and 0.125 ms (4 trapezoidal muscle
-substeps per 1 ms), our plant before 2026-12-15 (pin knee, one Euler muscle step), and OpenSim's
+substeps per 1 ms), our plant before 2026-12-15 (pin knee, one Euler muscle step), the compiled
+backend's skeleton (its Lagrangian, semi-implicit Euler) at 1, 0.5 and 0.25 ms, both plants with
+the muscles stepped with each skeleton substep (``muscle_forces: substep``) at 0.5 and 0.25 ms, and OpenSim's
 own integrators: SemiExplicitEuler2 at accuracy 1e-3 with steps of at most 1 ms (the paper's
 setting), at 1e-5, and RungeKuttaMerson at 1e-3 and 1e-6. Each row gives the largest pelvis-height
 and largest joint-angle difference over the run (and which coordinate), and every coordinate's.
@@ -37,6 +39,7 @@ sys.path.insert(0, str(ROOT))
 from compiler.plant.step import default_pins  # noqa: E402
 from compiler.scone_par import apply, read_params  # noqa: E402
 from netspec.plant import load_plant  # noqa: E402
+from runtime.backends.compiled import CompiledPlantSimulator  # noqa: E402
 from runtime.backends.pybullet import PlantSimulator  # noqa: E402
 from runtime.closed_loop import ClosedLoop  # noqa: E402
 from runtime.initial_state import read_sto, set_initial_load  # noqa: E402
@@ -50,13 +53,22 @@ SCENARIO = ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml"
 PARAMS = ROOT / "specs" / "params" / "spinall_good_ankle_perturbations.par"
 DT = 0.001
 
-OURS = {  # name: (plant_substeps, muscle_substeps, scheme, pinned)
-    "ours, skeleton 1 ms": (1, 4, "trapezoidal", False),
-    "ours, skeleton 0.5 ms (the scenarios')": (2, 4, "trapezoidal", False),
-    "ours, skeleton 0.25 ms": (4, 4, "trapezoidal", False),
-    "ours, skeleton 0.125 ms": (8, 4, "trapezoidal", False),
-    "ours before 2026-12-15 (pin, 1 Euler muscle step), 0.5 ms": (2, 1, "euler", True),
+OURS = {  # name: (plant_substeps, muscle_substeps, scheme, pinned, engine, muscle_forces)
+    "ours, skeleton 1 ms": (1, 4, "trapezoidal", False, "pybullet", "held"),
+    "ours, skeleton 0.5 ms (the scenarios')": (2, 4, "trapezoidal", False, "pybullet", "held"),
+    "ours, skeleton 0.25 ms": (4, 4, "trapezoidal", False, "pybullet", "held"),
+    "ours, skeleton 0.125 ms": (8, 4, "trapezoidal", False, "pybullet", "held"),
+    "ours before 2026-12-15 (pin, 1 Euler muscle step), 0.5 ms": (2, 1, "euler", True, "pybullet", "held"),
+    "ours, muscles with each substep, 0.5 ms": (2, 4, "trapezoidal", False, "pybullet", "substep"),
+    "ours, muscles with each substep, 0.25 ms": (4, 4, "trapezoidal", False, "pybullet", "substep"),
+    "compiled, skeleton 1 ms": (1, 4, "trapezoidal", False, "compiled", "held"),
+    "compiled, skeleton 0.5 ms (the scenarios')": (2, 4, "trapezoidal", False, "compiled", "held"),
+    "compiled, skeleton 0.25 ms": (4, 4, "trapezoidal", False, "compiled", "held"),
+    "compiled, muscles with each substep, 0.5 ms": (2, 4, "trapezoidal", False, "compiled", "substep"),
+    "compiled, muscles with each substep, 0.25 ms": (4, 4, "trapezoidal", False, "compiled", "substep"),
 }
+#: the open-loop plant of each engine (the PyBullet skeleton, or the compiled one)
+SIMULATORS = {"pybullet": PlantSimulator, "compiled": CompiledPlantSimulator}
 OPENSIM = {  # name: (integrator, accuracy, max step)
     "OpenSim SemiExplicitEuler2 1e-3, h <= 1 ms (the paper's)": ("SemiExplicitEuler2", 1e-3, DT),
     "OpenSim SemiExplicitEuler2 1e-5, h <= 1 ms": ("SemiExplicitEuler2", 1e-5, DT),
@@ -107,9 +119,10 @@ def opensim(case: dict, names: list[str], plant, duration: float, integrator: st
 
 
 def ours(case: dict, plant, duration: float, fibers: np.ndarray, plant_substeps: int, muscle_substeps: int,  # noqa: ANN001
-         scheme: str, pinned: bool) -> tuple[np.ndarray, float]:
+         scheme: str, pinned: bool, engine: str = "pybullet", muscle_forces: str = "held") -> tuple[np.ndarray, float]:
     pins = default_pins(plant) if pinned else None
-    sim = PlantSimulator(plant, DT, muscle_substeps, plant_substeps=plant_substeps, scheme=scheme, pins=pins)
+    sim = SIMULATORS[engine](plant, DT, muscle_substeps, plant_substeps=plant_substeps, scheme=scheme, pins=pins,
+                             muscle_forces=muscle_forces)
     try:
         sim.reset(case["q0"], case["u0"], np.asarray(case["activation"]), fibers)
         traj = [sim.q.copy()]
@@ -117,7 +130,7 @@ def ours(case: dict, plant, duration: float, fibers: np.ndarray, plant_substeps:
         for k in range(int(round(duration / DT))):
             sim.excitation[:] = case["excitation"][k] if "excitation" in case else 0.01
             sim.step()
-            traj.append(sim.bullet.read()[0].copy())
+            traj.append(sim.read()[0].copy())
         wall = time.perf_counter() - t0
     finally:
         sim.close()
@@ -141,8 +154,8 @@ def table(name: str, case: dict, duration: float) -> dict:
     names = list(plant.coordinates)
     ref, ref_wall = opensim(case, names, plant, duration, "RungeKuttaMerson", 1e-10, None)
     rows = {}
-    for label, (ps, ms, scheme, pinned) in OURS.items():
-        q, wall = ours(case, plant, duration, ref["fiber_lengths"], ps, ms, scheme, pinned)
+    for label, (ps, ms, scheme, pinned, engine, forces) in OURS.items():
+        q, wall = ours(case, plant, duration, ref["fiber_lengths"], ps, ms, scheme, pinned, engine, forces)
         rows[label] = {**deviations(q, ref["q"], plant, names), "wall_s": round(wall, 3)}
     for label, (integ, acc, h) in OPENSIM.items():
         out, wall = opensim(case, names, plant, duration, integ, acc, h)

@@ -15,7 +15,8 @@ a pin at the least-squares axis instead (``compiler.plant.geometry.fit_pin``).
 
 ``plant_substeps`` > 1 steps the skeleton at ``dt / plant_substeps`` with the contact and limit
 forces recomputed each substep and the muscle forces held (the muscles and the network advance
-once per ``dt``): at 1 ms the explicit contact chatters, at 0.5 ms it does not (docs/fidelity.md).
+once per ``dt``; with ``muscle_forces: substep`` the muscles step with each substep instead): at
+1 ms the explicit contact chatters, at 0.5 ms it does not (docs/fidelity.md).
 """
 
 from __future__ import annotations
@@ -32,7 +33,8 @@ from compiler.plant.geometry import Pin, coupling_functions, couplings, function
 from netspec.plant import PlantSpec
 from runtime.assembly import Assembly
 from runtime.backends import PLANT_BACKENDS
-from runtime.backends.base import PlantBackend, View
+from runtime.backends.base import View
+from runtime.backends.fused import FusedBackend, closed_loop_function
 from runtime.backends.quiet import import_quietly
 
 pb = import_quietly("pybullet")  # its import prints its build time on stderr, on every run
@@ -268,13 +270,18 @@ class PlantSimulator:
     set :attr:`excitation`, call :meth:`step`."""
 
     def __init__(self, plant: PlantSpec, dt: float = 0.001, substeps: int = 4, cache: Path | None = None,
-                 plant_substeps: int = 1, scheme: str = "trapezoidal", pins: dict[str, Pin] | None = None) -> None:
+                 plant_substeps: int = 1, scheme: str = "trapezoidal", pins: dict[str, Pin] | None = None,
+                 muscle_forces: str = "held") -> None:
         from compiler.build import compile_functions
         from compiler.plant.step import lower_plant, pinned_forces_function
 
         self.plant = plant
         self.plant_substeps = plant_substeps
-        self.lowered = lower_plant(plant, dt, substeps, pins, scheme)
+        self.coupled = muscle_forces == "substep"  # the muscles step with each skeleton substep
+        if self.coupled and substeps % plant_substeps:
+            raise ValueError(f"{substeps} muscle substeps cannot be shared among {plant_substeps} plant substeps")
+        self.lowered = lower_plant(plant, dt / plant_substeps if self.coupled else dt,
+                                   substeps // plant_substeps if self.coupled else substeps, pins, scheme)
         funcs, self.build_info = compile_functions([self.lowered.step, pinned_forces_function(plant, self.lowered.pins)], cache=cache)
         self.bullet = BulletPlant(plant, dt / plant_substeps, self.lowered.pins, plant_substeps)
         n, nm = len(self.lowered.coordinates), len(self.lowered.muscles)
@@ -303,15 +310,26 @@ class PlantSimulator:
         self._trigger()
         np.copyto(self.muscles, self.muscles_next)
         self.bullet.apply(self.tau)
+        if self.coupled:  # the plant step again at each substep: muscles, contact and limits
+            for _ in range(self.plant_substeps - 1):
+                self.bullet.read()
+                self._trigger()
+                np.copyto(self.muscles, self.muscles_next)
+                self.bullet.apply(self.tau, relinearize=False)
+            return
         self.bullet.substeps(self.tau_muscles, self.tau_contact, self.tau_limits, self._ftrigger, self.plant_substeps - 1,
                              self._scratch)
+
+    def read(self) -> tuple[np.ndarray, np.ndarray]:
+        """The skeleton's coordinates and speeds now (read from PyBullet)."""
+        return self.bullet.read()
 
     def close(self) -> None:
         self.bullet.close()
 
 
 @PLANT_BACKENDS.implement("pybullet")
-class PyBulletBackend(PlantBackend):
+class PyBulletBackend(FusedBackend):
     """The closed loop's fast path: network, muscles, geometry, contact and limits in one compiled
     step (``closed_loop_step``), called through buffers bound once to preallocated arrays, then
     PyBullet's three calls per (sub)step."""
@@ -320,40 +338,22 @@ class PyBulletBackend(PlantBackend):
 
     def __init__(self, assembly: Assembly, cache: Path | None = None) -> None:
         from compiler.build import compile_functions
-        from compiler.plant.step import pinned_forces_function, point_force_function, sense_function
+        from compiler.plant.step import pinned_forces_function
 
         super().__init__(assembly, cache)
-        asm, spec, lay, lp = assembly, assembly.spec, assembly.layout, assembly.lowered_plant
+        asm, spec, lp = assembly, assembly.spec, assembly.lowered_plant
         plant = asm.plant
-        n, nm, sides = len(asm.coordinates), len(lp.muscles), len(asm.sides)
-        q, qd = ca.SX.sym("q", n), ca.SX.sym("qdot", n)
-        xn, ms = ca.SX.sym("x", lay.n_x), ca.SX.sym("muscles", 2 * nm)
-        prev, p = ca.SX.sym("stance_prev", sides), ca.SX.sym("p", len(lay.parameters))
-        rows = max(1, len(asm.pushes))
-        force, noise = ca.SX.sym("perturbation", 2 * rows), ca.SX.sym("noise", len(lay.sensors))
-        self.sense = sense_function(plant, lp.pins)
-        pushes = [point_force_function(plant, lp.pins, body, point) for body, point in asm.pushes]
-
-        def push(q: ca.SX, force: ca.SX) -> ca.SX:  # each row of the perturbation at its body's point
-            return sum((f(q, force[2 * k:2 * k + 2]) for k, f in enumerate(pushes)), ca.SX.zeros(q.shape[0]))
-
-        psens, grf, com, com_v = self.sense(q, qd, ms)
-        sig = asm.inputs(q, qd, psens, grf, prev, p)
-        # the same channels, noise-free, fill the network's delay lines at the start of a run
-        self.channels = ca.Function("sensor_channels", [q, qd, ms], [sig.sensors])
-        xn_next, exc, probes = asm.network.step(xn, sig.sensors * (1.0 + noise), sig.events, p)
-        tau, ms_next, _, _, tau_mus = lp.step(q, qd, ms, asm.to_plant(exc))
-        tau = tau + push(q, force)
-        step = ca.Function(
-            "closed_loop_step", [q, qd, xn, ms, prev, p, force, noise],
-            [tau, xn_next, ms_next, sig.stance, exc, probes, grf, com, com_v, tau_mus + push(q, force)],
-            ["q", "qdot", "x", "muscles", "stance_prev", "p", "perturbation", "noise"],
-            ["tau", "x_next", "muscles_next", "stance", "excitation", "probes", "grf", "com", "com_velocity", "tau_held"])
+        fused = closed_loop_function(asm)
+        step, self.sense, self.channels = fused.step, fused.sense, fused.channels
         # for plant substeps: contact and limits again at each substep, muscle forces held
         t0 = time.perf_counter()
-        funcs, info = compile_functions([step, asm.network.init, pinned_forces_function(plant, lp.pins)], cache=cache)
+        # (muscle_forces: substep) or the muscles with them, under the excitation held
+        self.coupled = spec.muscle_forces == "substep"
+        funcs, info = compile_functions([step, asm.network.init, pinned_forces_function(plant, lp.pins)]
+                                        + ([lp.step] if self.coupled else []), cache=cache)
         self.build_seconds, self.build_backend = time.perf_counter() - t0, info.backend
         self.step_fn, self.init_fn, self.forces_fn = funcs["closed_loop_step"], funcs["network_init"], funcs["plant_forces"]
+        self.plant_fn = funcs.get("plant_step")
         self.bullet = BulletPlant(plant, spec.dt / spec.plant_substeps, lp.pins, spec.plant_substeps)
         self.substep_count = spec.plant_substeps - 1
         self._arrays()
@@ -367,12 +367,18 @@ class PyBulletBackend(PlantBackend):
             "tau": np.zeros(n), "x_next": np.zeros(lay.n_x), "muscles_next": np.zeros(2 * nm), "stance": np.zeros(sides),
             "exc": np.zeros(nm), "probes": np.zeros(3 * len(lay.motors)), "grf": np.zeros(4), "com": np.zeros(2),
             "com_v": np.zeros(2), "sensors0": np.zeros(len(lay.sensors)), "tau_held": np.zeros(n), "tau_c": np.zeros(n),
-            "tau_l": np.zeros(n), "scratch": np.zeros(n),
+            "tau_l": np.zeros(n), "scratch": np.zeros(n), "tau_push": np.zeros(n), "u": np.zeros(nm),
+            "tau_sub": np.zeros(n), "muscles_sub": np.zeros(2 * nm),
         }
         # raw pointers into self.a: keep them alive
         self._buf, self._trigger = bind(
             self.step_fn, (self.q, self.qdot, a["x"], a["muscles"], a["prev"], a["p"], self.perturbation.reshape(-1), self.noise),
-            [a[k] for k in ("tau", "x_next", "muscles_next", "stance", "exc", "probes", "grf", "com", "com_v", "tau_held")])
+            [a[k] for k in ("tau", "x_next", "muscles_next", "stance", "exc", "probes", "grf", "com", "com_v", "tau_held",
+                            "tau_push", "u")])
+        if self.plant_fn is not None:  # a coupled substep: the plant step's forces and muscles at the substep's state
+            a["sensors_sub"], a["grf_sub"], a["tau_mus_sub"] = np.zeros(3 * nm), np.zeros(4), np.zeros(n)
+            self._pbuf, self._ptrigger = bind(self.plant_fn, (self.q, self.qdot, a["muscles"], a["u"]),
+                                              [a[k] for k in ("tau_sub", "muscles_sub", "sensors_sub", "grf_sub", "tau_mus_sub")])
         a["spheres"] = np.zeros(self.forces_fn.size_out(2), order="F")
         self._fbuf, self._ftrigger = bind(self.forces_fn, (self.q, self.qdot),
                                           (a["tau_c"], a["tau_l"], a["spheres"].reshape(-1, order="F")))
@@ -380,37 +386,12 @@ class PyBulletBackend(PlantBackend):
                          a["muscles"][1::2], a["x"][: len(lay.neurons)], a["stance"])
         self._first = self.assembly.plant_order()
 
-    def reset(self, p: np.ndarray, q0: np.ndarray, u0: np.ndarray) -> float:
-        a, lp = self.a, self.assembly.lowered_plant
-        a["p"][:] = p
+    def _place(self, q0: np.ndarray, u0: np.ndarray) -> None:
         self.bullet.set_state(q0, u0)
-        init = self.assembly.spec.initial_state
-        act, qd = init.activation, (self.qdot if init.fibers == "moving" else None)
-        a["muscles"][0::2] = act  # SCONE's start: equilibrate at 0.05, ...
-        a["muscles"][1::2] = lp.equilibrium(self.q, act, qd)
-        _, _, com, _ = (np.array(v).ravel() for v in self.sense(self.q, self.qdot, a["muscles"]))
-        # the network's delay lines start filled with the initial sensor values
-        a["sensors0"][:] = np.array(self.channels(self.q, self.qdot, a["muscles"])).ravel()
-        a["x"][:] = np.array(self.init_fn(a["p"], a["sensors0"])).ravel()
-        # ... then set each activation to the controller's first output and equilibrate again
-        self.perturbation[:] = 0.0
-        self.noise[:] = 0.0  # the first output must not see the previous run's last noise sample
-        a["prev"][:] = self.assembly.machine.start
-        self._trigger()
-        first = a["exc"][self._first]
-        a["muscles"][0::2] = first
-        a["muscles"][1::2] = lp.equilibrium(self.q, first, qd)
-        a["prev"][:] = a["stance"]  # the gait state found at the start
-        return float(com[1])
 
     def observe(self) -> None:
         self.bullet.read()
         self._trigger()
-
-    def finite(self) -> bool:
-        a = self.a
-        # a NaN can hide in the network (the excitation clamp swallows it): check the sums
-        return bool(np.isfinite(a["tau"].sum()) and np.isfinite(a["muscles_next"].sum()) and np.isfinite(a["x_next"].sum()))
 
     def advance(self) -> None:
         a = self.a
@@ -418,7 +399,14 @@ class PyBulletBackend(PlantBackend):
         np.copyto(a["muscles"], a["muscles_next"])
         np.copyto(a["prev"], a["stance"])
         self.bullet.apply(a["tau"])
-        if self.substep_count:  # contact and limits again, muscle forces held
+        if self.substep_count and self.coupled:  # muscles, contact and limits again at each substep
+            for _ in range(self.substep_count):
+                self.bullet.read()
+                self._ptrigger()
+                np.copyto(a["muscles"], a["muscles_sub"])
+                np.add(a["tau_sub"], a["tau_push"], out=a["scratch"])
+                self.bullet.apply(a["scratch"], relinearize=False)  # the ties hold their linearization
+        elif self.substep_count:  # contact and limits again, muscle forces held
             self.bullet.substeps(a["tau_held"], a["tau_c"], a["tau_l"], self._ftrigger, self.substep_count, a["scratch"])
 
     def close(self) -> None:

@@ -15,6 +15,7 @@ initial_state:
 duration: 10
 dt: 0.001
 plant_substeps: 2
+muscle_forces: substep   # the muscles step with the skeleton at 0.5 ms, as OpenSim integrates them (docs/plant.md)
 fall_height: 0.85
 # The paper's objective (import/measures/measure.scone), term by term
 measures:

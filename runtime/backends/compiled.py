@@ -1,0 +1,172 @@
+"""The compiled backend: the whole closed loop, skeleton included, in one C function per control step.
+
+``compiled_step`` is the network fused with the plant's forces (the PyBullet backend's
+``closed_loop_step``: sensors, gait state, network, muscles, contact, limits, pushes) followed by
+the scenario's ``plant_substeps`` skeleton substeps of :func:`compiler.plant.skeleton.skeleton_substep`
+(the model's exact kinematics, the knee's spline translations included, or the pins of
+``custom_joints: pinned``; contact and limits recomputed each substep with the muscle forces
+held, as the PyBullet backend's substeps do; semi-implicit Euler, PyBullet's integrator). CasADi
+generates it as C with the network's functions; one buffered call per control step, no physics
+engine, no Python between the substeps.
+
+It is the PyBullet backend with PyBullet's multibody replaced by the Lagrangian of the same
+kinematics: the two differ by PyBullet's constraint solver on the knee's ties (its tolerance) and
+by the order of floating-point sums, and both are checked against OpenSim (docs/plant.md).
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from compiler.build import bind
+from compiler.plant.geometry import Pin
+from compiler.plant.skeleton import integrate
+from compiler.plant.step import LoweredPlant
+from netspec.plant import PlantSpec
+from runtime.assembly import Assembly
+from runtime.backends import PLANT_BACKENDS
+from runtime.backends.base import View
+from runtime.backends.fused import INPUTS, OUTPUTS, FusedBackend, closed_loop_function
+
+#: ``compiled_step``'s outputs: ``closed_loop_step``'s without the forces, then the next skeleton state
+STEP_OUTPUTS = tuple(k for k in OUTPUTS if k not in ("tau", "tau_held", "tau_push", "plant_excitation")) + ("q_next", "qdot_next")
+
+
+def compiled_step_function(asm: Assembly) -> tuple[ca.Function, ca.Function, ca.Function]:
+    """``(compiled_step, plant_sense, sensor_channels)`` for an assembly: ``compiled_step(INPUTS)
+    -> STEP_OUTPUTS``, an MX function that calls the fused step (as SX: only what its outputs
+    need) and then the skeleton's substeps (:func:`compiler.plant.skeleton.integrate`)."""
+    fused = closed_loop_function(asm)
+    sx_in = [ca.SX.sym(k, fused.step.size_in(i)) for i, k in enumerate(INPUTS)]
+    core = ca.Function("compiled_core", sx_in, fused.step(*sx_in), list(INPUTS), list(OUTPUTS))
+    spec = asm.spec
+    mx_in = [ca.MX.sym(k, fused.step.size_in(i)) for i, k in enumerate(INPUTS)]
+    res = dict(zip(OUTPUTS, core(*mx_in), strict=True))
+    res["q_next"], res["qdot_next"], res["muscles_next"] = integrate(
+        asm.lowered_plant, spec.dt, spec.plant_substeps, spec.muscle_forces == "substep", mx_in[0], mx_in[1], res["tau"],
+        res["muscles_next"], res["plant_excitation"], res["tau_push"], res["tau_held"])
+    step = ca.Function("compiled_step", mx_in, [res[k] for k in STEP_OUTPUTS], list(INPUTS), list(STEP_OUTPUTS))
+    return step, fused.sense, fused.channels
+
+
+def open_loop_function(lp: LoweredPlant, dt: float, plant_substeps: int, coupled: bool) -> ca.Function:
+    """``plant_open_loop(q, qdot, muscles, excitation) -> (q_next, qdot_next, muscles_next)``: one
+    control step ``dt`` of the plant alone (``lp.step``, then the skeleton's substeps)."""
+    n, nm = len(lp.coordinates), len(lp.muscles)
+    q, qd, ms, u = ca.MX.sym("q", n), ca.MX.sym("qdot", n), ca.MX.sym("muscles", 2 * nm), ca.MX.sym("excitation", nm)
+    tau, ms_next, _, _, tau_mus = lp.step(q, qd, ms, u)
+    out = integrate(lp, dt, plant_substeps, coupled, q, qd, tau, ms_next, u, ca.MX.zeros(n), tau_mus)
+    return ca.Function("plant_open_loop", [q, qd, ms, u], list(out), ["q", "qdot", "muscles", "excitation"],
+                       ["q_next", "qdot_next", "muscles_next"])
+
+
+class CompiledPlantSimulator:
+    """The plant alone on the compiled skeleton, open loop (the compiled twin of
+    :class:`runtime.backends.pybullet.PlantSimulator`): set :attr:`excitation`, call :meth:`step`."""
+
+    def __init__(self, plant: PlantSpec, dt: float = 0.001, substeps: int = 4, cache: Path | None = None,
+                 plant_substeps: int = 1, scheme: str = "trapezoidal", pins: dict[str, Pin] | None = None,
+                 muscle_forces: str = "held") -> None:
+        from compiler.build import compile_functions
+        from compiler.plant.step import lower_plant
+
+        self.plant = plant
+        coupled = muscle_forces == "substep"
+        if coupled and substeps % plant_substeps:
+            raise ValueError(f"{substeps} muscle substeps cannot be shared among {plant_substeps} plant substeps")
+        self.lowered = lower_plant(plant, dt / plant_substeps if coupled else dt,
+                                   substeps // plant_substeps if coupled else substeps, pins, scheme)
+        funcs, self.build_info = compile_functions([open_loop_function(self.lowered, dt, plant_substeps, coupled)],
+                                                   cache=cache)
+        n, nm = len(self.lowered.coordinates), len(self.lowered.muscles)
+        self.q, self.qdot, self.muscles, self.excitation = np.zeros(n), np.zeros(n), np.zeros(2 * nm), np.zeros(nm)
+        self._next = (np.zeros(n), np.zeros(n), np.zeros(2 * nm))
+        self._locked = np.array([c.locked for c in plant.coordinates.values()])
+        self._buf, self._trigger = bind(funcs["plant_open_loop"], (self.q, self.qdot, self.muscles, self.excitation),
+                                        self._next)
+
+    def reset(self, q: np.ndarray, qdot: np.ndarray, activation: float | np.ndarray = 0.01,
+              fiber_lengths: np.ndarray | None = None) -> None:
+        """Set the skeleton's state and the muscles' (fibers at equilibrium unless given)."""
+        defaults = np.array([c.default for c in self.plant.coordinates.values()])
+        self.q[:] = np.where(self._locked, defaults, q)
+        self.qdot[:] = np.where(self._locked, 0.0, qdot)
+        lce = self.lowered.equilibrium(self.q, activation) if fiber_lengths is None else np.asarray(fiber_lengths)
+        self.muscles[0::2] = activation
+        self.muscles[1::2] = lce
+
+    def step(self) -> None:
+        """One control step with :attr:`excitation`: one compiled call."""
+        self._trigger()
+        for dst, src in zip((self.q, self.qdot, self.muscles), self._next, strict=True):
+            np.copyto(dst, src)
+
+    def read(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.q, self.qdot
+
+    def close(self) -> None:
+        pass
+
+
+@PLANT_BACKENDS.implement("compiled")
+class CompiledBackend(FusedBackend):
+    """The closed loop in one compiled call per control step (:func:`compiled_step_function`)."""
+
+    name = "compiled"
+
+    def __init__(self, assembly: Assembly, cache: Path | None = None) -> None:
+        from compiler.build import compile_functions
+
+        super().__init__(assembly, cache)
+        asm = assembly
+        step, self.sense, self.channels = compiled_step_function(asm)
+        t0 = time.perf_counter()
+        funcs, info = compile_functions([step, asm.network.init], cache=cache)
+        self.build_seconds, self.build_backend = time.perf_counter() - t0, info.backend
+        self.step_fn, self.init_fn = funcs["compiled_step"], funcs["network_init"]
+        lay, n, nm = asm.layout, len(asm.coordinates), len(asm.lowered_plant.muscles)
+        self.q, self.qdot = np.zeros(n), np.zeros(n)
+        self._locked = np.array([c.locked for c in asm.plant.coordinates.values()])
+        self._defaults = np.array([c.default for c in asm.plant.coordinates.values()])
+        a = self.a = {
+            "x": np.zeros(lay.n_x), "muscles": np.zeros(2 * nm), "prev": np.zeros(len(asm.sides)),
+            "p": np.zeros(len(lay.parameters)), "x_next": np.zeros(lay.n_x), "muscles_next": np.zeros(2 * nm),
+            "stance": np.zeros(len(asm.sides)), "exc": np.zeros(nm), "probes": np.zeros(3 * len(lay.motors)),
+            "grf": np.zeros(4), "com": np.zeros(2), "com_v": np.zeros(2), "q_next": np.zeros(n), "qdot_next": np.zeros(n),
+            "sensors0": np.zeros(len(lay.sensors)),
+        }
+        # raw pointers into self.a: keep them alive
+        self._buf, self._trigger = bind(
+            self.step_fn, (self.q, self.qdot, a["x"], a["muscles"], a["prev"], a["p"], self.perturbation.reshape(-1), self.noise),
+            [a[k] for k in ("x_next", "muscles_next", "stance", "exc", "probes", "grf", "com", "com_v", "q_next", "qdot_next")])
+        self.view = View(self.q, self.qdot, a["grf"], a["com"], a["com_v"], a["exc"], a["probes"], a["muscles"][0::2],
+                         a["muscles"][1::2], a["x"][: len(lay.neurons)], a["stance"])
+        self._first = asm.plant_order()
+
+    def _place(self, q0: np.ndarray, u0: np.ndarray) -> None:
+        # locked coordinates at their value and at rest, as PyBullet's welds hold them
+        self.q[:] = np.where(self._locked, self._defaults, q0)
+        self.qdot[:] = np.where(self._locked, 0.0, u0)
+
+    def observe(self) -> None:
+        self._trigger()
+
+    def finite(self) -> bool:
+        a = self.a
+        return bool(np.isfinite(a["q_next"].sum()) and np.isfinite(a["qdot_next"].sum())
+                    and np.isfinite(a["muscles_next"].sum()) and np.isfinite(a["x_next"].sum()))
+
+    def advance(self) -> None:
+        a = self.a
+        np.copyto(a["x"], a["x_next"])
+        np.copyto(a["muscles"], a["muscles_next"])
+        np.copyto(a["prev"], a["stance"])
+        np.copyto(self.q, a["q_next"])
+        np.copyto(self.qdot, a["qdot_next"])
+
+    def close(self) -> None:
+        pass

@@ -1,0 +1,125 @@
+"""The compiled backend (the skeleton's Lagrangian in the closed loop's C function) against the
+PyBullet backend and OpenSim; the muscles stepped with each skeleton substep."""
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from compiler.scone_par import apply, read_params
+from runtime.cli import main
+from runtime.closed_loop import ClosedLoop
+
+ROOT = Path(__file__).resolve().parent.parent
+NATIVE = ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml"
+WALKS = ROOT / "specs" / "params" / "spinall_good_ankle_perturbations.par"  # walks 10 s on every backend
+MODEL = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
+
+
+def _run(backend: str, forces: str, duration: float):
+    loop = ClosedLoop(NATIVE, backend=backend, overrides={"muscle_forces": forces})
+    try:
+        table = apply(loop.table, read_params(WALKS), removed=loop.circuit.removed)
+        r = loop.run(table, duration, stop_on_fall=False)
+        return r, loop.score(r), loop.gait(r)
+    finally:
+        loop.close()
+
+
+def _largest(a, b, seconds: float) -> tuple[float, float]:
+    """Largest pelvis-height (mm) and joint-angle (deg) difference over the first ``seconds``."""
+    k = int(round(seconds / 0.001))
+    d = np.abs(a.q[:k] - b.q[:k])
+    return float(d[:, 2].max() * 1e3), float(np.degrees(np.delete(d, [1, 2], axis=1).max()))
+
+
+@pytest.fixture(scope="module")
+def runs():
+    return {(be, f): _run(be, f, 10.0) for be in ("compiled", "pybullet") for f in ("held", "substep")}
+
+
+@pytest.mark.parametrize("forces", ["held", "substep"])
+def test_the_compiled_backend_walks_as_pybullet_does(runs, forces):
+    """The same walking solution, 10 s on both backends: both walk, at speeds within 1 % and
+    efforts within 2 % of each other, objectives within 10 % (measured: held 34.96 / 35.09,
+    substep 33.71 / 36.45: the knee-limit term, 13.5 / 15.6, is what two trajectories that part
+    after some seconds of walking differ most in)."""
+    (rc, sc, gc), (rp, sp, gp) = runs["compiled", forces], runs["pybullet", forces]
+    assert not rc.fell and not rp.fell and rc.failed is None
+    vc, vp = sc.terms[0].details["speed"], sp.terms[0].details["speed"]
+    assert abs(vc - vp) < 0.01 * vp and 1.1 < vc < 1.25
+    ec, ep = (next(t.weighted for t in s.terms if t.name == "Effort") for s in (sc, sp))
+    assert abs(ec - ep) < 0.02 * ep
+    assert abs(sc.objective - sp.objective) < 0.1 * sp.objective
+    assert rc.info["plant_backend"] == "compiled"
+
+
+@pytest.mark.parametrize("forces, mm, deg", [("held", 0.02, 0.05), ("substep", 0.3, 0.2)])
+def test_the_compiled_and_pybullet_backends_agree_over_a_second(runs, forces, mm, deg):
+    """The two skeletons integrate the same kinematics by the same scheme (semi-implicit Euler at
+    0.5 ms): they differ by PyBullet's constraint solver on the knee's ties. Measured: held
+    0.003 mm / 0.014 deg, substep 0.13 mm / 0.10 deg over the first second."""
+    h_mm, h_deg = _largest(runs["compiled", forces][0], runs["pybullet", forces][0], 1.0)
+    assert h_mm < mm and h_deg < deg, (h_mm, h_deg)
+
+
+def test_muscles_with_each_substep_change_the_gait_a_little(runs):
+    """The option is not a no-op: the two ways of stepping the muscles part by tenths of a degree
+    (measured 0.39 deg in the first 0.1 s)."""
+    _, deg = _largest(runs["compiled", "substep"][0], runs["compiled", "held"][0], 0.1)
+    assert 0.05 < deg < 2.0
+
+
+def test_simulate_on_the_compiled_backend_writes_it(tmp_path):
+    out = tmp_path / "run"
+    assert main(["simulate", str(NATIVE), "--params", str(WALKS), "--out", str(out), "--duration", "0.3",
+                 "--backend", "compiled", "--no-report"]) == 0
+    import json
+
+    s = json.loads((out / "summary.json").read_text())
+    assert s["backend"] == "compiled" and not s["fell"]
+
+
+def test_unequal_muscle_shares_are_a_located_error(tmp_path, capsys):
+    src = NATIVE.read_text().replace("plant_substeps: 2\n", "plant_substeps: 2\nmuscle_substeps: 3\n", 1)
+    for key in ("plant: ../plants/gait9dof18musc.yaml", "network: ../examples/dirusso2023_native.yaml",
+                "file: ../initial_states/f0918_init_walk_20170205.sto"):
+        k, rel = key.split(": ")
+        src = src.replace(key, f"{k}: {(NATIVE.parent / rel).resolve()}")
+    path = tmp_path / "s.yaml"
+    path.write_text(src)
+    line = next(i for i, t in enumerate(src.splitlines(), 1) if t.startswith("muscle_substeps: 3"))
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert f"{path}:{line}:" in err and "error[bad-value]" in err and "a multiple of 2" in err
+
+
+@pytest.mark.skipif(importlib.util.find_spec("opensim") is None, reason="OpenSim is not installed (pip install -e .[test])")
+@pytest.mark.skipif(not MODEL.exists(), reason=f"the paper's model {MODEL} is not present (../shared/reference)")
+@pytest.mark.parametrize("engine", ["compiled", "pybullet"])
+@pytest.mark.parametrize("case", ["release", "closed_loop"])
+def test_open_loop_parity_with_opensim_with_the_muscles_in_each_substep(engine, case):
+    """The exact-plant issue's bounds, 0.5 s against OpenSim 4.6 at accuracy 1e-10, with the
+    scenarios' 0.5 ms skeleton steps and the muscles stepped with them: pelvis height within 5 mm
+    and every angle within 2 deg, for the release from the paper's initial load and under a walking
+    closed loop's excitations. Measured: release 1.1 mm / 1.08 deg, closed loop 0.36-0.46 mm /
+    0.89-0.94 deg (the forces held over the 1 ms control step give 2.28 deg there)."""
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import step_size_table as sst
+
+    from netspec.plant import load_plant
+    from runtime.initial_state import read_sto, set_initial_load
+
+    plant = load_plant(sst.PLANT)
+    names = list(plant.coordinates)
+    if case == "release":
+        q0, u0 = read_sto(sst.STO, plant)
+        c = {"q0": set_initial_load(plant, q0, u0, 0.5), "u0": u0, "activation": 0.01}
+    else:
+        c = sst.closed_loop_case(0.5)
+    ref, _ = sst.opensim(c, names, plant, 0.5, "RungeKuttaMerson", 1e-10, None)
+    q, _ = sst.ours(c, plant, 0.5, ref["fiber_lengths"], 2, 4, "trapezoidal", False, engine, "substep")
+    dev = sst.deviations(q, ref["q"], plant, names)
+    assert dev["pelvis_ty_mm"] < 5.0 and dev["largest_angle_deg"] < 2.0, dev
