@@ -1,27 +1,31 @@
-"""Cost of the closed loop (network + plant, one compiled step, three PyBullet calls) per step.
+"""Cost of the closed loop on each plant backend, side by side, on a 10 s run that walks.
 
-Runs the paper's scenario with a solution that walks its 10 s in our plant (the committed
-re-optimization ``results/spinal_stability/generation89_best.par``: 1.17 m/s, no fall; the paper's
-spinal.par falls at 1.4 s, and a fallen model lying on the floor is cheaper to step, which would
-flatter the figure), side by side in the same run:
+Every backend runs the same scenario and parameters: by default the paper's plant as its SCONE
+fork runs it (``dirusso2023_native``: the exact knee, 4 trapezoidal muscle steps per 1 ms, the
+muscles stepped with the skeleton at 0.5 ms) with the paper's perturbation-study solution
+``specs/params/spinall_good_ankle_perturbations.par``, which walks its 10 s on all three
+(docs/fidelity.md). A fallen model lying on the floor is cheaper to step and would flatter every
+figure, so a run that falls is still timed to its end but reported with ``"walks": false`` and a
+warning on standard error.
 
-- ``exact``: the scenario as written, the paper's plant (the exact knee, tied by four constraints
-  in PyBullet; 4 trapezoidal muscle steps; plant substeps 2: contact at 0.5 ms);
-- ``pinned``: the plant before 2026-12-15 (a pin knee, one Euler muscle step), what exactness costs;
-- ``exact_one_substep``: the exact plant at 1 ms skeleton steps (the contact chatters).
+- ``pybullet``: the network, muscles, contact and limits in one compiled step, PyBullet's
+  skeleton (three PyBullet calls per substep); goal (issue 10): at least 20x real time;
+- ``compiled``: the whole closed loop, skeleton included, in one generated C function per control
+  step; goal (issue 12): at least 100x real time on one core;
+- ``opensim``: the referee (OpenSim 4.6 in its own process; one run, when OpenSim is installed
+  and the paper's model is present; ``--no-opensim`` leaves it out).
 
-A run that falls is still timed to its end but reported with ``"walks": false`` and a warning on
-standard error. Goal (issue 5): at least 20x real time on one core (10 s in 0.5 s).
+For the compiled backend the figure is split: the compiled call alone (its C function, timed on a
+walking state) and the rest of each step (the Python loop: recording, pushes, noise, the checks).
 
-    python benchmarks/closed_loop.py [--json] [--duration S] [--scenario FILE --params FILE.par]
-
-(``--scenario specs/scenarios/ong2019_walk.yaml --params specs/params/ong_best.par``: the Ong 2019
-controller with SCONE's five-state gait machine.)
+    python benchmarks/closed_loop.py [--json] [--duration S] [--repeats N] [--no-opensim]
+        [--scenario FILE --params FILE.par]
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import sys
 import time
@@ -33,47 +37,60 @@ sys.path.insert(0, str(ROOT))
 from compiler.scone_par import apply, read_params  # noqa: E402
 from runtime.closed_loop import ClosedLoop  # noqa: E402
 
+GOALS = {"pybullet": 20.0, "compiled": 100.0}
+MODEL = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
 
-def measure(scenario: str, params: str, duration: float, overrides: dict | None) -> dict:
+
+def measure(scenario: str, params: str, duration: float, backend: str, repeats: int) -> dict:
     t0 = time.perf_counter()
-    loop = ClosedLoop(scenario, overrides=overrides or None)
+    loop = ClosedLoop(scenario, backend=backend)
     setup = time.perf_counter() - t0
-    table = apply(loop.table, read_params(params), removed=loop.circuit.removed)
-    loop.run(table, 0.2)  # warm
-    r = loop.run(table, duration, stop_on_fall=False)
-    loop.close()
-    steps = len(r.time)
-    rtf = steps * loop.spec.dt / r.wall_time
-    spec = loop.spec
-    return {"custom_joints": spec.custom_joints, "muscle": f"{spec.muscle_substeps} {spec.muscle_scheme}",
-            "plant_substeps": spec.plant_substeps, "simulated_s": round(steps * loop.spec.dt, 3),
-            "wall_s": round(r.wall_time, 3), "step_us": round(r.wall_time / steps * 1e6, 1), "realtime_factor": round(rtf, 1),
-            "meets_goal": bool(rtf >= 20.0), "setup_s (build or cache)": round(setup, 2), "walks": not r.fell, "fell": r.fell, "fall_time": r.fall_time}
+    try:
+        table = apply(loop.table, read_params(params), removed=loop.circuit.removed)
+        if backend != "opensim":
+            loop.run(table, 0.2)  # warm
+        runs = [loop.run(table, duration, stop_on_fall=False) for _ in range(repeats)]
+        r = min(runs, key=lambda x: x.wall_time)
+        steps = len(r.time)
+        rtf = steps * loop.spec.dt / r.wall_time
+        out = {"backend": backend, "simulated_s": round(steps * loop.spec.dt, 3), "wall_s": round(r.wall_time, 4),
+               "step_us": round(r.wall_time / steps * 1e6, 2), "realtime_factor": round(rtf, 1),
+               "goal_realtime_factor": GOALS.get(backend), "meets_goal": bool(rtf >= GOALS[backend]) if backend in GOALS else None,
+               "setup_s (build or cache)": round(setup, 2), "walks": not r.fell, "fall_time": r.fall_time,
+               "speed_m_s": round(loop.gait(r).speed, 4), "repeats": repeats}
+        if backend == "compiled":
+            be, n = loop.backend, 20000
+            t1 = time.perf_counter()
+            for _ in range(n):
+                be._trigger()  # the state at the end of the walking run
+            call = (time.perf_counter() - t1) / n * 1e6
+            out["profile_us_per_step"] = {"compiled_call": round(call, 2), "python_loop": round(out["step_us"] - call, 2)}
+        return out
+    finally:
+        loop.close()
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--duration", type=float, default=10.0)
-    ap.add_argument("--scenario", default=str(ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"))
-    ap.add_argument("--params", default=str(ROOT / "results" / "spinal_stability" / "generation89_best.par"))
-    ap.add_argument("--repeats", type=int, default=3, help="runs per configuration, alternated; the fastest is reported")
+    ap.add_argument("--scenario", default=str(ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml"))
+    ap.add_argument("--params", default=str(ROOT / "specs" / "params" / "spinall_good_ankle_perturbations.par"))
+    ap.add_argument("--repeats", type=int, default=3, help="runs per fast backend; the fastest is reported")
+    ap.add_argument("--no-opensim", action="store_true", help="leave the OpenSim referee out")
     args = ap.parse_args()
-    configs = {"exact": None, "pinned": {"custom_joints": "pinned", "muscle_scheme": "euler", "muscle_substeps": 1},
-               "exact_one_substep": {"plant_substeps": 1}}
-    runs: dict[str, list[dict]] = {k: [] for k in configs}
-    for _ in range(max(1, args.repeats)):
-        for name, overrides in configs.items():
-            runs[name].append(measure(args.scenario, args.params, args.duration, overrides))
-    best = {k: min(v, key=lambda r: r["wall_s"]) for k, v in runs.items()}
-    for k, r in best.items():
-        if r["fell"]:
-            print(f"warning: the {k} run fell at {r['fall_time']:.2f} s: its figure times a fallen model",
-                  file=sys.stderr)
-    out = {"goal_realtime_factor": 20.0, **best,
-           "exact_over_pinned_wall": round(best["exact"]["wall_s"] / best["pinned"]["wall_s"], 3),
-           "note": "the paper's scenario uses 2 plant substeps (contact at 0.5 ms) because at 1 ms the ground "
-                   "force chatters (docs/fidelity.md)"}
+    backends = ["pybullet", "compiled"]
+    if not args.no_opensim and importlib.util.find_spec("opensim") is not None and MODEL.exists():
+        backends.append("opensim")
+    res = {b: measure(args.scenario, args.params, args.duration, b, 1 if b == "opensim" else max(1, args.repeats))
+           for b in backends}
+    for b, r in res.items():
+        if not r["walks"]:
+            print(f"warning: the {b} run fell at {r['fall_time']:.2f} s: its figure times a fallen model", file=sys.stderr)
+    out = {"scenario": Path(args.scenario).name, "params": Path(args.params).name, **res,
+           "compiled_over_pybullet": round(res["compiled"]["realtime_factor"] / res["pybullet"]["realtime_factor"], 2)}
+    if "opensim" in res:
+        out["compiled_over_opensim"] = round(res["compiled"]["realtime_factor"] / res["opensim"]["realtime_factor"], 1)
     print(json.dumps(out) if args.json else json.dumps(out, indent=2))
     return 0
 

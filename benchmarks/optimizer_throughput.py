@@ -18,6 +18,10 @@ writes; goal, issue 6: at most 10 %), and the workers' idle share while a genera
 (inter-process transfers and waiting for the slowest candidate of a generation).
 
     python benchmarks/optimizer_throughput.py [--json] [--generations 3] [--popsize 20] [--duration 2]
+        [--backend pybullet|compiled]
+
+``--backend`` is the plant backend of every evaluation (the closed loop alone too); the compiled
+backend builds its closed loop in each worker on first use (about 20 s, cached after).
 """
 
 from __future__ import annotations
@@ -46,7 +50,7 @@ def optimize(executor: str, workers: int, args: argparse.Namespace, folder: Path
     """``--generations`` timed generations after one untimed warm-up generation (the workers
     start, import and build their closed loop during the first)."""
     s = Settings(scenario=str(SCENARIO), init=str(INIT), generations=args.generations + 1, popsize=args.popsize,
-                 duration=args.duration, seed=3)
+                 duration=args.duration, seed=3, backend=args.backend)
     opt = Optimization(s, folder / executor)
     try:
         opt.run(None, executor=executor, workers=workers)
@@ -71,9 +75,10 @@ def main() -> int:
     ap.add_argument("--generations", type=int, default=3)
     ap.add_argument("--popsize", type=int, default=20)
     ap.add_argument("--duration", type=float, default=2.0)
+    ap.add_argument("--backend", default="pybullet", help="plant backend of the evaluations (default pybullet)")
     args = ap.parse_args()
 
-    loop = ClosedLoop(SCENARIO)
+    loop = ClosedLoop(SCENARIO, backend=args.backend)
     table = apply(loop.table, read_params(INIT), removed=loop.circuit.removed)
     loop.run(table, 0.1)  # warm
     t0 = time.perf_counter()
@@ -88,6 +93,7 @@ def main() -> int:
         pool = optimize("process", 2, args, Path(tmp))
     ideal = 2.0 / closed
     out = {
+        "backend": args.backend,
         "closed_loop": {"simulated_s": simulated, "run_and_score_s": round(closed, 4),
                         "evaluations_per_second_one_core": round(1.0 / closed, 3),
                         "ideal_evaluations_per_second_two_workers": round(ideal, 3)},

@@ -186,6 +186,9 @@ class ScenarioSpec(Strict):
         "backend) or pinned (a fixed axis fitted by least squares, as the results optimized before 2026-12-15 were)")
     plant_substeps: int = Field(1, ge=1, description="skeleton and contact steps per control step (contact "
                                 "forces recomputed each; the network once per control step)")
+    plant_backend: str = Field("pybullet", description="the plant backend that runs this scenario unless a command's "
+                               "--backend names another: pybullet (the co-simulation, the default), compiled (the whole "
+                               "closed loop in one generated C function) or opensim (the referee)")
     muscle_forces: Literal["held", "substep"] = Field(
         "held", description="held: the muscles step once per control step and their forces are held over the plant "
         "substeps (what every result optimized before 2026-12-16 used); substep: the muscles step with the skeleton at "

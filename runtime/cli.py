@@ -126,8 +126,11 @@ def cmd_check(args: argparse.Namespace) -> int:
 
                 read_sto(scenario_file(scenario, base, "initial_state", "file"), plant)
                 from netspec.scenario import check_perturbations, check_step_settings
+                from runtime.backends import PLANT_BACKENDS
                 from runtime.measures import check_measures
 
+                if scenario.plant_backend not in PLANT_BACKENDS:  # a located error listing the registered ones
+                    PLANT_BACKENDS.get(scenario.plant_backend, scenario.where("plant_backend"), "plant_backend")
                 bad = (check_driven_muscles(scenario, plant, driven) + check_perturbations(scenario, plant)
                        + check_step_settings(scenario)
                        + check_measures(scenario.measures, plant, base, scenario.where))
@@ -276,10 +279,6 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
     _check_network_option(args)
     options = {k: v for k, v in (("integrator", args.integrator), ("accuracy", args.accuracy)) if v is not None}
-    if options and args.backend != "opensim":
-        raise SpecError([Diagnostic("bad-value", f"--integrator and --accuracy set the OpenSim referee's integrator; "
-                                    f"the {args.backend} backend has none to set", Location("<command line>"),
-                                    "--backend opensim with them")])
     rp = simulate(args.scenario, args.out, args.params, args.duration, args.backend, not args.no_report,
                   progress if show else None, strict=args.strict, network=args.network, backend_options=options)
     if show:
@@ -314,7 +313,8 @@ def cmd_optimize(args: argparse.Namespace) -> int:
         raise SpecError([Diagnostic("bad-value", b, Location("<command line>")) for b in bad])
     settings = Settings(scenario=args.scenario, init=args.init, generations=args.generations, popsize=args.popsize,
                         sigma=args.sigma, seed=args.seed, freeze=list(args.freeze or []), duration=args.duration,
-                        init_std=args.init_std, network=args.network)
+                        init_std=args.init_std, network=args.network, backend=args.backend,
+                        replay_backend=args.replay_backend)
     opt = Optimization(settings, args.out, resume=args.resume)
     st = opt.state
     print(f"{'resuming' if args.resume else 'starting'} {args.out}: {len(opt.free)} of {len(opt.table)} parameters free, "
@@ -334,8 +334,15 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     state = f"fell at {final['fall_time']:.2f} s" if final.get("fell") else "did not fall"
     speed = f"{final['speed']:.2f} m/s" if final.get("speed") is not None else "-"
     print(f"wrote {args.out}/best.par, best.yaml, history.csv, summary.json, convergence.png: best {best['objective']:.5g} "
-          f"(generation {best['generation']}), replay {state}, {speed}; {summary['evaluations']} evaluations, "
-          f"{summary['failed_evaluations']} failed")
+          f"(generation {best['generation']}), replay on {summary['backend']} {state}, {speed}; {summary['evaluations']} "
+          f"evaluations, {summary['failed_evaluations']} failed")
+    other = summary.get("replay")
+    if other:
+        state = f"fell at {other['fall_time']:.2f} s" if other["fell"] else (other["failed"] or "did not fall")
+        speed = f"{other['speed']:.2f} m/s" if other.get("speed") is not None else "-"
+        print(f"replay on {other['backend']}: {state}, {speed}, objective {other['objective']:.5g}"
+              + (" (the solution does not carry over: the two plants differ more than the gait tolerates)"
+                 if other["fell"] and not final.get("fell") else ""))
     return 0
 
 
@@ -349,10 +356,16 @@ def cmd_imitate(args: argparse.Namespace) -> int:
         options = {"max_evals": args.max_evals, "max_wall_time": args.max_time, "sigma0": args.sigma, "seed": args.seed,
                    "popsize": args.popsize}
     s = imitate(args.scenario, args.reference, args.init, args.out, args.method, list(args.freeze or []),
-                tuple(args.window) if args.window else None, args.target, compiled=not args.no_compile, **options)
+                tuple(args.window) if args.window else None, args.target, compiled=not args.no_compile,
+                replay_backend=args.backend, **options)
     print(f"wrote {args.out}/best.par, best.yaml, summary.json: {s['method']} J {s['objective_start']:.6g} -> {s['objective']:.6g} "
           f"(rms {s['rms_start']:.4f} -> {s['rms']:.4f}) over {s['free_parameters']} parameters, {s['iterations']} iterations, "
           f"{s['wall_time']:.1f} s ({s['status']})")
+    rp = s.get("replay")
+    if rp:
+        state = f"fell at {rp['fall_time']:.2f} s" if rp["fell"] else (rp["failed"] or f"walked {rp['duration']:.1f} s")
+        speed = f", {rp['speed']:.2f} m/s" if rp.get("speed") is not None else ""
+        print(f"closed loop on {rp['backend']}: {state}{speed}")
     return 0
 
 
@@ -430,8 +443,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario", help="scenario spec (.yaml)")
     p.add_argument("--params", help="parameter file (.par or .yaml; default: the priors' means)")
     p.add_argument("--out", required=True, help="output folder (summary.json, trajectories.npz)")
-    p.add_argument("--backend", default="pybullet", help="plant backend (registered: "
-                   + ", ".join(_backends()) + "; default pybullet)")
+    p.add_argument("--backend", help="plant backend (registered: " + ", ".join(_backends())
+                   + "; default: the scenario's plant_backend, pybullet unless it says)")
     p.add_argument("--duration", type=_number(float, above=0), help="override the scenario's duration (s)")
     p.add_argument("--no-report", action="store_true", help="skip report.html")
     p.add_argument("--strict", action="store_true", help="a parameter the --params file lacks is an error, not its prior mean")
@@ -459,6 +472,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--executor", default="process", help="serial, process (default), dask (local cluster) or dask://HOST:PORT")
     p.add_argument("--workers", type=_number(int, least=1), help="worker processes (default: one per core)")
     p.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoint")
+    p.add_argument("--backend", help="plant backend the evaluations run on (registered: " + ", ".join(_backends())
+                   + "; default: the scenario's plant_backend)")
+    p.add_argument("--replay-backend", metavar="BACKEND",
+                   help="at the end, replay the best on this backend too and report both (e.g. pybullet after --backend compiled)")
     p.set_defaults(func=cmd_optimize)
 
     p = sub.add_parser("imitate", help="fit the network to a recorded run's excitations without the plant (eq. 12)")
@@ -481,6 +498,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--popsize", type=_number(int, least=2), help="CMA-ES population (default 4 + 3 ln n)")
     p.add_argument("--seed", type=_number(int, least=0), default=1, help="CMA-ES seed (default 1)")
     p.add_argument("--no-compile", action="store_true", help="run J in CasADi's virtual machine instead of compiled C")
+    p.add_argument("--backend", help="then close the loop with the fitted parameters on this plant backend (registered: "
+                   + ", ".join(_backends()) + ") and report it in summary.json (replay)")
     p.set_defaults(func=cmd_imitate)
 
     p = sub.add_parser("import-osim", help="import an OpenSim 3 model (.osim) into a plant spec")

@@ -27,9 +27,9 @@ from pathlib import Path
 import numpy as np
 
 from compiler.params import ParameterTable
-from netspec.errors import Location
+from netspec.errors import Diagnostic, Location, SpecError
 from runtime.assembly import Assembly, assemble
-from runtime.backends import backend_class
+from runtime.backends import PLANT_BACKENDS, backend_class
 from runtime.backends.base import PlantBackend
 from runtime.gait import GaitSummary, analyse
 from runtime.measures import Evaluation, Evaluator, trajectory_of
@@ -38,18 +38,45 @@ from runtime.recorder import Recorder, RunResult
 __all__ = ["ClosedLoop", "RunResult"]
 
 
+def check_backend_options(make: type, options: Mapping[str, object] | None) -> None:
+    """Options a backend's constructor does not take are an error that names the backends that do."""
+    if not options:
+        return
+    import inspect
+
+    taken = set(inspect.signature(make).parameters) - {"assembly", "cache"}
+    unknown = [k for k in options if k not in taken]
+    if unknown:
+        takers = [e.name for e in PLANT_BACKENDS.entries()
+                  if set(unknown) <= set(inspect.signature(backend_class(e.name)).parameters)]
+        raise SpecError([Diagnostic("bad-value", f"the {make.name} backend has no {', '.join(unknown)} to set",
+                                    Location("<command line>"),
+                                    f"--backend {' or '.join(takers)} with them" if takers else "no backend takes them")])
+
+
 class ClosedLoop:
     """A scenario made runnable: build once, then :meth:`run` with any parameter table."""
 
     def __init__(self, scenario: str | Path, cache: Path | None = None, overrides: Mapping[str, object] | None = None,
-                 backend: str = "pybullet", backend_options: Mapping[str, object] | None = None) -> None:
-        """Build the closed loop of a scenario spec on the plant backend named ``backend``;
-        ``overrides`` replace top-level fields of the spec (e.g. ``{"plant_substeps": 1}`` for a
-        benchmark), validated as the spec is; ``backend_options`` go to the backend's constructor
-        (the OpenSim referee's ``integrator`` and ``accuracy``)."""
-        make = backend_class(backend, Location("<command line>"), "--backend")  # before any build
+                 backend: str | None = None, backend_options: Mapping[str, object] | None = None) -> None:
+        """Build the closed loop of a scenario spec on the plant backend named ``backend`` (default:
+        the scenario's ``plant_backend``); ``overrides`` replace top-level fields of the spec (e.g.
+        ``{"plant_substeps": 1}`` for a benchmark), validated as the spec is; ``backend_options``
+        go to the backend's constructor (the OpenSim referee's ``integrator`` and ``accuracy``).
+
+        Raises
+        ------
+        SpecError
+            An unregistered backend (at ``--backend`` or at the scenario's ``plant_backend`` line),
+            or options the backend does not take.
+        """
+        if backend is not None:
+            make = backend_class(backend, Location("<command line>"), "--backend")  # before any build
         self.assembly: Assembly = assemble(scenario, overrides)
         asm = self.assembly
+        if backend is None:
+            make = backend_class(asm.spec.plant_backend, asm.spec.where("plant_backend"), "plant_backend")
+        check_backend_options(make, backend_options)
         self.spec, self.base, self.plant, self.circuit = asm.spec, asm.base, asm.plant, asm.circuit
         self.table, self.layout, self.lowered_plant, self.machine = asm.table, asm.layout, asm.lowered_plant, asm.machine
         self.names = asm.coordinates

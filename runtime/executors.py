@@ -37,10 +37,11 @@ class Problem:
     free: tuple[str, ...]
     duration: float | None = None
     network: str | None = None  # the scenario's network swapped for this one (an absolute path)
+    backend: str | None = None  # the plant backend (default: the scenario's plant_backend)
 
     @property
     def key(self) -> tuple:
-        return (self.scenario, self.network, self.duration, self.free, tuple(sorted(self.base.items())))
+        return (self.scenario, self.network, self.backend, self.duration, self.free, tuple(sorted(self.base.items())))
 
 
 @dataclass
@@ -67,7 +68,8 @@ def _loop_for(problem: Problem) -> tuple:
         for old in _LOOPS.values():  # one problem per worker at a time
             old[0].close()
         _LOOPS.clear()
-        loop = ClosedLoop(problem.scenario, overrides={"network": problem.network} if problem.network else None)
+        loop = ClosedLoop(problem.scenario, overrides={"network": problem.network} if problem.network else None,
+                          backend=problem.backend)
         table = loop.table.with_values({k: v for k, v in problem.base.items() if not loop.table[k].fixed})
         _LOOPS[key] = (loop, table)
     return _LOOPS[key]

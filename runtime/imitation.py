@@ -454,9 +454,11 @@ def best_parameters(pf: ParFile, table: ParameterTable, p: np.ndarray, names: Se
 
 def imitate(scenario: str | Path, reference: str | Path, init: str | Path, out: str | Path, method: str = "ipopt",
             freeze: Sequence[str] = (), window: tuple[float, float] | None = None, target: str = "excitation",
-            compiled: bool = True, **options: object) -> dict:
+            compiled: bool = True, replay_backend: str | None = None, **options: object) -> dict:
     """Fit the network of ``scenario`` to ``reference`` from the parameters in ``init``; write
     ``out/best.par``, ``out/best.yaml`` and ``out/summary.json`` (each atomically, after the solve).
+    With ``replay_backend`` the fitted parameters then close the loop on that plant backend for the
+    scenario's duration (does the imitated controller walk?): ``summary["replay"]``.
 
     Raises
     ------
@@ -469,6 +471,11 @@ def imitate(scenario: str | Path, reference: str | Path, init: str | Path, out: 
     t0 = time.perf_counter()
     if method not in ("ipopt", "cma"):
         raise _bad(f"unknown method {method!r}", "<command line>", "ipopt, cma", "bad-value")
+    if replay_backend is not None:  # an unknown name is refused before the solve
+        from netspec.errors import Location
+        from runtime.backends import backend_class
+
+        backend_class(replay_backend, Location("<command line>"), "--backend")
     im = Imitation(scenario)
     pf = read_params(init)
     table = apply(im.circuit.parameters, pf, strict=True, removed=im.circuit.removed)
@@ -483,9 +490,28 @@ def imitate(scenario: str | Path, reference: str | Path, init: str | Path, out: 
         "window": list(ref.window), "steps": ref.n_steps, "scored_steps": ref.n_scored, "freeze": list(freeze),
         "free_parameters": prob.n_free, "held_gait_parameters": list(im.gait_parameters), "clipped_to_bounds": prob.clipped,
         **res.summary(), "rms_start": prob.rms(res.objective_start), "rms": prob.rms(res.objective),
-        "backend": prob.backend, "build_seconds": prob.build_seconds, "total_seconds": time.perf_counter() - t0,
+        "backend": prob.backend, "build_seconds": prob.build_seconds,
     }
+    if replay_backend is not None:
+        summary["replay"] = _replay(scenario, best, replay_backend)
+    summary["total_seconds"] = time.perf_counter() - t0
     atomic_write_text(Path(out) / "best.par", format_par(best))
     atomic_write_text(Path(out) / "best.yaml", format_yaml_params(best))
     atomic_write_text(Path(out) / "summary.json", json.dumps(summary, indent=2) + "\n")
     return summary
+
+
+def _replay(scenario: str | Path, best: object, backend: str) -> dict:
+    """The fitted parameters in the closed loop on ``backend``: fall, speed, objective."""
+    from runtime.closed_loop import ClosedLoop
+
+    loop = ClosedLoop(scenario, backend=backend)
+    try:
+        r = loop.run(apply(loop.table, best, strict=True, removed=loop.circuit.removed))
+        g = loop.gait(r)
+        objective = loop.score(r).objective if loop.spec.measures else None
+        return {"backend": loop.backend.name, "fell": r.fell, "fall_time": r.fall_time, "failed": r.failed,
+                "duration": float(r.time[-1] + loop.spec.dt) if len(r.time) else 0.0, "speed": g.speed,
+                "objective": objective, "wall_time": r.wall_time}
+    finally:
+        loop.close()

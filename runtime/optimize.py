@@ -54,12 +54,15 @@ class Settings:
     duration: float | None = None
     init_std: bool = False
     network: str | None = None  # another network for the scenario (an overlay: a variant without a copied file)
+    backend: str | None = None  # the plant backend the evaluations run on (default: the scenario's)
+    replay_backend: str | None = None  # the best replayed on this backend too at the end, reported beside
+
 
     def shape(self) -> dict:
         """The settings a resumed run must share. The scenario and --init paths are not among
         them (a path may be spelled differently from another folder or clone): what they hold is
         checked instead, through the problem's identity (file hashes, base values)."""
-        return {k: v for k, v in asdict(self).items() if k not in ("generations", "scenario", "init")}
+        return {k: v for k, v in asdict(self).items() if k not in ("generations", "scenario", "init", "replay_backend")}
 
 
 def reason_of(failed: str) -> str:
@@ -86,6 +89,7 @@ class Optimization:
     def __init__(self, settings: Settings, out: str | Path, resume: bool = False) -> None:
         from compiler.scone_par import apply, read_params
         from runtime.assembly import network_override
+        from runtime.backends import backend_class
         from runtime.closed_loop import ClosedLoop
 
         self.out = Path(out)
@@ -97,7 +101,9 @@ class Optimization:
             raise SpecError([Diagnostic("io-error", f"no checkpoint to resume in {self.out}", Location(str(ck)),
                                         "the --out folder of an earlier run")])
         self.settings_scenario = settings.scenario
-        self.loop = ClosedLoop(settings.scenario, overrides=network_override(settings.network))
+        self.loop = ClosedLoop(settings.scenario, overrides=network_override(settings.network), backend=settings.backend)
+        if settings.replay_backend is not None:  # an unknown name is refused before any generation runs
+            backend_class(settings.replay_backend, Location("<command line>"), "--replay-backend")
         table = self.loop.table
         init_std = {}
         if settings.init:
@@ -116,7 +122,8 @@ class Optimization:
         if not self.free:
             raise SpecError([Diagnostic("bad-value", "every parameter is fixed or frozen: nothing to optimize", Location("<command line>"))])
         self.problem = Problem(str(Path(settings.scenario).resolve()), dict(zip(table.names, map(float, table.values()), strict=True)),
-                               tuple(self.free), settings.duration, network_override(settings.network).get("network"))
+                               tuple(self.free), settings.duration, network_override(settings.network).get("network"),
+                               settings.backend)
         if resume:
             try:
                 with open(ck, "rb") as fh:
@@ -144,6 +151,7 @@ class Optimization:
                                                 "--init files of the run being resumed")])
             self.state["problem"] = now
             self.state["settings"].generations = settings.generations
+            self.state["settings"].replay_backend = settings.replay_backend  # a report, not the search
             np.random.set_state(self.state["np_random"])
         else:
             self.state = self._fresh(settings, init_std)
@@ -310,21 +318,37 @@ class Optimization:
             "checkpoint_seconds": st.get("write_seconds", 0.0),
             "evaluations_per_second": ev / gen_time if gen_time > 0 else None,
             "optimizer_overhead": overhead, "sigma": float(st["es"].sigma), "cma_version": cma.__version__,
-            "final": st.get("final"),
+            "backend": self.loop.backend.name, "final": st.get("final"), "replay": st.get("replay"),
         }
 
     def finish(self) -> None:
-        """Replay the best candidate: its gait summary goes into summary.json; convergence plot."""
+        """Replay the best candidate: its gait summary goes into summary.json (``final``, on the
+        backend the search ran on; with ``replay_backend`` also ``replay``, on that one);
+        convergence plot."""
         if self.state["best"] is None:
             return
-        r = self.loop.run(self.best_table(), self.settings.duration)
-        g = self.loop.gait(r)
-        self.state["final"] = {"objective": self.loop.score(r, self.settings.duration).objective, "fell": r.fell,
-                               "fall_time": r.fall_time, "failed": r.failed, "speed": g.speed,
-                               "step_length": g.step_length, "step_duration": g.step_duration,
-                               "stance_fraction": g.stance_fraction, "cycles": g.cycles}
+        self.state["final"] = self._replay(self.loop)
+        if self.settings.replay_backend is not None:
+            from runtime.assembly import network_override
+            from runtime.closed_loop import ClosedLoop
+
+            other = ClosedLoop(self.settings_scenario, overrides=network_override(self.settings.network),
+                               backend=self.settings.replay_backend)
+            try:
+                self.state["replay"] = self._replay(other)
+            finally:
+                other.close()
         self._plot()
         self._write_artifacts()
+
+    def _replay(self, loop: object) -> dict:
+        """The best candidate run on ``loop`` (a :class:`~runtime.closed_loop.ClosedLoop`), scored."""
+        r = loop.run(self.best_table(), self.settings.duration)
+        g = loop.gait(r)
+        return {"backend": loop.backend.name, "objective": loop.score(r, self.settings.duration).objective,
+                "fell": r.fell, "fall_time": r.fall_time, "failed": r.failed, "speed": g.speed,
+                "step_length": g.step_length, "step_duration": g.step_duration,
+                "stance_fraction": g.stance_fraction, "cycles": g.cycles}
 
     def _plot(self) -> None:
         plot_history(self.state["history"], int(self.state["es"].popsize), self.out / "convergence.png")

@@ -34,11 +34,11 @@ class Replay:
 
 
 def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = None, duration: float | None = None,
-             backend: str = "pybullet", report: bool = True, progress: Callable[[float, float], None] | None = None,
+             backend: str | None = None, report: bool = True, progress: Callable[[float, float], None] | None = None,
              strict: bool = False, network: str | Path | None = None,
              backend_options: dict | None = None) -> Replay:
     """Replay ``scenario`` with ``params`` (default: the priors' means) for ``duration`` s (default:
-    the scenario's) on ``backend``; write the run folder ``out``.
+    the scenario's) on ``backend`` (default: the scenario's ``plant_backend``); write the run folder ``out``.
 
     Parameters the file lacks take their prior means: each is a warning (:attr:`Replay.warnings`)
     and ``summary.json`` lists them (``filled_from_priors``); with ``strict`` they are an error.
@@ -75,7 +75,7 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
         simulated = float(r.time[-1] + loop.spec.dt) if len(r.time) else 0.0
         summary = {
             "scenario": str(scenario), "network": str(network) if network else None,
-            "params": None if params is None else str(params), "backend": backend,
+            "params": None if params is None else str(params), "backend": loop.backend.name,
             "backend_options": dict(backend_options or {}),
             "fell": r.fell, "fall_time": r.fall_time,
             "failed": r.failed, "duration": simulated, "requested_duration": duration, "speed": g.speed,

@@ -19,14 +19,14 @@ def run(script: str, *args: str) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def test_closed_loop_benchmark_reports_the_exact_and_the_pinned_plant():
-    r = run("closed_loop.py", "--duration", "0.2", "--repeats", "1")
-    assert r["exact"]["custom_joints"] == "exact" and r["exact"]["muscle"] == "4 trapezoidal"
-    assert r["pinned"]["custom_joints"] == "pinned" and r["pinned"]["muscle"] == "1 euler"
-    assert r["exact"]["plant_substeps"] == 2 and r["exact_one_substep"]["plant_substeps"] == 1
-    for k in ("exact", "pinned", "exact_one_substep"):
-        assert r[k]["simulated_s"] == 0.2 and r[k]["wall_s"] > 0 and r[k]["realtime_factor"] > 0
-    assert r["exact_over_pinned_wall"] > 0
+def test_closed_loop_benchmark_times_every_backend_on_the_same_walking_run():
+    r = run("closed_loop.py", "--duration", "0.3", "--repeats", "1", "--no-opensim")
+    for k in ("pybullet", "compiled"):
+        assert r[k]["backend"] == k and r[k]["simulated_s"] == 0.3 and r[k]["wall_s"] > 0 and r[k]["realtime_factor"] > 0
+        assert r[k]["walks"] is True and r[k]["goal_realtime_factor"] in (20.0, 100.0)
+    prof = r["compiled"]["profile_us_per_step"]
+    assert 0 < prof["compiled_call"] < r["compiled"]["step_us"]
+    assert r["compiled_over_pybullet"] > 0 and r["params"] == "spinall_good_ankle_perturbations.par"
 
 
 def test_optimizer_throughput_benchmark_reports_its_figures():

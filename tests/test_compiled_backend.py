@@ -46,7 +46,7 @@ def test_the_compiled_backend_walks_as_pybullet_does(runs, forces):
     efforts within 2 % of each other, objectives within 10 % (measured: held 34.96 / 35.09,
     substep 33.71 / 36.45: the knee-limit term, 13.5 / 15.6, is what two trajectories that part
     after some seconds of walking differ most in)."""
-    (rc, sc, gc), (rp, sp, gp) = runs["compiled", forces], runs["pybullet", forces]
+    (rc, sc, _), (rp, sp, _) = runs["compiled", forces], runs["pybullet", forces]
     assert not rc.fell and not rp.fell and rc.failed is None
     vc, vp = sc.terms[0].details["speed"], sp.terms[0].details["speed"]
     assert abs(vc - vp) < 0.01 * vp and 1.1 < vc < 1.25
@@ -123,3 +123,78 @@ def test_open_loop_parity_with_opensim_with_the_muscles_in_each_substep(engine, 
     q, _ = sst.ours(c, plant, 0.5, ref["fiber_lengths"], 2, 4, "trapezoidal", False, engine, "substep")
     dev = sst.deviations(q, ref["q"], plant, names)
     assert dev["pelvis_ty_mm"] < 5.0 and dev["largest_angle_deg"] < 2.0, dev
+
+
+WALK = ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"
+SPINAL = ROOT / "specs" / "params" / "spinal.par"
+
+
+def _walk_with(tmp_path, extra: str):
+    """The walk scenario, extended by a file that sets ``extra``."""
+    path = tmp_path / "variant.yaml"
+    path.write_text(f"netspec: 1\nkind: scenario\nextends: {WALK}\nname: variant\n{extra}\n")
+    return path
+
+
+def test_a_scenario_names_its_plant_backend(tmp_path):
+    import json
+
+    variant = _walk_with(tmp_path, "plant_backend: compiled")
+    out = tmp_path / "run"
+    assert main(["simulate", str(variant), "--params", str(SPINAL), "--out", str(out), "--duration", "0.2", "--no-report"]) == 0
+    assert json.loads((out / "summary.json").read_text())["backend"] == "compiled"
+    # the command line still wins
+    assert main(["simulate", str(variant), "--params", str(SPINAL), "--out", str(out / "pb"), "--duration", "0.2",
+                 "--no-report", "--backend", "pybullet"]) == 0
+    assert json.loads((out / "pb" / "summary.json").read_text())["backend"] == "pybullet"
+
+
+@pytest.mark.parametrize("command", ["check", "simulate"])
+def test_an_unknown_plant_backend_is_located_at_its_line(tmp_path, capsys, command):
+    variant = _walk_with(tmp_path, "plant_backend: compield")
+    line = variant.read_text().splitlines().index("plant_backend: compield") + 1
+    args = [command, str(variant)] + (["--out", str(tmp_path / "o")] if command == "simulate" else [])
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert f"{variant}:{line}:" in err and "did you mean 'compiled'" in err and "allowed: compiled, opensim, pybullet" in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_optimize_on_one_backend_replays_on_another(tmp_path, capsys):
+    import json
+
+    out = tmp_path / "opt"
+    assert main(["optimize", str(WALK), "--out", str(out), "--init", str(SPINAL), "--generations", "1", "--popsize", "2",
+                 "--duration", "0.3", "--executor", "serial", "--backend", "compiled", "--replay-backend", "pybullet"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["backend"] == "compiled" and s["final"]["backend"] == "compiled" and s["replay"]["backend"] == "pybullet"
+    assert s["settings"]["backend"] == "compiled"
+    # the same candidate, 0.3 s, on two plants that agree to hundredths of a degree: nearly the same objective
+    assert s["replay"]["objective"] == pytest.approx(s["final"]["objective"], rel=0.02)
+    assert "replay on pybullet" in capsys.readouterr().out
+    # resuming on another backend is another problem: refused
+    assert main(["optimize", str(WALK), "--out", str(out), "--init", str(SPINAL), "--generations", "2", "--popsize", "2",
+                 "--duration", "0.3", "--executor", "serial", "--resume"]) == 2
+    assert "backend 'compiled' (now None)" in capsys.readouterr().err
+
+
+def test_an_unknown_replay_backend_is_refused_before_the_search(tmp_path, capsys):
+    out = tmp_path / "opt"
+    assert main(["optimize", str(WALK), "--out", str(out), "--generations", "1", "--popsize", "2", "--duration", "0.1",
+                 "--executor", "serial", "--replay-backend", "bullet"]) == 2
+    assert "--replay-backend 'bullet' is not registered" in capsys.readouterr().err
+    assert not (out / "checkpoint.pkl").exists()
+
+
+def test_imitate_closes_the_loop_on_a_backend(tmp_path, capsys):
+    import json
+
+    rec = tmp_path / "rec"
+    assert main(["simulate", str(WALK), "--params", str(SPINAL), "--out", str(rec), "--duration", "0.2", "--no-report"]) == 0
+    out = tmp_path / "fit"
+    assert main(["imitate", str(WALK), "--reference", str(rec), "--init", str(SPINAL), "--out", str(out), "--max-iter", "1",
+                 "--no-compile", "--freeze", "@reflex", "--backend", "compiled"]) == 0
+    rp = json.loads((out / "summary.json").read_text())["replay"]
+    # spinal.par (fitted for one iteration, nearly itself) falls at 1.4 s on this scenario, as in PyBullet
+    assert rp["backend"] == "compiled" and rp["fell"] and 1.0 < rp["fall_time"] < 2.0
+    assert "closed loop on compiled: fell at" in capsys.readouterr().out

@@ -34,7 +34,7 @@ def test_a_committed_result_replays_as_recorded(path):
         pytest.skip("the OpenSim referee needs opensim and the paper's model (../shared/reference)")
     r, speed, objective = replay(s)
     assert r.fell == s["fell"] and r.failed is None
-    if s["backend"] == "pybullet":  # our own compiled plant: the same numbers (to what another CPU may round)
+    if s["backend"] in ("pybullet", "compiled"):  # our own compiled plant: the same numbers (to what another CPU may round)
         assert objective == pytest.approx(s["measures"]["objective"], rel=1e-4)
         assert speed == pytest.approx(s["speed"], abs=1e-4)
     else:  # another library's integrator: the walk, not the digits

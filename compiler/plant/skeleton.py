@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import casadi as ca
 
+from compiler.build import merged
 from compiler.plant.contact import contact_generalized_forces, limit_generalized_forces
 from compiler.plant.dynamics import lagrangian
 from compiler.plant.geometry import Kinematics, Pin
@@ -43,8 +44,8 @@ def skeleton_update(plant: PlantSpec, pins: dict[str, Pin], h: float) -> ca.Func
     qdd = ca.solve(M[free, free], rhs[free])
     qd_next = ca.SX.zeros(n)
     qd_next[free] = qd[free] + h * qdd
-    return ca.Function("skeleton_update", [q, qd, tau], [q + h * qd_next, qd_next], ["q", "qdot", "tau"],
-                       ["q_next", "qdot_next"])
+    return merged(ca.Function("skeleton_update", [q, qd, tau], [q + h * qd_next, qd_next], ["q", "qdot", "tau"],
+                              ["q_next", "qdot_next"]))
 
 
 def skeleton_substep(plant: PlantSpec, pins: dict[str, Pin], h: float) -> ca.Function:
@@ -55,8 +56,8 @@ def skeleton_substep(plant: PlantSpec, pins: dict[str, Pin], h: float) -> ca.Fun
     kin = Kinematics(plant, q, pins)
     tau_c, _ = contact_generalized_forces(plant, kin, qd)
     q_next, qd_next = skeleton_update(plant, pins, h)(q, qd, held + tau_c + limit_generalized_forces(plant, kin, qd))
-    return ca.Function("skeleton_substep", [q, qd, held], [q_next, qd_next], ["q", "qdot", "tau_held"],
-                       ["q_next", "qdot_next"])
+    return merged(ca.Function("skeleton_substep", [q, qd, held], [q_next, qd_next], ["q", "qdot", "tau_held"],
+                              ["q_next", "qdot_next"]))
 
 
 def coupled_substep(lp: LoweredPlant) -> ca.Function:
@@ -69,8 +70,8 @@ def coupled_substep(lp: LoweredPlant) -> ca.Function:
                           ca.SX.sym("excitation", nm), ca.SX.sym("tau_push", n))
     tau, ms_next, _, _, _ = lp.step(q, qd, ms, u)
     q_next, qd_next = skeleton_update(lp.plant, lp.pins, lp.dt)(q, qd, tau + push)
-    return ca.Function("coupled_substep", [q, qd, ms, u, push], [q_next, qd_next, ms_next],
-                       ["q", "qdot", "muscles", "excitation", "tau_push"], ["q_next", "qdot_next", "muscles_next"])
+    return merged(ca.Function("coupled_substep", [q, qd, ms, u, push], [q_next, qd_next, ms_next],
+                              ["q", "qdot", "muscles", "excitation", "tau_push"], ["q_next", "qdot_next", "muscles_next"]))
 
 
 def integrate(lp: LoweredPlant, dt: float, substeps: int, coupled: bool, q: ca.MX, qd: ca.MX, tau: ca.MX, ms_next: ca.MX,

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from compiler.build import bind
+from compiler.build import bind, merged
 from compiler.plant.contact import (
     limit_generalized_forces,
     point_jacobian,
@@ -122,9 +122,9 @@ def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: di
         if side:
             grf[side] = grf[side] + force[:2]
     tau = tau + limit_generalized_forces(plant, kin, qd)
-    step = ca.Function("plant_step", [q, qd, ms, u],
-                       [tau, ca.vertcat(*nxt), ca.vertcat(*sensors), ca.vertcat(*(grf[f] for f in FEET)), tau_muscles],
-                       ["q", "qdot", "muscles", "excitation"], ["tau", "muscles_next", "sensors", "grf", "tau_muscles"])
+    step = merged(ca.Function("plant_step", [q, qd, ms, u],
+                              [tau, ca.vertcat(*nxt), ca.vertcat(*sensors), ca.vertcat(*(grf[f] for f in FEET)), tau_muscles],
+                              ["q", "qdot", "muscles", "excitation"], ["tau", "muscles_next", "sensors", "grf", "tau_muscles"]))
     # every fiber's velocity from force equilibrium against its share of the MTU speed, for the equilibrium
     a_v, l_v = ca.SX.sym("a", nm), ca.SX.sym("lce", nm)
     ths = [Thelen(plant.muscles[m]) for m in muscles]
@@ -200,5 +200,6 @@ def pinned_forces_function(plant: PlantSpec, pins: dict[str, Pin]) -> ca.Functio
     qd = ca.SX.sym("qdot", len(plant.coordinates))
     kin = Kinematics(plant, q, pins)
     tau_c, forces = contact_generalized_forces(plant, kin, qd)
-    return ca.Function("plant_forces", [q, qd], [tau_c, limit_generalized_forces(plant, kin, qd), ca.horzcat(*forces.values())],
-                       ["q", "qdot"], ["tau_contact", "tau_limits", "sphere_forces"])
+    return merged(ca.Function("plant_forces", [q, qd], [tau_c, limit_generalized_forces(plant, kin, qd),
+                                                        ca.horzcat(*forces.values())],
+                              ["q", "qdot"], ["tau_contact", "tau_limits", "sphere_forces"]))

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from compiler.build import merged
 from compiler.plant.step import point_force_function, sense_function
 from runtime.assembly import Assembly
 from runtime.backends.base import PlantBackend
@@ -69,9 +70,9 @@ def closed_loop_function(asm: Assembly) -> FusedFunctions:
     tau, ms_next, _, _, tau_mus = lp.step(q, qd, ms, u)
     tau_push = push(q, force)
     tau = tau + tau_push
-    step = ca.Function("closed_loop_step", [q, qd, xn, ms, prev, p, force, noise],
-                       [tau, xn_next, ms_next, sig.stance, exc, probes, grf, com, com_v, tau_mus + tau_push, tau_push, u],
-                       list(INPUTS), list(OUTPUTS))
+    step = merged(ca.Function("closed_loop_step", [q, qd, xn, ms, prev, p, force, noise],
+                              [tau, xn_next, ms_next, sig.stance, exc, probes, grf, com, com_v, tau_mus + tau_push, tau_push, u],
+                              list(INPUTS), list(OUTPUTS)))
     return FusedFunctions(step, sense, channels)
 
 
