@@ -15,8 +15,10 @@ warning on standard error.
 - ``opensim``: the referee (OpenSim 4.6 in its own process; one run, when OpenSim is installed
   and the paper's model is present; ``--no-opensim`` leaves it out).
 
-For the compiled backend the figure is split: the compiled call alone (its C function, timed on a
-walking state) and the rest of each step (the Python loop: recording, pushes, noise, the checks).
+For the compiled backend the figure is split: one control step's C function alone (timed on a
+walking state) and the rest of each step: the run goes in blocks of 100 steps per compiled call
+(``CompiledBackend.run_block``), so the rest is the block function's own copies and, once per
+block, the Python loop's recording, pushes, noise and checks.
 
     python benchmarks/closed_loop.py [--json] [--duration S] [--repeats N] [--no-opensim]
         [--scenario FILE --params FILE.par]
@@ -64,7 +66,7 @@ def measure(scenario: str, params: str, duration: float, backend: str, repeats: 
             for _ in range(n):
                 be._trigger()  # the state at the end of the walking run
             call = (time.perf_counter() - t1) / n * 1e6
-            out["profile_us_per_step"] = {"compiled_call": round(call, 2), "python_loop": round(out["step_us"] - call, 2)}
+            out["profile_us_per_step"] = {"compiled_call": round(call, 2), "rest": round(out["step_us"] - call, 2)}
         return out
     finally:
         loop.close()

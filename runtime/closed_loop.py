@@ -103,7 +103,13 @@ class ClosedLoop:
         fell, fall_time, failed, k = False, None, None, 0
         observe, advance, record = be.observe, be.advance, rec.record
         t0 = time.perf_counter()
-        for k in range(steps):
+        start, network_ok = 0, None
+        if hasattr(be, "run_block"):  # whole blocks of steps in one compiled call, then the rest step by step
+            start, fell, fall_time, failed, stopped, network_ok = self._blocks(steps, rec, rng, com_start, stop_on_fall,
+                                                                               progress)
+            if stopped is not None:
+                start = k = steps = stopped  # the loop below has nothing left to do
+        for k in range(start, steps):
             t = k * spec.dt
             if progress is not None and k % 1000 == 0:
                 progress(t)
@@ -128,13 +134,72 @@ class ClosedLoop:
         else:
             k = steps
         wall = time.perf_counter() - t0
-        if failed is None and not be.network_finite():
+        if failed is None and not (be.network_finite() if network_ok is None else network_ok):
             failed = "non-finite network state at the end of the run"
         m = k + 1 if (fell and stop_on_fall and not failed) and k < steps else k  # a failed row is incomplete
         m = min(m, steps)
         return rec.result(m, spec.dt, self.machine.codes, fell=fell, fall_time=fall_time, failed=failed, wall_time=wall,
                           info={"build_seconds": self.build_seconds, "backend": be.build_backend,
                                 "plant_backend": be.name, "initial_com_height": float(com_start), "q0": q0.tolist()})
+
+    def _blocks(self, steps: int, rec: Recorder, rng: np.random.Generator, com_start: float, stop_on_fall: bool,
+                progress: Callable[[float], None] | None) -> tuple:
+        """As many whole blocks of :attr:`~runtime.backends.compiled.CompiledBackend.BLOCK` steps
+        as fit, each one compiled call (the pushes and the noise of its steps drawn first, in the
+        order the step-by-step loop draws them), with the step-by-step loop's checks applied to its
+        rows: the finiteness of the pending update every 10 steps (a non-finite one ends the run
+        before its row), then the fall after the row. Returns ``(next step, fell, fall_time,
+        failed, the step count when the run ended inside, whether the network's state was finite
+        there)``; ``None`` for the last two when it did not end."""
+        spec, be = self.spec, self.backend
+        K, dt = be.BLOCK, spec.dt
+        fell, fall_time, failed = False, None, None
+        rows_at = self.assembly.push_index()
+        k = 0
+        while k + K <= steps:
+            t = (k + np.arange(K)) * dt
+            if progress is not None:
+                for j in range(-k % 1000, K, 1000):
+                    progress(float(t[j]))
+            force = be.block_force
+            force[:] = 0.0
+            for pz, row in zip(spec.perturbations, rows_at, strict=True):
+                phase = t - pz.start
+                on = (phase >= 0) & ((np.remainder(phase, pz.interval) if pz.interval else phase) < pz.duration)
+                force[on, 2 * row:2 * row + 2] += pz.force[:2]
+            if spec.sensor_noise:
+                be.block_noise[:] = rng.normal(0.0, spec.sensor_noise, be.block_noise.shape)
+            rows = be.run_block()
+            checked = (k + np.arange(K)) % 10 == 0
+            bad = np.flatnonzero(checked & ~np.isfinite(rows["next_sum"][:, 0]))
+            down = np.flatnonzero(rows["com"][:, 1] < spec.fall_height * com_start) if not fell else np.zeros(0, int)
+            j_bad = int(bad[0]) if len(bad) else None
+            j_fall = int(down[0]) if len(down) else None
+            if j_fall is not None and (j_bad is None or j_fall < j_bad):
+                fell, fall_time = True, float(t[j_fall])
+                if stop_on_fall:
+                    self._record_rows(rec, k, rows, j_fall + 1)
+                    return k, fell, fall_time, None, k + j_fall + 1, bool(np.isfinite(rows["x_sum"][j_fall, 0]))
+            if j_bad is not None:
+                self._record_rows(rec, k, rows, j_bad)
+                failed = f"non-finite state at t = {t[j_bad]:.3f} s"
+                return k, fell, fall_time, failed, k + j_bad, None
+            self._record_rows(rec, k, rows, K)
+            k += K
+        return k, fell, fall_time, failed, None, None
+
+    @staticmethod
+    def _record_rows(rec: Recorder, k: int, rows: dict[str, np.ndarray], m: int) -> None:
+        """The first ``m`` rows of a block into the run's rows ``k...``, as the step-by-step
+        loop records the backend's view."""
+        nm = rows["muscles"].shape[1] // 2
+        r = rec.rows
+        for name, src in (("q", "q"), ("qdot", "qdot"), ("grf", "grf"), ("com", "com"), ("com_velocity", "com_velocity"),
+                          ("excitation", "excitation"), ("probes", "probes"), ("neurons", "neurons"),
+                          ("gait_state", "stance")):
+            r[name][k:k + m] = rows[src][:m]
+        r["activation"][k:k + m] = rows["muscles"][:m, 0:2 * nm:2]
+        r["fiber_length"][k:k + m] = rows["muscles"][:m, 1:2 * nm:2]
 
     # ------------------------------------------------------------------ scoring
     def evaluator(self) -> Evaluator:

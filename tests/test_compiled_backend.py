@@ -198,3 +198,31 @@ def test_imitate_closes_the_loop_on_a_backend(tmp_path, capsys):
     # spinal.par (fitted for one iteration, nearly itself) falls at 1.4 s on this scenario, as in PyBullet
     assert rp["backend"] == "compiled" and rp["fell"] and 1.0 < rp["fall_time"] < 2.0
     assert "closed loop on compiled: fell at" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("scenario, params, duration, stop", [
+    ("dirusso2023_native_stability.yaml", "results/native_stability/best.par", 1.25, True),  # pushes, noise, a partial block
+    ("dirusso2023_native.yaml", "specs/params/spinal.par", 3.05, True),  # stops at its fall inside a block
+    ("dirusso2023_native.yaml", "specs/params/spinal.par", 3.05, False),  # runs on after it
+])
+def test_blocks_of_steps_record_what_the_step_by_step_loop_records(scenario, params, duration, stop):
+    """The compiled backend runs 100 control steps per call; the run it gives is the
+    step-by-step loop's to the bit: every recorded array, the fall and its time."""
+    loop = ClosedLoop(ROOT / "specs" / "scenarios" / scenario, backend="compiled")
+    try:
+        table = apply(loop.table, read_params(ROOT / params), removed=loop.circuit.removed)
+        blocks = loop.run(table, duration, stop_on_fall=stop)
+        cls = type(loop.backend)  # hide the capability: the loop then steps one at a time
+        saved = cls.run_block
+        try:
+            del cls.run_block
+            steps = loop.run(table, duration, stop_on_fall=stop)
+        finally:
+            cls.run_block = saved
+    finally:
+        loop.close()
+    assert (blocks.fell, blocks.fall_time, blocks.failed) == (steps.fell, steps.fall_time, steps.failed)
+    assert len(blocks.time) == len(steps.time) == (1756 if stop and "spinal.par" in params else int(round(duration * 1000)))
+    for f in ("q", "qdot", "grf", "com", "com_velocity", "excitation", "probes", "activation", "fiber_length", "neurons",
+              "gait_state"):
+        assert np.array_equal(getattr(blocks, f), getattr(steps, f)), f

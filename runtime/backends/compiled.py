@@ -112,11 +112,46 @@ class CompiledPlantSimulator:
         pass
 
 
+#: what :func:`block_function` records per step (the state at the step's start, then its outputs), in order
+BLOCK_RECORDS = ("q", "qdot", "muscles", "neurons", "stance", "excitation", "probes", "grf", "com", "com_velocity",
+                 "next_sum", "x_sum")
+
+
+def block_function(step: ca.Function, steps: int, neurons: int) -> ca.Function:
+    """``compiled_block``: ``steps`` control steps of ``step`` (``compiled_step``, MX) in one call.
+
+    Inputs: the state (``q, qdot, x, muscles, stance_prev``), ``p``, and per step the perturbation
+    and the sensor noise (one column each). Outputs: the state after the block, then per step
+    (one column each, :data:`BLOCK_RECORDS`) the state at its start (the network's first
+    ``neurons`` states), its outputs, the sum of every next state (finite exactly when each part
+    is: :meth:`CompiledBackend.finite`) and the sum of the network's state at the start
+    (:meth:`CompiledBackend.network_finite` there)."""
+    sym = {k: ca.MX.sym(k, step.size_in(i)) for i, k in enumerate(INPUTS)}
+    force = ca.MX.sym("perturbation", step.size_in(6)[0], steps)
+    noise = ca.MX.sym("noise", step.size_in(7)[0], steps)
+    q, qd, x, ms, prev = (sym[k] for k in ("q", "qdot", "x", "muscles", "stance_prev"))
+    rec: dict[str, list] = {k: [] for k in BLOCK_RECORDS}
+    for k in range(steps):
+        o = dict(zip(STEP_OUTPUTS, step(q, qd, x, ms, prev, sym["p"], force[:, k], noise[:, k]), strict=True))
+        for name, v in (("q", q), ("qdot", qd), ("muscles", ms), ("neurons", x[:neurons]), ("x_sum", ca.sum1(x))):
+            rec[name].append(v)
+        for name in ("stance", "excitation", "probes", "grf", "com", "com_velocity"):
+            rec[name].append(o[name])
+        rec["next_sum"].append(ca.sum1(o["q_next"]) + ca.sum1(o["qdot_next"]) + ca.sum1(o["muscles_next"]) + ca.sum1(o["x_next"]))
+        q, qd, x, ms, prev = o["q_next"], o["qdot_next"], o["x_next"], o["muscles_next"], o["stance"]
+    names = ["q", "qdot", "x", "muscles", "stance_prev"]
+    return ca.Function("compiled_block", [sym[k] for k in (*names, "p")] + [force, noise],
+                       [q, qd, x, ms, prev] + [ca.horzcat(*rec[k]) for k in BLOCK_RECORDS],
+                       [*names, "p", "perturbation", "noise"], [f"{k}_end" for k in names] + [f"{k}_rows" for k in BLOCK_RECORDS])
+
+
 @PLANT_BACKENDS.implement("compiled")
 class CompiledBackend(FusedBackend):
     """The closed loop in one compiled call per control step (:func:`compiled_step_function`)."""
 
     name = "compiled"
+    #: control steps per call of ``compiled_block`` (:meth:`run_block`)
+    BLOCK = 100
 
     def __init__(self, assembly: Assembly, cache: Path | None = None) -> None:
         from compiler.build import compile_functions
@@ -124,10 +159,11 @@ class CompiledBackend(FusedBackend):
         super().__init__(assembly, cache)
         asm = assembly
         step, self.sense, self.channels = compiled_step_function(asm)
+        block = block_function(step, self.BLOCK, len(asm.layout.neurons))
         t0 = time.perf_counter()
-        funcs, info = compile_functions([step, asm.network.init], cache=cache)
+        funcs, info = compile_functions([step, block, asm.network.init], cache=cache)
         self.build_seconds, self.build_backend = time.perf_counter() - t0, info.backend
-        self.step_fn, self.init_fn = funcs["compiled_step"], funcs["network_init"]
+        self.step_fn, self.init_fn, self.block_fn = funcs["compiled_step"], funcs["network_init"], funcs["compiled_block"]
         lay, n, nm = asm.layout, len(asm.coordinates), len(asm.lowered_plant.muscles)
         self.q, self.qdot = np.zeros(n), np.zeros(n)
         self._locked = np.array([c.locked for c in asm.plant.coordinates.values()])
@@ -146,6 +182,19 @@ class CompiledBackend(FusedBackend):
         self.view = View(self.q, self.qdot, a["grf"], a["com"], a["com_v"], a["exc"], a["probes"], a["muscles"][0::2],
                          a["muscles"][1::2], a["x"][: len(lay.neurons)], a["stance"])
         self._first = asm.plant_order()
+        # the block: per step one row of each array (C order: CasADi's columns)
+        K = self.BLOCK
+        self.block_force = np.zeros((K, self.perturbation.size))
+        self.block_noise = np.zeros((K, self.noise.size))
+        self.block_end = {k: np.zeros_like(v) for k, v in (("q", self.q), ("qdot", self.qdot), ("x", a["x"]),
+                                                            ("muscles", a["muscles"]), ("prev", a["prev"]))}
+        widths = {"q": n, "qdot": n, "muscles": 2 * nm, "neurons": len(lay.neurons), "stance": len(asm.sides),
+                  "excitation": nm, "probes": 3 * len(lay.motors), "grf": 4, "com": 2, "com_velocity": 2,
+                  "next_sum": 1, "x_sum": 1}
+        self.block_rows = {k: np.zeros((K, widths[k])) for k in BLOCK_RECORDS}
+        self._bbuf, self._btrigger = bind(
+            self.block_fn, (self.q, self.qdot, a["x"], a["muscles"], a["prev"], a["p"], self.block_force, self.block_noise),
+            [self.block_end[k] for k in ("q", "qdot", "x", "muscles", "prev")] + [self.block_rows[k] for k in BLOCK_RECORDS])
 
     def _place(self, q0: np.ndarray, u0: np.ndarray) -> None:
         # locked coordinates at their value and at rest, as PyBullet's welds hold them
@@ -154,6 +203,18 @@ class CompiledBackend(FusedBackend):
 
     def observe(self) -> None:
         self._trigger()
+
+    def run_block(self) -> dict[str, np.ndarray]:
+        """:attr:`BLOCK` control steps in one compiled call, under :attr:`block_force` and
+        :attr:`block_noise` (one row per step), from the current state: returns the rows
+        (:data:`BLOCK_RECORDS`), each step's state at its start and its outputs, as
+        :meth:`observe` would have left them in :attr:`view`. The state is left at the block's
+        end (a run that stops inside the block reads what it needs from the rows)."""
+        self._btrigger()
+        for k, dst in (("q", self.q), ("qdot", self.qdot), ("x", self.a["x"]), ("muscles", self.a["muscles"]),
+                       ("prev", self.a["prev"])):
+            np.copyto(dst, self.block_end[k])
+        return self.block_rows
 
     def finite(self) -> bool:
         a = self.a
