@@ -2,12 +2,14 @@
 
 Three measurements in one run, on the same machine:
 
-1. the closed loop alone: one run of the paper's scenario with spinal.par for up to
-   ``--duration`` s (it stops at the fall, as candidates do), run and scored in this process;
-   2 / its wall time is what two workers could reach on such candidates if nothing else cost;
+1. the closed loop alone: one run of the paper's plant with its stability objective
+   (``dirusso2023_native_stability``: pelvis pushes, sensor noise) and the re-optimized solution
+   ``results/native_stability/best.par``, which walks, for ``--duration`` s, run and scored in this
+   process; 2 / its wall time is what two workers could reach if nothing else cost;
 2. the optimizer on one worker in this process (``serial``): ``--generations`` generations of
-   ``--popsize`` candidates around spinal.par, every evaluation ``--duration`` s long (candidates
-   that fall stop early, as in a real run);
+   ``--popsize`` candidates around that solution (CMA-ES at ``--sigma`` prior standard
+   deviations), every evaluation ``--duration`` s long (candidates that fall stop early, as in a
+   real run);
 3. the same optimization (same seed, so the same candidates) on a pool of 2 worker processes.
 
 Each optimization runs one untimed warm-up generation first (workers start and build their
@@ -18,7 +20,7 @@ writes; goal, issue 6: at most 10 %), and the workers' idle share while a genera
 (inter-process transfers and waiting for the slowest candidate of a generation).
 
     python benchmarks/optimizer_throughput.py [--json] [--generations 3] [--popsize 20] [--duration 2]
-        [--backend pybullet|compiled]
+        [--sigma 0.3] [--backend pybullet|compiled]
 
 ``--backend`` is the plant backend of every evaluation (the closed loop alone too); the compiled
 backend builds its closed loop in each worker on first use (about 20 s, cached after).
@@ -42,15 +44,15 @@ from compiler.scone_par import apply, read_params  # noqa: E402
 from runtime.closed_loop import ClosedLoop  # noqa: E402
 from runtime.optimize import Optimization, Settings  # noqa: E402
 
-SCENARIO = ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"
-INIT = ROOT / "specs" / "params" / "spinal.par"
+SCENARIO = ROOT / "specs" / "scenarios" / "dirusso2023_native_stability.yaml"
+INIT = ROOT / "results" / "native_stability" / "best.par"  # walks 10 s on every backend
 
 
 def optimize(executor: str, workers: int, args: argparse.Namespace, folder: Path) -> dict:
     """``--generations`` timed generations after one untimed warm-up generation (the workers
     start, import and build their closed loop during the first)."""
     s = Settings(scenario=str(SCENARIO), init=str(INIT), generations=args.generations + 1, popsize=args.popsize,
-                 duration=args.duration, seed=3, backend=args.backend)
+                 duration=args.duration, seed=3, sigma=args.sigma, backend=args.backend)
     opt = Optimization(s, folder / executor)
     try:
         opt.run(None, executor=executor, workers=workers)
@@ -76,11 +78,12 @@ def main() -> int:
     ap.add_argument("--popsize", type=int, default=20)
     ap.add_argument("--duration", type=float, default=2.0)
     ap.add_argument("--backend", default="pybullet", help="plant backend of the evaluations (default pybullet)")
+    ap.add_argument("--sigma", type=float, default=0.3, help="CMA-ES step in prior stds (default 0.3: most candidates walk)")
     args = ap.parse_args()
 
     loop = ClosedLoop(SCENARIO, backend=args.backend)
     table = apply(loop.table, read_params(INIT), removed=loop.circuit.removed)
-    loop.run(table, 0.1)  # warm
+    loop.score(loop.run(table, 0.1), 0.1)  # warm: the measures' functions are built on the first score
     t0 = time.perf_counter()
     r = loop.run(table, args.duration)  # stops at a fall, as candidates do
     loop.score(r, args.duration)
@@ -103,8 +106,9 @@ def main() -> int:
         "same_candidates": serial.pop("search") == pool.pop("search"),  # every generation's best, median, worst
         "goal_overhead": 0.10,
         "meets_goal": bool(pool["optimizer_overhead"] <= 0.10),
-        "note": "runs around spinal.par fall after ~1.4 s, so evaluations of --duration > 1.4 s mostly stop early; "
-                "the serial run measures the same candidates' cost on one core",
+        "note": "candidates around a walking solution (results/native_stability/best.par, the paper's plant with its "
+                "pushes and noise); those that fall stop early, as in a real run (falls counts them); the serial run "
+                "measures the same candidates' cost on one core",
     }
     print(json.dumps(out) if args.json else json.dumps(out, indent=2))
     return 0

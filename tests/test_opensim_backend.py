@@ -24,7 +24,7 @@ def runs():
     from runtime.closed_loop import ClosedLoop
 
     out = {}
-    for backend in ("opensim", "pybullet"):
+    for backend in ("opensim", "pybullet", "compiled"):
         loop = ClosedLoop(SCENARIO, backend=backend)
         try:
             out[backend] = loop.run(apply(loop.table, read_params(SPINAL), removed=loop.circuit.removed), 0.3)
@@ -41,11 +41,12 @@ def test_the_referee_closes_the_loop_through_opensim(runs):
     assert r.grf[0, 1] > 100.0 and r.grf[0, 3] == 0.0
 
 
-def test_both_backends_start_alike_and_stay_close(runs):
-    """Same start, same network: over 0.3 s the plants agree to 0.3 mm and 0.7 deg (the exact knee
-    and 4 trapezoidal muscle steps; the pinned knee with one Euler muscle step parted by 3.2 mm and
-    5.2 deg: docs/fidelity.md)."""
-    a, b = runs["opensim"], runs["pybullet"]
+@pytest.mark.parametrize("ours", ["pybullet", "compiled"])
+def test_both_backends_start_alike_and_stay_close(runs, ours):
+    """Same start, same network: over 0.3 s each of our plants and the referee agree to 0.3 mm and
+    0.7 deg (the exact knee and 4 trapezoidal muscle steps; the pinned knee with one Euler muscle
+    step parted by 3.2 mm and 5.2 deg: docs/fidelity.md)."""
+    a, b = runs["opensim"], runs[ours]
     np.testing.assert_allclose(a.q[0], b.q[0], atol=1e-9)  # one start for both
     names = ["pelvis_tilt", "pelvis_tx", "pelvis_ty", "hip_flexion_r", "knee_angle_r", "ankle_angle_r", "hip_flexion_l",
              "knee_angle_l", "ankle_angle_l"]

@@ -1,13 +1,14 @@
-"""The compiled backend: the whole closed loop, skeleton included, in one C function per control step.
+"""The compiled backend: the whole closed loop, skeleton included, in generated C.
 
-``compiled_step`` is the network fused with the plant's forces (the PyBullet backend's
-``closed_loop_step``: sensors, gait state, network, muscles, contact, limits, pushes) followed by
-the scenario's ``plant_substeps`` skeleton substeps of :func:`compiler.plant.skeleton.skeleton_substep`
-(the model's exact kinematics, the knee's spline translations included, or the pins of
-``custom_joints: pinned``; contact and limits recomputed each substep with the muscle forces
-held, as the PyBullet backend's substeps do; semi-implicit Euler, PyBullet's integrator). CasADi
-generates it as C with the network's functions; one buffered call per control step, no physics
-engine, no Python between the substeps.
+``compiled_step`` is one control step: the network fused with the plant's forces (the PyBullet
+backend's ``closed_loop_step``: sensors, gait state, network, muscles, contact, limits, pushes),
+then the scenario's ``plant_substeps`` skeleton substeps (:func:`compiler.plant.skeleton.integrate`:
+the Lagrangian of the model's exact kinematics, the knee's spline translations included, or of
+the pins of ``custom_joints: pinned``; semi-implicit Euler, PyBullet's integrator; contact and
+limits recomputed each substep, and the muscles either held, as PyBullet's substeps hold them,
+or stepped with each substep, ``muscle_forces: substep``). ``compiled_block`` is 100 of those in
+one call (:meth:`CompiledBackend.run_block`), which :class:`runtime.closed_loop.ClosedLoop` uses
+for whole blocks of a run: no physics engine, no Python between the steps of a block.
 
 It is the PyBullet backend with PyBullet's multibody replaced by the Lagrangian of the same
 kinematics: the two differ by PyBullet's constraint solver on the knee's ties (its tolerance) and
@@ -147,7 +148,8 @@ def block_function(step: ca.Function, steps: int, neurons: int) -> ca.Function:
 
 @PLANT_BACKENDS.implement("compiled")
 class CompiledBackend(FusedBackend):
-    """The closed loop in one compiled call per control step (:func:`compiled_step_function`)."""
+    """The closed loop in one compiled call per control step (:func:`compiled_step_function`),
+    or per block of :attr:`BLOCK` steps (:func:`block_function`)."""
 
     name = "compiled"
     #: control steps per call of ``compiled_block`` (:meth:`run_block`)
