@@ -268,6 +268,26 @@ def cmd_import_osim(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_compare(args: argparse.Namespace) -> int:
+    from runtime.compare import FIGURES, compare
+
+    out = Path(args.output)
+    if out.is_dir():
+        raise SpecError([Diagnostic("bad-value", f"-o {args.output} is a folder", Location("<command line>"),
+                                    "a file name, e.g. report.html")])
+    figs = compare(args.runs, out)
+    if args.json:
+        print(json.dumps({str(r): f for r, f in zip(args.runs, figs, strict=True)}))
+        return 0
+    width = max(len(label) for label, _ in FIGURES.values())
+    print(f"wrote {out}: {len(figs)} runs side by side")
+    print(" " * width + "".join(f"  {Path(r).name[:14]:>14s}" for r in args.runs))
+    for key, (label, unit) in FIGURES.items():
+        vals = "".join(f"  {'-' if f[key] is None else format(f[key], '.4g'):>14s}" for f in figs)
+        print(f"{label:{width}s}{vals}{'  ' + unit if unit else ''}")
+    return 0
+
+
 def cmd_simulate(args: argparse.Namespace) -> int:
     from runtime.simulate import simulate
 
@@ -455,6 +475,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--accuracy", type=_number(float, above=0),
                    help="the OpenSim referee's integrator accuracy (--backend opensim; default 1e-3, the paper's)")
     p.set_defaults(func=cmd_simulate)
+
+    p = sub.add_parser("compare", help="runs of `netspec simulate` side by side in one self-contained page")
+    p.add_argument("runs", nargs="+", metavar="RUN_DIR", help="run folders (summary.json, trajectories.npz); the first "
+                   "is the one the others are compared with")
+    p.add_argument("-o", "--output", required=True, help="the page to write (.html)")
+    p.add_argument("--json", action="store_true", help="print each run's gait figures as JSON")
+    p.set_defaults(func=cmd_compare)
 
     p = sub.add_parser("optimize", help="CMA-ES over a scenario's parameters (checkpointed every generation)")
     p.add_argument("scenario", help="scenario spec (.yaml) with its measures")
