@@ -140,10 +140,14 @@ def _parameter_table(spec: ScenarioSpec, plant: PlantSpec, circuit: Circuit) -> 
     return ParameterTable(rows)
 
 
-def network_override(network: str | Path | None) -> dict:
-    """The scenario override that swaps its network for ``network`` (a path from the current
-    folder, made absolute: the scenario reads its paths from its own folder); empty without one."""
-    return {"network": str(Path(network).resolve())} if network else {}
+def network_override(network: str | Path | None, plant: str | Path | None = None) -> dict:
+    """The scenario overrides that swap its network for ``network`` and its plant for ``plant``
+    (paths from the current folder, made absolute: the scenario reads its paths from its own
+    folder); empty without either."""
+    out = {"network": str(Path(network).resolve())} if network else {}
+    if plant:
+        out["plant"] = str(Path(plant).resolve())
+    return out
 
 
 def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None) -> Assembly:

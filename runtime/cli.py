@@ -89,6 +89,9 @@ def _check_network_option(args: argparse.Namespace) -> None:
     if getattr(args, "network", None) and not Path(args.network).is_file():
         raise SpecError([Diagnostic("io-error", f"--network: '{args.network}' does not exist", Location("<command line>"),
                                     "a network spec or overlay (e.g. specs/pathologies/hyperreflexia.yaml)")])
+    if getattr(args, "plant", None) and not Path(args.plant).is_file():
+        raise SpecError([Diagnostic("io-error", f"--plant: '{args.plant}' does not exist", Location("<command line>"),
+                                    "a plant spec or plant overlay (e.g. specs/pathologies/plants/plantar_flexor_weakness.yaml)")])
 
 
 def cmd_check(args: argparse.Namespace) -> int:
@@ -105,6 +108,13 @@ def cmd_check(args: argparse.Namespace) -> int:
                 plant = load_plant(path)
                 print(f"{path}: ok (plant: {len(plant.bodies)} bodies, {len(plant.coordinates)} coordinates, "
                       f"{len(plant.muscles)} muscles)")
+                continue
+            if kind == "study":
+                from netspec.study import load_study
+
+                study, _ = load_study(path)
+                print(f"{path}: ok (study: {len(study.variants)} variants x {len(study.params)} parameter sets x "
+                      f"{len(study.modes)} modes)")
                 continue
             if kind == "scenario":
                 from netspec.scenario import load_scenario
@@ -288,6 +298,30 @@ def cmd_compare(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_study(args: argparse.Namespace) -> int:
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as optimize
+    from runtime.executors import EXECUTORS, check_executor
+    from runtime.optimize import print_line
+    from runtime.study import run_study
+
+    try:
+        check_executor(args.executor)
+    except ValueError as exc:
+        raise SpecError([Diagnostic("bad-value", str(exc), Location("<command line>"), EXECUTORS)]) from None
+    try:
+        rows = run_study(args.study, args.out, resume=args.resume, executor=args.executor, workers=args.workers,
+                         display=print_line)
+    except KeyboardInterrupt:
+        print("interrupted; continue with --resume", file=sys.stderr)
+        return 130
+    print(f"wrote {args.out}/results.csv, results.json, compare.html: {len(rows)} runs")
+    for r in rows:
+        state = f"fell at {r['fall_time']:.2f} s" if r["fell"] else "walks"
+        speed = f"{r['speed']:.2f} m/s" if r.get("speed") is not None else "-"
+        print(f"  {r['variant']}/{r['params']}/{r['mode']}: {state}, {speed}")
+    return 0
+
+
 def cmd_simulate(args: argparse.Namespace) -> int:
     from runtime.simulate import simulate
 
@@ -300,7 +334,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     _check_network_option(args)
     options = {k: v for k, v in (("integrator", args.integrator), ("accuracy", args.accuracy)) if v is not None}
     rp = simulate(args.scenario, args.out, args.params, args.duration, args.backend, not args.no_report,
-                  progress if show else None, strict=args.strict, network=args.network, backend_options=options)
+                  progress if show else None, strict=args.strict, network=args.network, backend_options=options,
+                  plant=args.plant)
     if show:
         print("\r" + " " * 60 + "\r", end="", file=sys.stderr)
     _print_diags(rp.warnings)
@@ -333,7 +368,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
         raise SpecError([Diagnostic("bad-value", b, Location("<command line>")) for b in bad])
     settings = Settings(scenario=args.scenario, init=args.init, generations=args.generations, popsize=args.popsize,
                         sigma=args.sigma, seed=args.seed, freeze=list(args.freeze or []), duration=args.duration,
-                        init_std=args.init_std, network=args.network, backend=args.backend,
+                        init_std=args.init_std, network=args.network, plant=args.plant, backend=args.backend,
                         replay_backend=args.replay_backend)
     opt = Optimization(settings, args.out, resume=args.resume)
     st = opt.state
@@ -470,11 +505,24 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--strict", action="store_true", help="a parameter the --params file lacks is an error, not its prior mean")
     p.add_argument("--network", help="run the scenario with this network instead of its own (an overlay, e.g. "
                    "specs/pathologies/hyperreflexia.yaml)")
+    p.add_argument("--plant", help="run the scenario with this plant instead of its own (a plant overlay, e.g. "
+                   "specs/pathologies/plants/plantar_flexor_weakness.yaml)")
     p.add_argument("--integrator", choices=OPENSIM_INTEGRATORS,
                    help="the OpenSim referee's integrator (--backend opensim; default SemiExplicitEuler2, the paper's)")
     p.add_argument("--accuracy", type=_number(float, above=0),
                    help="the OpenSim referee's integrator accuracy (--backend opensim; default 1e-3, the paper's)")
     p.set_defaults(func=cmd_simulate)
+
+    p = sub.add_parser("study", help="variants (overlays, parameter changes) x parameter sets, replayed and/or "
+                       "re-optimized; a results table and a comparison page")
+    p.add_argument("study", help="study spec (.yaml, kind: study)")
+    p.add_argument("--out", required=True, help="output folder (a run folder per variant, parameter set and mode; "
+                   "results.csv, results.json, compare.html)")
+    p.add_argument("--resume", action="store_true", help="continue the study in --out (finished runs are kept)")
+    p.add_argument("--executor", default="process", help="the adaptations' executor: serial, process (default), dask "
+                   "or dask://HOST:PORT")
+    p.add_argument("--workers", type=_number(int, least=1), help="worker processes (default: one per core)")
+    p.set_defaults(func=cmd_study)
 
     p = sub.add_parser("compare", help="runs of `netspec simulate` side by side in one self-contained page")
     p.add_argument("runs", nargs="+", metavar="RUN_DIR", help="run folders (summary.json, trajectories.npz); the first "
@@ -488,6 +536,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, help="results folder (best.par, best.yaml, history.csv, summary.json, plots)")
     p.add_argument("--init", help="start from this parameter file (.par or .yaml; default: the priors' means)")
     p.add_argument("--network", help="optimize the scenario with this network instead of its own (an overlay)")
+    p.add_argument("--plant", help="optimize the scenario with this plant instead of its own (a plant overlay)")
     p.add_argument("--generations", type=_number(int, least=1), default=100, help="stop after this many generations (default 100)")
     p.add_argument("--popsize", type=_number(int, least=2), help="lambda, candidates per generation (default: CMA-ES's 4 + 3 ln n)")
     p.add_argument("--sigma", type=_number(float, above=0), default=1.0, help="initial step, in prior standard deviations (default 1)")

@@ -38,10 +38,12 @@ class Problem:
     duration: float | None = None
     network: str | None = None  # the scenario's network swapped for this one (an absolute path)
     backend: str | None = None  # the plant backend (default: the scenario's plant_backend)
+    plant: str | None = None  # the scenario's plant swapped for this one (an absolute path: a plant overlay)
 
     @property
     def key(self) -> tuple:
-        return (self.scenario, self.network, self.backend, self.duration, self.free, tuple(sorted(self.base.items())))
+        return (self.scenario, self.network, self.plant, self.backend, self.duration, self.free,
+                tuple(sorted(self.base.items())))
 
 
 @dataclass
@@ -68,8 +70,8 @@ def _loop_for(problem: Problem) -> tuple:
         for old in _LOOPS.values():  # one problem per worker at a time
             old[0].close()
         _LOOPS.clear()
-        loop = ClosedLoop(problem.scenario, overrides={"network": problem.network} if problem.network else None,
-                          backend=problem.backend)
+        overrides = {k: v for k, v in (("network", problem.network), ("plant", problem.plant)) if v}
+        loop = ClosedLoop(problem.scenario, overrides=overrides or None, backend=problem.backend)
         table = loop.table.with_values({k: v for k, v in problem.base.items() if not loop.table[k].fixed})
         _LOOPS[key] = (loop, table)
     return _LOOPS[key]

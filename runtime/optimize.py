@@ -54,6 +54,7 @@ class Settings:
     duration: float | None = None
     init_std: bool = False
     network: str | None = None  # another network for the scenario (an overlay: a variant without a copied file)
+    plant: str | None = None  # another plant for the scenario (a plant overlay: weakness, contracture)
     backend: str | None = None  # the plant backend the evaluations run on (default: the scenario's)
     replay_backend: str | None = None  # the best replayed on this backend too at the end, reported beside
 
@@ -101,7 +102,8 @@ class Optimization:
             raise SpecError([Diagnostic("io-error", f"no checkpoint to resume in {self.out}", Location(str(ck)),
                                         "the --out folder of an earlier run")])
         self.settings_scenario = settings.scenario
-        self.loop = ClosedLoop(settings.scenario, overrides=network_override(settings.network), backend=settings.backend)
+        variant = network_override(settings.network, settings.plant)
+        self.loop = ClosedLoop(settings.scenario, overrides=variant, backend=settings.backend)
         if settings.replay_backend is not None:  # an unknown name is refused before any generation runs
             backend_class(settings.replay_backend, Location("<command line>"), "--replay-backend")
         table = self.loop.table
@@ -122,8 +124,8 @@ class Optimization:
         if not self.free:
             raise SpecError([Diagnostic("bad-value", "every parameter is fixed or frozen: nothing to optimize", Location("<command line>"))])
         self.problem = Problem(str(Path(settings.scenario).resolve()), dict(zip(table.names, map(float, table.values()), strict=True)),
-                               tuple(self.free), settings.duration, network_override(settings.network).get("network"),
-                               settings.backend)
+                               tuple(self.free), settings.duration, variant.get("network"), settings.backend,
+                               variant.get("plant"))
         if resume:
             try:
                 with open(ck, "rb") as fh:
@@ -332,7 +334,7 @@ class Optimization:
             from runtime.assembly import network_override
             from runtime.closed_loop import ClosedLoop
 
-            other = ClosedLoop(self.settings_scenario, overrides=network_override(self.settings.network),
+            other = ClosedLoop(self.settings_scenario, overrides=network_override(self.settings.network, self.settings.plant),
                                backend=self.settings.replay_backend)
             try:
                 self.state["replay"] = self._replay(other)

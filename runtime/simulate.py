@@ -36,7 +36,8 @@ class Replay:
 def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = None, duration: float | None = None,
              backend: str | None = None, report: bool = True, progress: Callable[[float, float], None] | None = None,
              strict: bool = False, network: str | Path | None = None,
-             backend_options: dict | None = None) -> Replay:
+             backend_options: dict | None = None, plant: str | Path | None = None,
+             values: dict[str, float] | None = None) -> Replay:
     """Replay ``scenario`` with ``params`` (default: the priors' means) for ``duration`` s (default:
     the scenario's) on ``backend`` (default: the scenario's ``plant_backend``); write the run folder ``out``.
 
@@ -48,7 +49,7 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
     SpecError
         For any mistake in the scenario, its specs or the parameter file (nothing is written).
     """
-    loop = ClosedLoop(scenario, backend=backend, overrides=network_override(network), backend_options=backend_options)
+    loop = ClosedLoop(scenario, backend=backend, overrides=network_override(network, plant), backend_options=backend_options)
     warnings: list[Diagnostic] = []
     filled: list[str] = []
     try:
@@ -69,12 +70,19 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
                                            "summary.json, filled_from_priors; --strict makes this an error)",
                                            Location(pf.where), severity="warning"))
             table = apply(table, pf, strict=True, removed=loop.circuit.removed)
+        if values:  # a variant's parameter changes, after the file
+            unknown = [k for k in values if k not in table.names]
+            if unknown:
+                raise SpecError([Diagnostic("unmatched-parameter", f"no parameter {', '.join(unknown)} in the circuit",
+                                            Location("<command line>"), "names of `netspec compile NETWORK --params`")])
+            table = table.with_values(values)
         duration = duration or loop.spec.duration
         r = loop.run(table, duration, (lambda t: progress(t, duration)) if progress else None)
         g = loop.gait(r)
         simulated = float(r.time[-1] + loop.spec.dt) if len(r.time) else 0.0
         summary = {
             "scenario": str(scenario), "network": str(network) if network else None,
+            "plant": str(plant) if plant else None, "parameter_changes": dict(values or {}),
             "params": None if params is None else str(params), "backend": loop.backend.name,
             "backend_options": dict(backend_options or {}),
             "fell": r.fell, "fall_time": r.fall_time,

@@ -1,0 +1,103 @@
+"""The study language: variants of a scenario (network and plant overlays, parameter changes)
+crossed with parameter sets, each replayed (the acute lesion) or re-optimized from the parameter
+set (the adapted gait)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from pydantic import Field, PrivateAttr
+
+from netspec.errors import Diagnostic, Location, SpecError
+from netspec.models import Strict
+
+#: a variant's or a parameter set's name: a folder name
+FOLDER_NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+
+
+class Variant(Strict):
+    """One condition: the scenario with some of its parts changed."""
+
+    name: str = Field(pattern=FOLDER_NAME, description="the variant's folder in the study's output")
+    description: str | None = None
+    network: str | None = Field(None, description="a network spec or overlay replacing the scenario's (relative to "
+                                "the study file)")
+    plant: str | None = Field(None, description="a plant spec or plant overlay replacing the scenario's (relative to "
+                              "the study file)")
+    parameters: dict[str, float] = Field(default_factory=dict, description="parameter values set after the parameter "
+                                         "file (a lesion of a weight); an adaptation keeps them frozen")
+
+
+class Adaptation(Strict):
+    """How the adapted gait is searched for: CMA-ES from the parameter set, on the variant."""
+
+    generations: int = Field(30, ge=1)
+    popsize: int | None = Field(20, ge=2)
+    sigma: float = Field(0.3, gt=0, description="initial step in prior standard deviations")
+    seed: int = Field(1, ge=0)
+    freeze: list[str] = Field(default_factory=list, description="globs or @groups kept at their start value")
+
+
+class StudySpec(Strict):
+    """Variants crossed with parameter sets, replayed and/or re-optimized."""
+
+    netspec: int = 1
+    kind: Literal["study"] = "study"
+    name: str
+    description: str | None = None
+    scenario: str = Field(description="the scenario every variant changes (relative to this file)")
+    backend: str | None = Field(None, description="plant backend (default: the scenario's plant_backend)")
+    duration: float | None = Field(None, gt=0, description="s per run (default: the scenario's)")
+    params: dict[str, str] = Field(min_length=1, description="named parameter files (relative to this file), the "
+                                   "healthy solutions the variants start from")
+    variants: list[Variant] = Field(min_length=1, description="the first is the one the others are compared with")
+    modes: list[Literal["replay", "adapt"]] = Field(default_factory=lambda: ["replay"], min_length=1,
+                                                    description="replay: the acute lesion; adapt: a re-optimization "
+                                                    "from the parameter set")
+    adapt: Adaptation = Field(default_factory=Adaptation)
+    _positions: object = PrivateAttr(None)
+    _source: str = PrivateAttr("<study>")
+
+    def where(self, *path: str | int) -> Location:
+        loc = self._positions.lookup(tuple(path)) if self._positions is not None else None
+        return loc or Location(self._source)
+
+
+def load_study(path: str | Path) -> tuple[StudySpec, Path]:
+    """Load and validate a study; every file it names must exist (located at its line), names are
+    unique. Returns the spec and its folder.
+
+    Raises
+    ------
+    SpecError
+        Schema errors, missing files and repeated names, each located.
+    """
+    from netspec.loader import load_model
+
+    spec, pos = load_model(path, StudySpec)
+    spec._positions, spec._source = pos, str(path)
+    base = Path(path).resolve().parent
+    diags: list[Diagnostic] = []
+
+    def exists(value: str | None, *key: str | int) -> None:
+        if value is not None and not (base / value).is_file():
+            diags.append(Diagnostic("io-error", f"{'.'.join(map(str, key))}: '{value}' does not exist (relative to the "
+                                    "study's folder)", spec.where(*key), "an existing file"))
+
+    exists(spec.scenario, "scenario")
+    for name, file in spec.params.items():
+        exists(file, "params", name)
+    seen: set[str] = set()
+    for i, v in enumerate(spec.variants):
+        exists(v.network, "variants", i, "network")
+        exists(v.plant, "variants", i, "plant")
+        if v.name in seen:
+            diags.append(Diagnostic("duplicate-name", f"variants[{i}].name {v.name!r} is used twice", spec.where("variants", i, "name"),
+                                    "a name per variant"))
+        seen.add(v.name)
+    if len(set(spec.modes)) != len(spec.modes):
+        diags.append(Diagnostic("bad-value", "modes lists a mode twice", spec.where("modes"), "replay, adapt"))
+    if diags:
+        raise SpecError(diags)
+    return spec, base
