@@ -20,6 +20,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import os
 from collections.abc import Callable
 from pathlib import Path
 
@@ -35,7 +36,7 @@ def _start_par(spec: StudySpec, base: Path, variant: object, params: str, dest: 
     without changes)."""
     from compiler.scone_par import ParRow, format_par, read_params
 
-    src = base / params
+    src = Path(os.path.relpath(base / params))
     if not variant.parameters:
         return src
     pf = read_params(src)
@@ -65,6 +66,11 @@ def run_study(path: str | Path, out: str | Path, resume: bool = False, executor:
     from runtime.simulate import simulate
 
     spec, base = load_study(path)
+
+    def here_rel(value: str) -> str:
+        """A path the study wrote, from the current folder (what the run summaries record)."""
+        return os.path.relpath(base / value)
+
     out = Path(out)
     manifest = out / MANIFEST
     if manifest.exists() and not resume:
@@ -74,10 +80,10 @@ def run_study(path: str | Path, out: str | Path, resume: bool = False, executor:
     atomic_write_text(manifest, json.dumps({"study": str(path), "spec": spec.model_dump()}, indent=2) + "\n")
     say = display or (lambda _line: None)
     rows, folders = [], []
-    scenario = str(base / spec.scenario)
+    scenario = here_rel(spec.scenario)
     for variant in spec.variants:
-        network = str(base / variant.network) if variant.network else None
-        plant = str(base / variant.plant) if variant.plant else None
+        network = here_rel(variant.network) if variant.network else None
+        plant = here_rel(variant.plant) if variant.plant else None
         for pname, pfile in spec.params.items():
             here = out / variant.name / pname
             here.mkdir(parents=True, exist_ok=True)
