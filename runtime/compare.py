@@ -28,6 +28,16 @@ from runtime.report import ANGLES, EMG, NORMS, _fmt, _png
 #: antagonist pairs of the right leg whose co-contraction the table reports
 PAIRS = (("tib_ant", "soleus"), ("tib_ant", "gastroc"), ("vasti", "hamstrings"), ("iliopsoas", "glut_max"))
 COLORS = ("#222222", "#B23A48", "#4C9BE8", "#5DAE6B", "#E8A33D", "#7D6BA8", "#8C564B", "#17BECF")
+#: for more runs than COLORS: matplotlib's tab20, the first run still black
+MANY = ("#222222", "#1f77b4", "#aec7e8", "#ff7f0e", "#ffbb78", "#2ca02c", "#98df8a", "#d62728", "#ff9896", "#9467bd",
+        "#c5b0d5", "#8c564b", "#c49c94", "#e377c2", "#f7b6d2", "#7f7f7f", "#c7c7c7", "#bcbd22", "#dbdb8d", "#17becf",
+        "#9edae5")
+
+
+def _color(i: int, n: int) -> str:
+    """Run ``i`` of ``n``'s colour (distinct for up to 21 runs)."""
+    palette = COLORS if n <= len(COLORS) else MANY
+    return palette[i % len(palette)]
 #: the figures of the table: key -> (label, unit)
 FIGURES = {
     "speed": ("speed", "m/s"), "step_length": ("step length", "m"), "step_duration": ("step duration", "s"),
@@ -204,14 +214,14 @@ def _plots(runs: list[Run]) -> list[tuple[str, str]]:
         ax.fill_between(grid, band["norm_min"], band["norm_max"], color="#cccccc", alpha=0.6, label="Schwartz 2008")
         for i, r in cyc:
             y = sign * np.degrees(r.data["q"][:, list(r.data["coordinates"]).index(coord)])
-            ax.plot(grid, avg(r, y), color=COLORS[i % len(COLORS)], lw=1.8, label=r.name)
+            ax.plot(grid, avg(r, y), color=_color(i, len(runs)), lw=1.8, label=r.name)
         ax.set_title(f"{key.replace('_', ' ')} (deg)")
         ax.set_xlabel("% gait cycle (right)")
     ax = axes[4]
     band = norms["grf_norm_y"]
     ax.fill_between(grid, band["norm_min"], band["norm_max"], color="#cccccc", alpha=0.6)
     for i, r in cyc:
-        ax.plot(grid, avg(r, r.data["grf"][:, 1] / r.weight), color=COLORS[i % len(COLORS)], lw=1.8)
+        ax.plot(grid, avg(r, r.data["grf"][:, 1] / r.weight), color=_color(i, len(runs)), lw=1.8)
     ax.set_title("vertical GRF, right (BW)")
     ax.set_xlabel("% gait cycle (right)")
     axes[0].legend(fontsize=8)
@@ -223,7 +233,7 @@ def _plots(runs: list[Run]) -> list[tuple[str, str]]:
             ax.axvspan(100 * a, 100 * b, color="#5DAE6B", alpha=0.2)
         for i, r in cyc:
             y = r.data["activation"][:, list(r.data["plant_muscles"]).index(f"{m}_r")]
-            ax.plot(grid, avg(r, y), color=COLORS[i % len(COLORS)], lw=1.6)
+            ax.plot(grid, avg(r, y), color=_color(i, len(runs)), lw=1.6)
         ax.set_title(m, fontsize=9)
         ax.set_ylim(0, 1)
     axes[0].set_ylabel("activation (right)")
@@ -236,7 +246,7 @@ def _plots(runs: list[Run]) -> list[tuple[str, str]]:
                 pn = list(r.data["probe_names"])
                 name = f"{m}_r.MN.{kind}"
                 if name in pn:
-                    ax.plot(grid, avg(r, r.data["probes"][:, pn.index(name)]), color=COLORS[i % len(COLORS)], lw=1.4)
+                    ax.plot(grid, avg(r, r.data["probes"][:, pn.index(name)]), color=_color(i, len(runs)), lw=1.4)
             ax.axhline(0, color="k", lw=0.5)
             if row == 0:
                 ax.set_title(m, fontsize=9)
@@ -248,7 +258,7 @@ def _plots(runs: list[Run]) -> list[tuple[str, str]]:
 def compare_html(runs: list[Run]) -> tuple[str, list[dict[str, float | None]]]:
     """The page's HTML and each run's gait figures."""
     figs = [gait_figures(r) for r in runs]
-    head = "".join(f"<th style='color:{COLORS[i % len(COLORS)]}'>{_label(r)}</th>" + ("<th>difference</th>" if i else "")
+    head = "".join(f"<th style='color:{_color(i, len(runs))}'>{_label(r)}</th>" + ("<th>difference</th>" if i else "")
                    for i, r in enumerate(runs))
     rows = []
     for key, (label, unit) in FIGURES.items():

@@ -10,9 +10,10 @@ parameter changes. ``results.csv`` and ``results.json`` have a row per run (its 
 :func:`runtime.compare.gait_figures`, fall, objective), ``compare.html`` shows every run beside
 the first variant's replay of the first parameter set.
 
-A run whose folder holds a finished ``summary.json`` is not run again, and an adaptation resumes
-from its checkpoint (``resume``), so a study is continued in pieces with the same command and
-``--resume``; without it, an output folder that holds a study already is refused.
+A run whose folder holds a ``summary.json`` newer than its parameter file is not run again, and an
+adaptation resumes from its checkpoint, so a study is continued in pieces (or given more
+generations) with the same command and ``--resume``; without it, an output folder that holds a
+study already is refused.
 """
 
 from __future__ import annotations
@@ -102,13 +103,16 @@ def run_study(path: str | Path, out: str | Path, resume: bool = False, executor:
                         if opt.state["generation"] < a.generations:
                             say(f"{variant.name}/{pname}: adapting, generation {opt.state['generation']} of {a.generations}")
                             opt.run(say, executor=executor, workers=workers)
-                        elif opt.state.get("final") is None:
-                            opt.finish()
+                        elif not (opt_dir / "summary.json").exists() or \
+                                json.loads((opt_dir / "summary.json").read_text()).get("final") is None:
+                            opt.finish()  # (the checkpoint is written per generation, the final replay after it)
                     finally:
                         opt.close()
                     params = opt_dir / "best.par"
                 done = folder / "summary.json"
-                if not (done.exists() and json.loads(done.read_text()).get("params") == str(params)):
+                fresh = (done.exists() and json.loads(done.read_text()).get("params") == str(params)
+                         and done.stat().st_mtime_ns >= Path(params).stat().st_mtime_ns)  # not older than its parameters
+                if not fresh:
                     say(f"{variant.name}/{pname}/{mode}: replaying {params}")
                     simulate(scenario, folder, params, spec.duration, spec.backend, report=False, network=network,
                              plant=plant)

@@ -21,4 +21,4 @@ variants:
   - {name: plantarflexor_weakness, plant: ../pathologies/plants/plantar_flexor_weakness.yaml}
   - {name: soleus_contracture, plant: ../pathologies/plants/soleus_contracture.yaml}
 modes: [replay, adapt]
-adapt: {generations: 20, popsize: 20, sigma: 0.3, seed: 1}
+adapt: {generations: 60, popsize: 20, sigma: 0.3, seed: 1}
