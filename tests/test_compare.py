@@ -19,10 +19,10 @@ BEST = ROOT / "results" / "native_stability" / "best.par"
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     """A healthy 5 s walk (the pushes at 3 and 4 s included) and the same solution with hyperreflexia
-    (it falls at 1.46 s), on the compiled backend."""
+    (the lesion on the scenario's own circuit: it falls at 1.39 s), on the compiled backend."""
     out = tmp_path_factory.mktemp("runs")
     healthy, spastic = out / "healthy", out / "hyperreflexia"
-    for folder, extra in ((healthy, []), (spastic, ["--network", str(ROOT / "specs" / "pathologies" / "hyperreflexia.yaml")])):
+    for folder, extra in ((healthy, []), (spastic, ["--network", str(ROOT / "specs" / "pathologies" / "native" / "hyperreflexia.yaml")])):
         assert main(["simulate", str(SCENARIO), "--params", str(BEST), "--out", str(folder), "--duration", "5", "--backend", "compiled",
                      "--no-report", *extra]) == 0
     return healthy, spastic
@@ -59,7 +59,7 @@ def test_compare_writes_one_page_with_the_runs_side_by_side(runs, tmp_path, caps
     assert all(tags.open.get(t, 0) == 0 for t in ("table", "tr", "html", "body", "ul"))
     images = re.findall(r"src='data:image/png;base64,([^']+)'", text)
     assert len(images) == 3 and all(base64.b64decode(b)[:8] == b"\x89PNG\r\n\x1a\n" for b in images)
-    assert "No full gait cycle, so not in the plots: hyperreflexia (fell at 1.4" in text
+    assert "No full gait cycle, so not in the plots: hyperreflexia (fell at 1.3" in text
     assert "differences from healthy" in text and "hyperreflexia.yaml" in text  # the variant is named
 
 
@@ -67,7 +67,7 @@ def test_the_table_prints_the_differences(runs, tmp_path, capsys):
     healthy, spastic = runs
     assert main(["compare", str(healthy), str(spastic), "-o", str(tmp_path / "r.html")]) == 0
     out = capsys.readouterr().out
-    assert "2 runs side by side" in out and re.search(r"fall time\s+-\s+1\.4\d+\s+s", out)
+    assert "2 runs side by side" in out and re.search(r"fall time\s+-\s+1\.3\d+\s+s", out)
 
 
 @pytest.mark.parametrize("case, words", [("missing", "no summary.json here"), ("folder_out", "is a folder")])

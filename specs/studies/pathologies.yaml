@@ -1,5 +1,6 @@
 # The paper's ablations and the common pathologies, acute (a replay) and adapted (a re-optimization
 # from the healthy solution), on the paper's plant with its stability objective (docs/studies.md).
+# The network variants are specs/pathologies/native/: each lesion on the scenario's own circuit.
 #   netspec study specs/studies/pathologies.yaml --out results/studies/pathologies [--resume]
 netspec: 1
 kind: study
@@ -12,12 +13,12 @@ params:
   healthy: ../../results/native_stability/best.par
 variants:
   - {name: healthy}
-  - {name: no_cpg, network: ../pathologies/no_cpg.yaml}
-  - {name: hip_cpg_only, network: ../pathologies/hip_cpg_only.yaml}
-  - {name: hyperreflexia, network: ../pathologies/hyperreflexia.yaml}
-  - {name: hyperreflexia_right, network: ../pathologies/hyperreflexia_right.yaml}
-  - {name: reciprocal_inhibition_loss, network: ../pathologies/reciprocal_inhibition_loss.yaml}
-  - {name: no_renshaw, network: ../pathologies/no_renshaw.yaml}
+  - {name: no_cpg, network: ../pathologies/native/no_cpg.yaml}
+  - {name: hip_cpg_only, network: ../pathologies/native/hip_cpg_only.yaml}
+  - {name: hyperreflexia, network: ../pathologies/native/hyperreflexia.yaml}
+  - {name: hyperreflexia_right, network: ../pathologies/native/hyperreflexia_right.yaml}
+  - {name: reciprocal_inhibition_loss, network: ../pathologies/native/reciprocal_inhibition_loss.yaml}
+  - {name: no_renshaw, network: ../pathologies/native/no_renshaw.yaml}
   - {name: plantarflexor_weakness, plant: ../pathologies/plants/plantar_flexor_weakness.yaml}
   - {name: soleus_contracture, plant: ../pathologies/plants/soleus_contracture.yaml}
 modes: [replay, adapt]
