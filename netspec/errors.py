@@ -56,6 +56,7 @@ CODES: dict[str, str] = {
     "missing-parameter": "warning: the circuit has a parameter that the parameter file lacks",
     "fixed-parameter": "warning: a parameter file sets a parameter the spec fixes; the spec's value is kept",
     "pruned-neuron": "warning: neurons that can never reach a motoneuron were dropped, with their connections",
+    "overlay-scope": "warning: a --network overlay differs from the scenario's own network in more than its patches",
 }
 
 

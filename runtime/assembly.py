@@ -24,7 +24,7 @@ from compiler.params import Parameter, ParameterTable
 from compiler.plant.gait import GaitMachine, gait_machine
 from compiler.plant.signals import PlantSignals, network_inputs
 from compiler.plant.step import LoweredPlant, default_pins, lower_plant
-from netspec.errors import SpecError
+from netspec.errors import Diagnostic, Location, SpecError
 from netspec.plant import PlantSpec, load_plant
 from netspec.priors import Prior
 from netspec.scenario import (
@@ -148,6 +148,29 @@ def network_override(network: str | Path | None, plant: str | Path | None = None
     if plant:
         out["plant"] = str(Path(plant).resolve())
     return out
+
+
+def overlay_scope(scenario: str | Path, network: str | Path | None) -> Diagnostic | None:
+    """A warning when the network ``network`` (a ``--network`` overlay) differs from the
+    scenario's own network in more than its patches: an overlay written for another circuit
+    (``specs/pathologies/*.yaml`` extend the paper's circuit as written, ``native/*.yaml`` the
+    circuit as its fork runs it) changes the gait machine or the phase reset too, and the variant
+    then differs from its healthy gait by more than the lesion. ``None`` when it does not."""
+    if not network:
+        return None
+    from netspec.loader import load_spec
+
+    spec, base = load_scenario(scenario)
+    own = load_spec(scenario_file(spec, base, "network")).spec.model_dump()
+    other = load_spec(network).spec.model_dump()
+    skip = {"name", "description", "patches", "extends", "netspec", "kind"}
+    keys = sorted(k for k in set(own) | set(other) if k not in skip and own.get(k) != other.get(k))
+    if not keys:
+        return None
+    return Diagnostic("overlay-scope", f"{network} differs from the scenario's network ({spec.network}) in "
+                      f"{', '.join(keys)}, not only in its patches: the variant changes more than the lesion",
+                      Location(str(network)), "an overlay that extends the scenario's own network (for the "
+                      "dirusso2023_native* scenarios: specs/pathologies/native/)", severity="warning")
 
 
 def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None) -> Assembly:

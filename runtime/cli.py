@@ -370,7 +370,12 @@ def cmd_optimize(args: argparse.Namespace) -> int:
                         sigma=args.sigma, seed=args.seed, freeze=list(args.freeze or []), duration=args.duration,
                         init_std=args.init_std, network=args.network, plant=args.plant, backend=args.backend,
                         replay_backend=args.replay_backend)
+    from runtime.assembly import overlay_scope
+
     opt = Optimization(settings, args.out, resume=args.resume)
+    scope = overlay_scope(args.scenario, args.network)
+    if scope is not None:
+        _print_diags([scope])
     st = opt.state
     print(f"{'resuming' if args.resume else 'starting'} {args.out}: {len(opt.free)} of {len(opt.table)} parameters free, "
           f"population {st['es'].popsize}, generation {st['generation']} of {settings.generations}", file=sys.stderr)

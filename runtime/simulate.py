@@ -16,7 +16,7 @@ from pathlib import Path
 from compiler.scone_par import apply, match, read_params
 from netspec.errors import Diagnostic, Location, SpecError
 from netspec.fileio import atomic_write_bytes, atomic_write_text
-from runtime.assembly import network_override
+from runtime.assembly import network_override, overlay_scope
 from runtime.closed_loop import ClosedLoop
 from runtime.recorder import TRAJECTORY_FILE, RunResult, npz_bytes, trajectory_arrays
 
@@ -50,6 +50,7 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
         For any mistake in the scenario, its specs or the parameter file (nothing is written).
     """
     loop = ClosedLoop(scenario, backend=backend, overrides=network_override(network, plant), backend_options=backend_options)
+    scope = overlay_scope(scenario, network)
     warnings: list[Diagnostic] = []
     filled: list[str] = []
     try:
@@ -70,6 +71,8 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
                                            "summary.json, filled_from_priors; --strict makes this an error)",
                                            Location(pf.where), severity="warning"))
             table = apply(table, pf, strict=True, removed=loop.circuit.removed)
+        if scope is not None:
+            warnings.append(scope)
         if values:  # a variant's parameter changes, after the file
             unknown = [k for k in values if k not in table.names]
             if unknown:
@@ -92,7 +95,7 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
             "heel_strikes": g.heel_strikes, "wall_time": r.wall_time,
             "realtime_factor": simulated / r.wall_time if r.wall_time else None,
             "build_seconds": r.info["build_seconds"], "compiler_backend": r.info["backend"],
-            "filled_from_priors": filled,
+            "filled_from_priors": filled, "warnings": [d.format() for d in warnings],
         }
         if loop.spec.measures:
             summary["measures"] = loop.score(r, duration).as_dict()

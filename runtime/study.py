@@ -62,6 +62,7 @@ def run_study(path: str | Path, out: str | Path, resume: bool = False, executor:
         For any mistake in the study, its scenario, overlays or parameter files (located), or an
         output folder that holds another study without ``resume``.
     """
+    from runtime.assembly import overlay_scope
     from runtime.compare import FIGURES, compare_html, gait_figures, load_run
     from runtime.optimize import Optimization, Settings
     from runtime.simulate import simulate
@@ -85,6 +86,9 @@ def run_study(path: str | Path, out: str | Path, resume: bool = False, executor:
     for variant in spec.variants:
         network = here_rel(variant.network) if variant.network else None
         plant = here_rel(variant.plant) if variant.plant else None
+        scope = overlay_scope(scenario, network)
+        if scope is not None:
+            say(scope.format())
         for pname, pfile in spec.params.items():
             here = out / variant.name / pname
             here.mkdir(parents=True, exist_ok=True)

@@ -76,3 +76,18 @@ def test_study_errors_are_located_with_exit_code_2(tmp_path, capsys, body, words
 
 def test_the_bundled_study_checks():
     assert main(["check", str(SPECS / "studies" / "pathologies.yaml")]) == 0
+
+
+@pytest.mark.parametrize("overlay, warned", [("hyperreflexia.yaml", True), ("native/hyperreflexia.yaml", False)])
+def test_an_overlay_for_another_circuit_is_a_warning(tmp_path, capsys, overlay, warned):
+    """The paper's-circuit overlays on a native scenario change its gait machine and phase reset
+    too: said on standard error and in summary.json; the native overlay changes only the lesion."""
+    out = tmp_path / "run"
+    assert main(["simulate", str(SPECS / "scenarios" / "dirusso2023_native_stability.yaml"), "--params",
+                 str(ROOT / "results" / "native_stability" / "best.par"), "--out", str(out), "--duration", "0.05",
+                 "--no-report", "--network", str(SPECS / "pathologies" / overlay)]) == 0
+    err = capsys.readouterr().err
+    summary = json.loads((out / "summary.json").read_text())
+    assert ("warning[overlay-scope]" in err) is warned and bool(summary["warnings"]) is warned
+    if warned:
+        assert "in cpg, gait, not only in its patches" in err and "specs/pathologies/native/" in err
