@@ -191,7 +191,7 @@ class ScenarioSpec(Strict):
                                "closed loop in one generated C function) or opensim (the referee)")
     muscle_forces: Literal["held", "substep"] = Field(
         "held", description="held: the muscles step once per control step and their forces are held over the plant "
-        "substeps (what every result optimized before 2026-12-16 used); substep: the muscles step with the skeleton at "
+        "substeps (what every committed result was optimized with); substep: the muscles step with the skeleton at "
         "every plant substep (geometry, fibers and forces recomputed each; muscle_substeps shared equally among them), "
         "under the network's excitation held over the control step, as OpenSim integrates them")
     fall_height: float = Field(0.85, gt=0, lt=1, description="a fall: COM height below this fraction of its start")
