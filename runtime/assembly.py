@@ -23,7 +23,7 @@ from compiler.lower import LoweredNetwork, lower
 from compiler.params import Parameter, ParameterTable
 from compiler.plant.gait import GaitMachine, gait_machine
 from compiler.plant.signals import PlantSignals, network_inputs
-from compiler.plant.step import LoweredPlant, default_pins, lower_plant
+from compiler.plant.step import LoweredPlant, default_pins, lower_plant_stepped
 from netspec.errors import Diagnostic, Location, SpecError
 from netspec.plant import PlantSpec, load_plant
 from netspec.priors import Prior
@@ -195,11 +195,8 @@ def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None
     with named_by(spec, "network"):
         circuit = compile_spec(scenario_file(spec, base, "network"))
     network = lower(circuit, spec.dt)
-    # held forces: the muscles step over the control step; substep: over each plant substep, with their share
-    coupled = spec.muscle_forces == "substep"
-    lp = lower_plant(plant, spec.dt / spec.plant_substeps if coupled else spec.dt,
-                     spec.muscle_substeps // spec.plant_substeps if coupled else spec.muscle_substeps,
-                     default_pins(plant) if spec.custom_joints == "pinned" else {}, spec.muscle_scheme)
+    lp = lower_plant_stepped(plant, spec.dt, spec.muscle_substeps, spec.plant_substeps, spec.muscle_forces,
+                             default_pins(plant) if spec.custom_joints == "pinned" else {}, spec.muscle_scheme)
     lay = network.layout
     bad = check_driven_muscles(spec, plant, list(lay.muscles))
     if bad:

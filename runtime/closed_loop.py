@@ -38,6 +38,13 @@ from runtime.recorder import Recorder, RunResult
 __all__ = ["ClosedLoop", "RunResult"]
 
 
+def pushing(pz: object, t: float | np.ndarray) -> bool | np.ndarray:
+    """Whether the perturbation ``pz`` is on at time ``t`` (s; or at each of an array of times):
+    from its start for its duration, repeated every interval if it has one."""
+    phase = t - pz.start
+    return (phase >= 0) & ((np.remainder(phase, pz.interval) if pz.interval else phase) < pz.duration)
+
+
 def check_backend_options(make: type, options: Mapping[str, object] | None) -> None:
     """Options a backend's constructor does not take are an error that names the backends that do."""
     if not options:
@@ -116,8 +123,7 @@ class ClosedLoop:
             if pushes:
                 force[:] = 0.0
                 for pz, row in zip(pushes, rows, strict=True):
-                    phase = t - pz.start
-                    if phase >= 0 and (phase % pz.interval if pz.interval else phase) < pz.duration:
+                    if pushing(pz, t):
                         force[row] += pz.force[:2]
             if spec.sensor_noise:
                 noise[:] = rng.normal(0.0, spec.sensor_noise, len(noise))
@@ -164,9 +170,7 @@ class ClosedLoop:
             force = be.block_force
             force[:] = 0.0
             for pz, row in zip(spec.perturbations, rows_at, strict=True):
-                phase = t - pz.start
-                on = (phase >= 0) & ((np.remainder(phase, pz.interval) if pz.interval else phase) < pz.duration)
-                force[on, 2 * row:2 * row + 2] += pz.force[:2]
+                force[pushing(pz, t), 2 * row:2 * row + 2] += pz.force[:2]
             if spec.sensor_noise:
                 be.block_noise[:] = rng.normal(0.0, spec.sensor_noise, be.block_noise.shape)
             rows = be.run_block()

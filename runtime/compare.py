@@ -23,7 +23,7 @@ import numpy as np
 from netspec.errors import Diagnostic, Location, SpecError
 from netspec.fileio import atomic_write_text
 from runtime.recorder import load_trajectory
-from runtime.report import ANGLES, EMG, NORMS, _fmt, _png
+from runtime.report import ANGLES, EMG, NORMS, _fmt, _png, average_over
 
 #: antagonist pairs of the right leg whose co-contraction the table reports
 PAIRS = (("tib_ant", "soleus"), ("tib_ant", "gastroc"), ("vasti", "hamstrings"), ("iliopsoas", "glut_max"))
@@ -115,14 +115,9 @@ def _cycles(run: Run, side: str = "right") -> list[tuple[float, float]]:
     return [(a, b) for a, b in zip(s[1:-1], s[2:], strict=False) if b - a >= MIN_STRIDE]
 
 
-def _average(run: Run, y: np.ndarray, n: int = 51) -> np.ndarray:
-    """``y`` averaged over the right leg's cycles, on ``n`` points of 0..100 %."""
-    t, grid = run.data["time"], np.linspace(0, 1, n)
-    rows = []
-    for a, b in _cycles(run):
-        m = (t >= a) & (t <= b)
-        rows.append(np.interp(a + grid * (b - a), t[m], y[m]))
-    return np.mean(rows, axis=0)
+def _average(run: Run, y: np.ndarray) -> np.ndarray:
+    """``y`` averaged over the right leg's cycles, on 51 points of 0..100 %."""
+    return average_over(run.data["time"], y, _cycles(run))
 
 
 def _swing_knee(run: Run, side: str) -> float | None:

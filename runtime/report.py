@@ -36,7 +36,12 @@ def _png(fig) -> str:  # noqa: ANN001 - a matplotlib figure
 
 def cycle_average(t: np.ndarray, y: np.ndarray, strikes: list[float], n: int = 51) -> np.ndarray | None:
     """Mean of ``y`` over gait cycles (first dropped), resampled to ``n`` points of 0..100 %."""
-    cycles = list(zip(strikes[1:-1], strikes[2:], strict=False))
+    return average_over(t, y, list(zip(strikes[1:-1], strikes[2:], strict=False)), n)
+
+
+def average_over(t: np.ndarray, y: np.ndarray, cycles: list[tuple[float, float]], n: int = 51) -> np.ndarray | None:
+    """Mean of ``y`` (one column or several) over the ``cycles`` (start, end), each resampled to
+    ``n`` points of 0..100 %; ``None`` without cycles."""
     if not cycles:
         return None
     grid = np.linspace(0, 1, n)

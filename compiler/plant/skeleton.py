@@ -96,14 +96,3 @@ def integrate(lp: LoweredPlant, dt: float, substeps: int, coupled: bool, q: ca.M
                 q, qd = follow(q, qd, tau_held)
     return q, qd, ms
 
-
-def skeleton_step(plant: PlantSpec, pins: dict[str, Pin], dt: float, substeps: int) -> ca.Function:
-    """``skeleton_step(q, qdot, tau_held) -> (q_next, qdot_next)``: ``substeps`` substeps of
-    ``dt / substeps`` with the contact and limits recomputed each and ``tau_held`` held."""
-    sub = skeleton_substep(plant, pins, dt / substeps)
-    n = len(plant.coordinates)
-    q0, qd0, held = ca.MX.sym("q", n), ca.MX.sym("qdot", n), ca.MX.sym("tau_held", n)
-    q, qd = q0, qd0
-    for _ in range(substeps):
-        q, qd = sub(q, qd, held)
-    return ca.Function("skeleton_step", [q0, qd0, held], [q, qd], ["q", "qdot", "tau_held"], ["q_next", "qdot_next"])

@@ -134,6 +134,25 @@ def lower_plant(plant: PlantSpec, dt: float = 0.001, substeps: int = 1, pins: di
     return LoweredPlant(plant, dt, pins, step, mismatch, tuple(names), tuple(muscles))
 
 
+def lower_plant_stepped(plant: PlantSpec, dt: float, muscle_substeps: int, plant_substeps: int, muscle_forces: str,
+                        pins: dict[str, Pin] | None = None, scheme: str = "trapezoidal") -> LoweredPlant:
+    """:func:`lower_plant` for a control step ``dt`` taken in ``plant_substeps`` skeleton substeps:
+    with ``muscle_forces`` ``held`` the muscles step over ``dt`` (``muscle_substeps`` steps), with
+    ``substep`` over each skeleton substep (an equal share of the muscle steps each).
+
+    Raises
+    ------
+    ValueError
+        With ``substep``, when ``muscle_substeps`` is not a multiple of ``plant_substeps`` (a
+        scenario reports it located: :func:`netspec.scenario.check_step_settings`).
+    """
+    if muscle_forces == "substep":
+        if muscle_substeps % plant_substeps:
+            raise ValueError(f"{muscle_substeps} muscle substeps cannot be shared among {plant_substeps} plant substeps")
+        return lower_plant(plant, dt / plant_substeps, muscle_substeps // plant_substeps, pins, scheme)
+    return lower_plant(plant, dt, muscle_substeps, pins, scheme)
+
+
 def fiber_share(th: Thelen, a: ca.SX, lce: ca.SX, lmt: ca.SX, vmt: ca.SX) -> ca.SX:
     """The fiber's share of the MTU lengthening speed ``vmt`` (m/s), as Thelen2003Muscle's initial
     equilibrium estimates it: tendon and fiber (along the tendon) as springs in series, the

@@ -39,14 +39,12 @@ STEP_OUTPUTS = tuple(k for k in OUTPUTS if k not in ("tau", "tau_held", "tau_pus
 
 def compiled_step_function(asm: Assembly) -> tuple[ca.Function, ca.Function, ca.Function]:
     """``(compiled_step, plant_sense, sensor_channels)`` for an assembly: ``compiled_step(INPUTS)
-    -> STEP_OUTPUTS``, an MX function that calls the fused step (as SX: only what its outputs
-    need) and then the skeleton's substeps (:func:`compiler.plant.skeleton.integrate`)."""
+    -> STEP_OUTPUTS``, an MX function that calls the fused step (its own C function) and then the
+    skeleton's substeps (:func:`compiler.plant.skeleton.integrate`)."""
     fused = closed_loop_function(asm)
-    sx_in = [ca.SX.sym(k, fused.step.size_in(i)) for i, k in enumerate(INPUTS)]
-    core = ca.Function("compiled_core", sx_in, fused.step(*sx_in), list(INPUTS), list(OUTPUTS))
     spec = asm.spec
     mx_in = [ca.MX.sym(k, fused.step.size_in(i)) for i, k in enumerate(INPUTS)]
-    res = dict(zip(OUTPUTS, core(*mx_in), strict=True))
+    res = dict(zip(OUTPUTS, fused.step(*mx_in), strict=True))
     res["q_next"], res["qdot_next"], res["muscles_next"] = integrate(
         asm.lowered_plant, spec.dt, spec.plant_substeps, spec.muscle_forces == "substep", mx_in[0], mx_in[1], res["tau"],
         res["muscles_next"], res["plant_excitation"], res["tau_push"], res["tau_held"])
@@ -65,6 +63,19 @@ def open_loop_function(lp: LoweredPlant, dt: float, plant_substeps: int, coupled
                        ["q_next", "qdot_next", "muscles_next"])
 
 
+class Placement:
+    """Puts a state into the compiled skeleton's arrays with the locked coordinates at their value
+    and at rest, as PyBullet's welds hold them."""
+
+    def __init__(self, plant: PlantSpec) -> None:
+        self.locked = np.array([c.locked for c in plant.coordinates.values()])
+        self.defaults = np.array([c.default for c in plant.coordinates.values()])
+
+    def __call__(self, q: np.ndarray, qdot: np.ndarray, q_out: np.ndarray, qdot_out: np.ndarray) -> None:
+        q_out[:] = np.where(self.locked, self.defaults, q)
+        qdot_out[:] = np.where(self.locked, 0.0, qdot)
+
+
 class CompiledPlantSimulator:
     """The plant alone on the compiled skeleton, open loop (the compiled twin of
     :class:`runtime.backends.pybullet.PlantSimulator`): set :attr:`excitation`, call :meth:`step`."""
@@ -73,29 +84,23 @@ class CompiledPlantSimulator:
                  plant_substeps: int = 1, scheme: str = "trapezoidal", pins: dict[str, Pin] | None = None,
                  muscle_forces: str = "held") -> None:
         from compiler.build import compile_functions
-        from compiler.plant.step import lower_plant
+        from compiler.plant.step import lower_plant_stepped
 
         self.plant = plant
-        coupled = muscle_forces == "substep"
-        if coupled and substeps % plant_substeps:
-            raise ValueError(f"{substeps} muscle substeps cannot be shared among {plant_substeps} plant substeps")
-        self.lowered = lower_plant(plant, dt / plant_substeps if coupled else dt,
-                                   substeps // plant_substeps if coupled else substeps, pins, scheme)
-        funcs, self.build_info = compile_functions([open_loop_function(self.lowered, dt, plant_substeps, coupled)],
-                                                   cache=cache)
+        self.lowered = lower_plant_stepped(plant, dt, substeps, plant_substeps, muscle_forces, pins, scheme)
+        funcs, self.build_info = compile_functions(
+            [open_loop_function(self.lowered, dt, plant_substeps, muscle_forces == "substep")], cache=cache)
         n, nm = len(self.lowered.coordinates), len(self.lowered.muscles)
         self.q, self.qdot, self.muscles, self.excitation = np.zeros(n), np.zeros(n), np.zeros(2 * nm), np.zeros(nm)
         self._next = (np.zeros(n), np.zeros(n), np.zeros(2 * nm))
-        self._locked = np.array([c.locked for c in plant.coordinates.values()])
+        self._place = Placement(plant)
         self._buf, self._trigger = bind(funcs["plant_open_loop"], (self.q, self.qdot, self.muscles, self.excitation),
                                         self._next)
 
     def reset(self, q: np.ndarray, qdot: np.ndarray, activation: float | np.ndarray = 0.01,
               fiber_lengths: np.ndarray | None = None) -> None:
         """Set the skeleton's state and the muscles' (fibers at equilibrium unless given)."""
-        defaults = np.array([c.default for c in self.plant.coordinates.values()])
-        self.q[:] = np.where(self._locked, defaults, q)
-        self.qdot[:] = np.where(self._locked, 0.0, qdot)
+        self._place(q, qdot, self.q, self.qdot)
         lce = self.lowered.equilibrium(self.q, activation) if fiber_lengths is None else np.asarray(fiber_lengths)
         self.muscles[0::2] = activation
         self.muscles[1::2] = lce
@@ -128,8 +133,8 @@ def block_function(step: ca.Function, steps: int, neurons: int) -> ca.Function:
     is: :meth:`CompiledBackend.finite`) and the sum of the network's state at the start
     (:meth:`CompiledBackend.network_finite` there)."""
     sym = {k: ca.MX.sym(k, step.size_in(i)) for i, k in enumerate(INPUTS)}
-    force = ca.MX.sym("perturbation", step.size_in(6)[0], steps)
-    noise = ca.MX.sym("noise", step.size_in(7)[0], steps)
+    force = ca.MX.sym("perturbation", step.size1_in("perturbation"), steps)
+    noise = ca.MX.sym("noise", step.size1_in("noise"), steps)
     q, qd, x, ms, prev = (sym[k] for k in ("q", "qdot", "x", "muscles", "stance_prev"))
     rec: dict[str, list] = {k: [] for k in BLOCK_RECORDS}
     for k in range(steps):
@@ -168,8 +173,7 @@ class CompiledBackend(FusedBackend):
         self.step_fn, self.init_fn, self.block_fn = funcs["compiled_step"], funcs["network_init"], funcs["compiled_block"]
         lay, n, nm = asm.layout, len(asm.coordinates), len(asm.lowered_plant.muscles)
         self.q, self.qdot = np.zeros(n), np.zeros(n)
-        self._locked = np.array([c.locked for c in asm.plant.coordinates.values()])
-        self._defaults = np.array([c.default for c in asm.plant.coordinates.values()])
+        self._placement = Placement(asm.plant)
         a = self.a = {
             "x": np.zeros(lay.n_x), "muscles": np.zeros(2 * nm), "prev": np.zeros(len(asm.sides)),
             "p": np.zeros(len(lay.parameters)), "x_next": np.zeros(lay.n_x), "muscles_next": np.zeros(2 * nm),
@@ -190,18 +194,13 @@ class CompiledBackend(FusedBackend):
         self.block_noise = np.zeros((K, self.noise.size))
         self.block_end = {k: np.zeros_like(v) for k, v in (("q", self.q), ("qdot", self.qdot), ("x", a["x"]),
                                                             ("muscles", a["muscles"]), ("prev", a["prev"]))}
-        widths = {"q": n, "qdot": n, "muscles": 2 * nm, "neurons": len(lay.neurons), "stance": len(asm.sides),
-                  "excitation": nm, "probes": 3 * len(lay.motors), "grf": 4, "com": 2, "com_velocity": 2,
-                  "next_sum": 1, "x_sum": 1}
-        self.block_rows = {k: np.zeros((K, widths[k])) for k in BLOCK_RECORDS}
+        self.block_rows = {k: np.zeros((K, self.block_fn.size1_out(f"{k}_rows"))) for k in BLOCK_RECORDS}
         self._bbuf, self._btrigger = bind(
             self.block_fn, (self.q, self.qdot, a["x"], a["muscles"], a["prev"], a["p"], self.block_force, self.block_noise),
             [self.block_end[k] for k in ("q", "qdot", "x", "muscles", "prev")] + [self.block_rows[k] for k in BLOCK_RECORDS])
 
     def _place(self, q0: np.ndarray, u0: np.ndarray) -> None:
-        # locked coordinates at their value and at rest, as PyBullet's welds hold them
-        self.q[:] = np.where(self._locked, self._defaults, q0)
-        self.qdot[:] = np.where(self._locked, 0.0, u0)
+        self._placement(q0, u0, self.q, self.qdot)
 
     def observe(self) -> None:
         self._trigger()

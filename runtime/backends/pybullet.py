@@ -273,15 +273,12 @@ class PlantSimulator:
                  plant_substeps: int = 1, scheme: str = "trapezoidal", pins: dict[str, Pin] | None = None,
                  muscle_forces: str = "held") -> None:
         from compiler.build import compile_functions
-        from compiler.plant.step import lower_plant, pinned_forces_function
+        from compiler.plant.step import lower_plant_stepped, pinned_forces_function
 
         self.plant = plant
         self.plant_substeps = plant_substeps
         self.coupled = muscle_forces == "substep"  # the muscles step with each skeleton substep
-        if self.coupled and substeps % plant_substeps:
-            raise ValueError(f"{substeps} muscle substeps cannot be shared among {plant_substeps} plant substeps")
-        self.lowered = lower_plant(plant, dt / plant_substeps if self.coupled else dt,
-                                   substeps // plant_substeps if self.coupled else substeps, pins, scheme)
+        self.lowered = lower_plant_stepped(plant, dt, substeps, plant_substeps, muscle_forces, pins, scheme)
         funcs, self.build_info = compile_functions([self.lowered.step, pinned_forces_function(plant, self.lowered.pins)], cache=cache)
         self.bullet = BulletPlant(plant, dt / plant_substeps, self.lowered.pins, plant_substeps)
         n, nm = len(self.lowered.coordinates), len(self.lowered.muscles)
