@@ -101,3 +101,114 @@ def load_study(path: str | Path) -> tuple[StudySpec, Path]:
     if diags:
         raise SpecError(diags)
     return spec, base
+
+
+# ---------------------------------------------------------------- speed sweeps
+
+
+class Condition(Strict):
+    """One configuration of the controller in a sweep: which parameters stay at the base solution."""
+
+    name: str = Field(pattern=FOLDER_NAME, description="the condition's folder in the sweep's output")
+    description: str | None = None
+    freeze: list[str] = Field(default_factory=list, description="globs over parameter names or @groups (@reflex, @cpg, "
+                              "@balance, @gait, @scenario) kept at the base solution's values; none: full control")
+
+
+class Search(Strict):
+    """The CMA-ES search run for every target of every condition."""
+
+    generations: int = Field(50, ge=1)
+    popsize: int | None = Field(20, ge=2)
+    sigma: float = Field(0.3, gt=0, description="initial step in prior standard deviations")
+    seed: int = Field(1, ge=0)
+
+
+class Range(Strict):
+    """A published range of a gait figure: [min, max]."""
+
+    speed: list[float] | None = Field(None, min_length=2, max_length=2, description="m/s")
+    step_length: list[float] | None = Field(None, min_length=2, max_length=2, description="m")
+    step_duration: list[float] | None = Field(None, min_length=2, max_length=2, description="s")
+
+
+class SweepSpec(Strict):
+    """Target speeds crossed with controller conditions, each an optimization continued from the
+    nearest target already solved (``netspec sweep``)."""
+
+    netspec: int = 1
+    kind: Literal["sweep"] = "sweep"
+    name: str
+    description: str | None = None
+    scenario: str = Field(description="the scenario optimized (relative to this file); its gait measures' window is "
+                          "moved to each target")
+    replay_scenario: str | None = Field(None, description="the scenario of the fresh replay each table row is measured "
+                                        "on (default: scenario), e.g. without the pushes and noise")
+    backend: str | None = Field(None, description="plant backend of the optimizations (default: the scenario's)")
+    replay_backend: str | None = Field(None, description="plant backend of the replays (default: backend)")
+    base: str = Field(description="the solution every condition starts from and freezes its parameters at (relative "
+                      "to this file)")
+    base_speed: float = Field(gt=0, description="m/s: the base solution's speed, where the continuation starts")
+    targets: list[float] = Field(min_length=1, description="target speeds in m/s")
+    window: float = Field(0.05, gt=0, description="m/s: each target's gait window is [target - window, target + window]")
+    duration: float | None = Field(None, gt=0, description="s per evaluation and replay (default: the scenarios')")
+    conditions: list[Condition] = Field(min_length=1)
+    search: Search = Field(default_factory=Search)
+    reference: dict[str, Range] = Field(default_factory=dict, description="published ranges per condition name, shown "
+                                        "beside the sweep's (e.g. the paper's Table 2)")
+    _positions: object = PrivateAttr(None)
+    _source: str = PrivateAttr("<sweep>")
+
+    def where(self, *path: str | int) -> Location:
+        loc = self._positions.lookup(tuple(path)) if self._positions is not None else None
+        return loc or Location(self._source)
+
+
+def load_sweep(path: str | Path) -> tuple[SweepSpec, Path]:
+    """Load and validate a sweep; every file it names must exist, names and targets are unique,
+    every window is a speed window and every reference names a condition (each error located).
+
+    Raises
+    ------
+    SpecError
+        Schema errors, missing files, repeated names or targets, windows below zero, references
+        to no condition.
+    """
+    from netspec.loader import load_model
+
+    spec, pos = load_model(path, SweepSpec)
+    spec._positions, spec._source = pos, str(path)
+    base = Path(path).resolve().parent
+    diags: list[Diagnostic] = []
+    for key in ("scenario", "replay_scenario", "base"):
+        value = getattr(spec, key)
+        if value is not None and not (base / value).is_file():
+            diags.append(Diagnostic("io-error", f"{key}: '{value}' does not exist (relative to the sweep's folder)",
+                                    spec.where(key), "an existing file"))
+    seen: set[str] = set()
+    for i, c in enumerate(spec.conditions):
+        if c.name in seen:
+            diags.append(Diagnostic("duplicate-name", f"conditions[{i}].name {c.name!r} is used twice",
+                                    spec.where("conditions", i, "name"), "a name per condition"))
+        seen.add(c.name)
+    targets: set[str] = set()
+    for i, t in enumerate(spec.targets):
+        if t - spec.window < 0 or t <= 0:
+            diags.append(Diagnostic("bad-value", f"targets[{i}] {t:g}: the window [{t - spec.window:g}, {t + spec.window:g}] "
+                                    "reaches below 0 m/s", spec.where("targets", i), f"targets of at least window ({spec.window:g})"))
+        if target_name(t) in targets:
+            diags.append(Diagnostic("duplicate-name", f"targets[{i}] {t:g} is listed twice", spec.where("targets", i),
+                                    "each target once"))
+        targets.add(target_name(t))
+    for name in spec.reference:
+        if name not in seen:
+            diags.append(Diagnostic("unknown-name", f"reference.{name}: no condition of that name",
+                                    spec.where("reference", name), ", ".join(sorted(seen))))
+    if diags:
+        raise SpecError(diags)
+    return spec, base
+
+
+def target_name(speed: float) -> str:
+    """A target's folder name: its speed to the centimetre per second (``0.30``)."""
+    return f"{speed:.2f}"

@@ -9,7 +9,8 @@ compiles what it needs from it.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -140,14 +141,46 @@ def _parameter_table(spec: ScenarioSpec, plant: PlantSpec, circuit: Circuit) -> 
     return ParameterTable(rows)
 
 
-def network_override(network: str | Path | None, plant: str | Path | None = None) -> dict:
+#: the pseudo-override that sets the gait measures' speed window (see :func:`assemble`)
+SPEED_WINDOW = "speed_window"
+
+
+def network_override(network: str | Path | None, plant: str | Path | None = None,
+                     speed: Sequence[float] | None = None) -> dict:
     """The scenario overrides that swap its network for ``network`` and its plant for ``plant``
     (paths from the current folder, made absolute: the scenario reads its paths from its own
-    folder); empty without either."""
+    folder) and set its gait measures' window to ``speed`` (min, max in m/s: a target speed);
+    empty without any."""
     out = {"network": str(Path(network).resolve())} if network else {}
     if plant:
         out["plant"] = str(Path(plant).resolve())
+    if speed is not None:
+        out[SPEED_WINDOW] = [float(v) for v in speed]
     return out
+
+
+def with_speed_window(spec: ScenarioSpec, window: Sequence[float], where: str = "--speed") -> ScenarioSpec:
+    """``spec`` with every gait measure's ``min_velocity`` and ``max_velocity`` set to ``window``
+    (how a target speed is asked for: the paper's speed study moves this window).
+
+    Raises
+    ------
+    SpecError
+        ``bad-value`` for a window that is not two speeds with min <= max, ``missing-key`` for a
+        scenario without a gait measure (the window would change nothing).
+    """
+    lo, hi = (float(v) for v in window) if len(window) == 2 else (math.nan, math.nan)
+    if not (0 <= lo <= hi and math.isfinite(hi)):
+        raise SpecError([Diagnostic("bad-value", f"{where} {list(window)} is not a speed window", Location("<command line>"),
+                                    "two speeds in m/s, min <= max, e.g. --speed 0.45 0.55")])
+    gait = [i for i, m in enumerate(spec.measures) if m.kind == "gait"]
+    if not gait:
+        raise SpecError([Diagnostic("missing-key", f"{where}: the scenario has no gait measure whose speed window could "
+                                    "be set", spec.where("measures"), "a scenario with a `kind: gait` measure")])
+    measures = [m.model_dump() for m in spec.measures]
+    for i in gait:
+        measures[i].update(min_velocity=lo, max_velocity=hi)
+    return spec.replace({"measures": measures})
 
 
 def overlay_scope(scenario: str | Path, network: str | Path | None) -> Diagnostic | None:
@@ -175,7 +208,9 @@ def overlay_scope(scenario: str | Path, network: str | Path | None) -> Diagnosti
 
 def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None) -> Assembly:
     """Load and lower a scenario. ``overrides`` replace top-level fields of the spec (e.g.
-    ``{"plant_substeps": 1}`` for a benchmark), validated as the spec is.
+    ``{"plant_substeps": 1}`` for a benchmark), validated as the spec is; ``speed_window``
+    (:data:`SPEED_WINDOW`, ``[min, max]``) sets the gait measures' window instead
+    (:func:`with_speed_window`).
 
     Raises
     ------
@@ -184,8 +219,12 @@ def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None
         network drives fewer muscles than the plant has.
     """
     spec, base = load_scenario(scenario)
+    overrides = dict(overrides or {})
+    window = overrides.pop(SPEED_WINDOW, None)
     if overrides:
         spec = spec.replace(overrides)
+    if window is not None:
+        spec = with_speed_window(spec, window)
     with named_by(spec, "plant"):
         plant = load_plant(scenario_file(spec, base, "plant"))
     bad = check_perturbations(spec, plant) + check_step_settings(spec)

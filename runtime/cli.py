@@ -116,6 +116,12 @@ def cmd_check(args: argparse.Namespace) -> int:
                 print(f"{path}: ok (study: {len(study.variants)} variants x {len(study.params)} parameter sets x "
                       f"{len(study.modes)} modes)")
                 continue
+            if kind == "sweep":
+                from netspec.study import load_sweep
+
+                sweep, _ = load_sweep(path)
+                print(f"{path}: ok (sweep: {len(sweep.conditions)} conditions x {len(sweep.targets)} target speeds)")
+                continue
             if kind == "scenario":
                 from netspec.scenario import load_scenario
 
@@ -322,6 +328,30 @@ def cmd_study(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_sweep(args: argparse.Namespace) -> int:
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as optimize
+    from runtime.executors import EXECUTORS, check_executor
+    from runtime.optimize import print_line
+    from runtime.sweep import run_sweep
+
+    try:
+        check_executor(args.executor)
+    except ValueError as exc:
+        raise SpecError([Diagnostic("bad-value", str(exc), Location("<command line>"), EXECUTORS)]) from None
+    try:
+        rows = run_sweep(args.sweep, args.out, resume=args.resume, executor=args.executor, workers=args.workers,
+                         only=args.condition, display=print_line)
+    except KeyboardInterrupt:
+        print("interrupted; continue with --resume", file=sys.stderr)
+        return 130
+    print(f"wrote {args.out}/table2.csv, table2.json, ranges.csv, table3.csv, speed_modulation.png: {len(rows)} solutions")
+    for r in rows:
+        state = "walks" if r["walks"] else f"falls at {r['fall_time']:.2f} s" if r["fall_time"] else "fails"
+        speed = f"{r['achieved_speed']:.2f} m/s" if r["achieved_speed"] is not None else "-"
+        print(f"  {r['condition']} {r['target_speed']:.2f}{' (base)' if r['base'] else ''}: {state}, {speed}")
+    return 0
+
+
 def cmd_simulate(args: argparse.Namespace) -> int:
     from runtime.simulate import simulate
 
@@ -335,7 +365,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     options = {k: v for k, v in (("integrator", args.integrator), ("accuracy", args.accuracy)) if v is not None}
     rp = simulate(args.scenario, args.out, args.params, args.duration, args.backend, not args.no_report,
                   progress if show else None, strict=args.strict, network=args.network, backend_options=options,
-                  plant=args.plant)
+                  plant=args.plant, speed=args.speed)
     if show:
         print("\r" + " " * 60 + "\r", end="", file=sys.stderr)
     _print_diags(rp.warnings)
@@ -369,7 +399,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     settings = Settings(scenario=args.scenario, init=args.init, generations=args.generations, popsize=args.popsize,
                         sigma=args.sigma, seed=args.seed, freeze=list(args.freeze or []), duration=args.duration,
                         init_std=args.init_std, network=args.network, plant=args.plant, backend=args.backend,
-                        replay_backend=args.replay_backend)
+                        replay_backend=args.replay_backend, speed=args.speed)
     from runtime.assembly import overlay_scope
 
     opt = Optimization(settings, args.out, resume=args.resume)
@@ -512,6 +542,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "specs/pathologies/hyperreflexia.yaml)")
     p.add_argument("--plant", help="run the scenario with this plant instead of its own (a plant overlay, e.g. "
                    "specs/pathologies/plants/plantar_flexor_weakness.yaml)")
+    p.add_argument("--speed", type=_number(float, least=0), nargs=2, metavar=("MIN", "MAX"),
+                   help="score the run with the gait measures' window set to MIN-MAX m/s (a target speed)")
     p.add_argument("--integrator", choices=OPENSIM_INTEGRATORS,
                    help="the OpenSim referee's integrator (--backend opensim; default SemiExplicitEuler2, the paper's)")
     p.add_argument("--accuracy", type=_number(float, above=0),
@@ -529,6 +561,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=_number(int, least=1), help="worker processes (default: one per core)")
     p.set_defaults(func=cmd_study)
 
+    p = sub.add_parser("sweep", help="target speeds x controller conditions (parameter groups frozen), each optimized "
+                       "from the nearest speed solved; the paper's Tables 2 and 3")
+    p.add_argument("sweep", help="sweep spec (.yaml, kind: sweep)")
+    p.add_argument("--out", required=True, help="output folder (CONDITION/TARGET/ per optimization; table2.csv, "
+                   "ranges.csv, table3.csv, speed_modulation.png)")
+    p.add_argument("--resume", action="store_true", help="continue the sweep in --out (finished runs are kept)")
+    p.add_argument("--condition", action="extend", nargs="+", metavar="NAME",
+                   help="run only these conditions (the others' finished runs stay in the tables)")
+    p.add_argument("--executor", default="process", help="the optimizations' executor: serial, process (default), "
+                   "dask or dask://HOST:PORT")
+    p.add_argument("--workers", type=_number(int, least=1), help="worker processes (default: one per core)")
+    p.set_defaults(func=cmd_sweep)
+
     p = sub.add_parser("compare", help="runs of `netspec simulate` side by side in one self-contained page")
     p.add_argument("runs", nargs="+", metavar="RUN_DIR", help="run folders (summary.json, trajectories.npz); the first "
                    "is the one the others are compared with")
@@ -542,6 +587,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--init", help="start from this parameter file (.par or .yaml; default: the priors' means)")
     p.add_argument("--network", help="optimize the scenario with this network instead of its own (an overlay)")
     p.add_argument("--plant", help="optimize the scenario with this plant instead of its own (a plant overlay)")
+    p.add_argument("--speed", type=_number(float, least=0), nargs=2, metavar=("MIN", "MAX"),
+                   help="target speed: the gait measures' window set to MIN-MAX m/s (default: the scenario's)")
     p.add_argument("--generations", type=_number(int, least=1), default=100, help="stop after this many generations (default 100)")
     p.add_argument("--popsize", type=_number(int, least=2), help="lambda, candidates per generation (default: CMA-ES's 4 + 3 ln n)")
     p.add_argument("--sigma", type=_number(float, above=0), default=1.0, help="initial step, in prior standard deviations (default 1)")

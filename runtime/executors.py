@@ -39,10 +39,11 @@ class Problem:
     network: str | None = None  # the scenario's network swapped for this one (an absolute path)
     backend: str | None = None  # the plant backend (default: the scenario's plant_backend)
     plant: str | None = None  # the scenario's plant swapped for this one (an absolute path: a plant overlay)
+    speed: tuple[float, float] | None = None  # the gait measures' window (a target speed)
 
     @property
     def key(self) -> tuple:
-        return (self.scenario, self.network, self.plant, self.backend, self.duration, self.free,
+        return (self.scenario, self.network, self.plant, self.speed, self.backend, self.duration, self.free,
                 tuple(sorted(self.base.items())))
 
 
@@ -63,6 +64,7 @@ _LOCK = threading.Lock()  # one evaluation at a time per process (a closed loop 
 
 
 def _loop_for(problem: Problem) -> tuple:
+    from runtime.assembly import network_override
     from runtime.closed_loop import ClosedLoop
 
     key = problem.key
@@ -70,7 +72,7 @@ def _loop_for(problem: Problem) -> tuple:
         for old in _LOOPS.values():  # one problem per worker at a time
             old[0].close()
         _LOOPS.clear()
-        overrides = {k: v for k, v in (("network", problem.network), ("plant", problem.plant)) if v}
+        overrides = network_override(problem.network, problem.plant, problem.speed)
         loop = ClosedLoop(problem.scenario, overrides=overrides or None, backend=problem.backend)
         table = loop.table.with_values({k: v for k, v in problem.base.items() if not loop.table[k].fixed})
         _LOOPS[key] = (loop, table)

@@ -37,9 +37,10 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
              backend: str | None = None, report: bool = True, progress: Callable[[float, float], None] | None = None,
              strict: bool = False, network: str | Path | None = None,
              backend_options: dict | None = None, plant: str | Path | None = None,
-             values: dict[str, float] | None = None) -> Replay:
+             values: dict[str, float] | None = None, speed: tuple[float, float] | None = None) -> Replay:
     """Replay ``scenario`` with ``params`` (default: the priors' means) for ``duration`` s (default:
     the scenario's) on ``backend`` (default: the scenario's ``plant_backend``); write the run folder ``out``.
+    ``speed`` (min, max m/s) sets the gait measures' window the run is scored with.
 
     Parameters the file lacks take their prior means: each is a warning (:attr:`Replay.warnings`)
     and ``summary.json`` lists them (``filled_from_priors``); with ``strict`` they are an error.
@@ -49,7 +50,8 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
     SpecError
         For any mistake in the scenario, its specs or the parameter file (nothing is written).
     """
-    loop = ClosedLoop(scenario, backend=backend, overrides=network_override(network, plant), backend_options=backend_options)
+    loop = ClosedLoop(scenario, backend=backend, overrides=network_override(network, plant, speed),
+                      backend_options=backend_options)
     scope = overlay_scope(scenario, network)
     warnings: list[Diagnostic] = []
     filled: list[str] = []
@@ -86,6 +88,7 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
         summary = {
             "scenario": str(scenario), "network": str(network) if network else None,
             "plant": str(plant) if plant else None, "parameter_changes": dict(values or {}),
+            "speed_window": None if speed is None else [float(v) for v in speed],
             "params": None if params is None else str(params), "backend": loop.backend.name,
             "backend_options": dict(backend_options or {}),
             "fell": r.fell, "fall_time": r.fall_time,

@@ -1,0 +1,360 @@
+"""``netspec sweep SWEEP.yaml --out DIR``: a speed-modulation sweep (the paper's Tables 2 and 3).
+
+Every condition (a set of parameters frozen at the base solution: none for full control, the
+reflexes, the CPGs, the balance PD, the CPG frequency) is optimized for every target speed, with
+the scenario's gait measures' window moved to ``[target - window, target + window]``
+(:func:`runtime.assembly.with_speed_window`). The targets are taken ring by ring outward from the
+base solution's speed, every condition at one distance before any at the next, and each
+optimization starts from the nearest target of its condition already solved on the same side of
+the base speed (its replay walks), else from the base solution: the paper's continuation.
+
+The output folder holds, per condition and target, ``CONDITION/TARGET/``: the optimization
+(checkpoint, best.par, history.csv, summary.json, convergence.png), ``start.json`` (the parameter
+file it started from, fixed at its first generation so that ``--resume`` continues the same
+problem) and ``replay/summary.json``, the best replayed afresh on ``replay_scenario`` (the table's
+figures). ``base/replay`` and ``base/scored`` are the base solution's replay and its score on the
+optimized scenario. After every finished optimization the tables are rewritten:
+
+- ``table2.csv``: ``condition,target_speed,achieved_speed,walks,step_length,step_duration,objective``
+  (the base solution is a row of every condition, at ``base_speed``); ``table2.json`` the same
+  rows with the start, the fall time, the evaluations and the replay's own objective;
+- ``ranges.csv``: each condition's range of speed, step length and step duration over the
+  solutions that walk, beside the ``reference`` ranges;
+- ``table3.csv``: per condition, the parameters whose Pearson correlation with speed, step length
+  or step duration over the walking solutions reaches ``|r| > 0.8`` (the paper's threshold);
+- ``speed_modulation.png``: stride length, stride duration and the CPG frequency against speed.
+
+A finished optimization is not run again and an unfinished one resumes from its checkpoint, so a
+sweep is continued in pieces with ``--resume`` (and given more generations by raising
+``search.generations``); without it, a folder that holds a sweep already is refused.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import numpy as np
+
+from netspec.errors import Diagnostic, Location, SpecError
+from netspec.fileio import atomic_write_bytes, atomic_write_text
+from netspec.study import Condition, SweepSpec, load_sweep, target_name
+
+MANIFEST = "sweep.json"
+TABLE2 = ("condition", "target_speed", "achieved_speed", "walks", "step_length", "step_duration", "objective")
+FIGURES = ("speed", "step_length", "step_duration")
+THRESHOLD = 0.8  # |r| the paper's Table 3 reports (Di Russo et al. 2023, section 2.6)
+
+
+def plan(spec: SweepSpec) -> Iterator[tuple[Condition, float]]:
+    """(condition, target) in the order they are optimized: ring by ring outward from the base
+    speed (nearest targets first, the slower of two at one distance first), every condition at a
+    ring before the next ring."""
+    order = sorted(spec.targets, key=lambda t: (round(abs(t - spec.base_speed), 9), t))
+    for t in order:
+        for c in spec.conditions:
+            yield c, t
+
+
+def start_for(spec: SweepSpec, target: float, walked: dict[float, bool]) -> float | None:
+    """The target whose solution the optimization for ``target`` starts from: of the targets of
+    the same condition already solved on the same side of the base speed and nearer to it, the
+    nearest to ``target`` whose replay walks; ``None`` for the base solution."""
+    side = math.copysign(1.0, target - spec.base_speed)
+    inner = [t for t, ok in walked.items() if ok and math.copysign(1.0, t - spec.base_speed) == side
+             and abs(t - spec.base_speed) < abs(target - spec.base_speed)]
+    return min(inner, key=lambda t: abs(t - target)) if inner else None
+
+
+def window(spec: SweepSpec, target: float) -> list[float]:
+    return [round(target - spec.window, 9), round(target + spec.window, 9)]
+
+
+def _frozen_names(spec: SweepSpec, scenario: str, base_par: Path) -> tuple[dict[str, set[str]], dict[str, float]]:
+    """Each condition's frozen names (an empty selection is an error at its line) and the base
+    solution's values."""
+    from compiler.scone_par import apply, read_params
+    from runtime.assembly import assemble
+    from runtime.optimize import select_frozen
+
+    asm = assemble(scenario)
+    table = apply(asm.table, read_params(base_par), strict=True, removed=asm.circuit.removed)
+    free = [p.name for p in table if not p.fixed]
+    groups = {p.name: p.group for p in table}
+    out, diags = {}, []
+    for i, c in enumerate(spec.conditions):
+        names, empty = select_frozen(free, groups, c.freeze)
+        diags += [Diagnostic("patch-selects-nothing", f"conditions[{i}].freeze {p!r} selects no free parameter",
+                             spec.where("conditions", i, "freeze"), "globs over parameter names, or @reflex, @cpg, "
+                             "@balance, @gait, @scenario") for p in empty]
+        if len(names) == len(free):
+            diags.append(Diagnostic("bad-value", f"conditions[{i}].freeze leaves nothing to optimize",
+                                    spec.where("conditions", i, "freeze"), "patterns that leave some parameters free"))
+        out[c.name] = names
+    if diags:
+        raise SpecError(diags)
+    return out, {p.name: float(p.value) for p in table}
+
+
+def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor: str | None = None,
+              workers: int | None = None, only: list[str] | None = None,
+              display: Callable[[str], None] | None = None) -> list[dict]:
+    """Run (or continue) a sweep; returns the table's rows (also written to ``out``). ``only``
+    limits it to these conditions (the others' finished runs still go in the tables).
+
+    Raises
+    ------
+    SpecError
+        For any mistake in the sweep, its scenarios or parameter files (located), an unknown
+        condition in ``only``, or an output folder that holds another sweep without ``resume``.
+    """
+    from compiler.scone_par import read_params
+    from runtime.optimize import CHECKPOINT, Optimization, Settings
+    from runtime.simulate import simulate
+
+    spec, base = load_sweep(path)
+    names = [c.name for c in spec.conditions]
+    unknown = [n for n in only or [] if n not in names]
+    if unknown:
+        raise SpecError([Diagnostic("unknown-name", f"--condition {n!r} is not a condition of {path}",
+                                    Location("<command line>"), ", ".join(names)) for n in unknown])
+
+    def rel(value: str) -> str:
+        return os.path.relpath(base / value)
+
+    out = Path(out)
+    manifest = out / MANIFEST
+    if manifest.exists() and not resume:
+        raise SpecError([Diagnostic("io-error", f"{out} holds a sweep already", Location(str(manifest)),
+                                    "--resume to continue it, or another --out")])
+    scenario, replay_scenario = rel(spec.scenario), rel(spec.replay_scenario or spec.scenario)
+    base_par = Path(rel(spec.base))
+    frozen, base_values = _frozen_names(spec, scenario, base_par)
+    out.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(manifest, json.dumps({"sweep": str(path), "spec": spec.model_dump()}, indent=2) + "\n")
+    say = display or (lambda _line: None)
+    replay_backend = spec.replay_backend or spec.backend
+
+    def replay(params: Path, folder: Path, target: float, scen: str, backend: str | None) -> dict:
+        done = folder / "summary.json"
+        if done.exists():
+            s = json.loads(done.read_text())
+            if s.get("params") == str(params) and done.stat().st_mtime_ns >= params.stat().st_mtime_ns:
+                return s
+        say(f"replaying {params} on {scen}")
+        return simulate(scen, folder, params, spec.duration, backend, report=False, speed=window(spec, target)).summary
+
+    base_replay = replay(base_par, out / "base" / "replay", spec.base_speed, replay_scenario, replay_backend)
+    base_scored = replay(base_par, out / "base" / "scored", spec.base_speed, scenario, spec.backend)
+    walked: dict[str, dict[float, bool]] = {n: {} for n in names}
+    solved: dict[tuple[str, float], dict] = {}
+
+    def record(c: Condition, t: float, folder: Path) -> None:
+        """A finished optimization's row (its replay made if it is missing or stale)."""
+        s = json.loads((folder / "summary.json").read_text())
+        r = replay(folder / "best.par", folder / "replay", t, replay_scenario, replay_backend)
+        start = json.loads((folder / "start.json").read_text())
+        walked[c.name][t] = not r["fell"] and not r["failed"]
+        solved[(c.name, t)] = {"optimization": s, "replay": r, "start": start["from"], "folder": folder}
+
+    for c, t in plan(spec):
+        folder = out / c.name / target_name(t)
+        finished = _finished(folder, spec.search.generations)
+        if only and c.name not in only:
+            if finished:
+                record(c, t, folder)
+            continue
+        if not finished:
+            start_file = folder / "start.json"
+            if start_file.exists():  # the start chosen at the first generation, kept on resume
+                start = json.loads(start_file.read_text())
+            else:
+                at = start_for(spec, t, walked[c.name])
+                src = base_par if at is None else out / c.name / target_name(at) / "best.par"
+                start = {"from": "base" if at is None else target_name(at), "params": os.path.relpath(src, folder)}
+            src = Path(os.path.normpath(folder / start["params"]))  # (the folder may not exist yet)
+            _check_frozen(src, frozen[c.name], base_values)
+            settings = Settings(scenario=scenario, init=os.path.relpath(src), generations=spec.search.generations,
+                                popsize=spec.search.popsize, sigma=spec.search.sigma, seed=spec.search.seed,
+                                freeze=list(c.freeze), duration=spec.duration, backend=spec.backend,
+                                speed=window(spec, t))
+            opt = Optimization(settings, folder, resume=(folder / CHECKPOINT).exists())
+            try:
+                atomic_write_text(start_file, json.dumps(start, indent=2) + "\n")
+                say(f"{c.name} {target_name(t)} m/s (window {window(spec, t)}, from {start['from']}): generation "
+                    f"{opt.state['generation']} of {spec.search.generations}")
+                if opt.state["generation"] < spec.search.generations:
+                    opt.run(lambda line, c=c, t=t: say(f"{c.name} {target_name(t)}: {line}"), executor=executor,
+                            workers=workers)
+                else:
+                    opt.finish()
+            finally:
+                opt.close()
+        record(c, t, folder)
+        rows = write_tables(spec, out, solved, base_replay, base_scored, read_params)
+    rows = write_tables(spec, out, solved, base_replay, base_scored, read_params)
+    return rows
+
+
+def _finished(folder: Path, generations: int) -> bool:
+    """An optimization that has run its generations and replayed its best."""
+    f = folder / "summary.json"
+    if not f.exists():
+        return False
+    s = json.loads(f.read_text())
+    return s.get("generation", 0) >= generations and s.get("final") is not None and (folder / "start.json").exists()
+
+
+def _check_frozen(params: Path, frozen: set[str], base: dict[str, float]) -> None:
+    """A start file whose frozen parameters are not the base solution's values would freeze the
+    condition somewhere else: an error (a folder edited by hand, or a base changed under a sweep)."""
+    from compiler.scone_par import read_params
+
+    values = read_params(params).values()
+    off = [n for n in sorted(frozen) if n in values and not math.isclose(values[n], base[n], rel_tol=0, abs_tol=1e-12)]
+    if off:
+        raise SpecError([Diagnostic("bad-value", f"{params}: {len(off)} frozen parameters differ from the base solution "
+                                    f"({', '.join(off[:3])}{' ...' if len(off) > 3 else ''})", Location(str(params)),
+                                    "a start whose frozen parameters are the base's: the sweep's own best.par files")])
+
+
+def _row(condition: str, target: float, replay: dict, objective: float | None) -> dict:
+    walks = not replay["fell"] and not replay["failed"]
+    return {"condition": condition, "target_speed": target, "achieved_speed": replay.get("speed"), "walks": walks,
+            "step_length": replay.get("step_length"), "step_duration": replay.get("step_duration"),
+            "objective": objective}
+
+
+def write_tables(spec: SweepSpec, out: Path, solved: dict, base_replay: dict, base_scored: dict,
+                 read_params: Callable) -> list[dict]:
+    """table2.csv/json, ranges.csv, table3.csv and speed_modulation.png from the runs finished so
+    far; returns table 2's rows (with the extras of table2.json)."""
+    base_objective = (base_scored.get("measures") or {}).get("objective")
+    rows, values = [], {}
+    for c in spec.conditions:
+        row = _row(c.name, spec.base_speed, base_replay, base_objective)
+        rows.append({**row, "start": None, "base": True, "fall_time": base_replay["fall_time"],
+                     "replay_objective": (base_replay.get("measures") or {}).get("objective"), "evaluations": 0})
+        values[(c.name, None)] = read_params(base_replay["params"]).values()
+        for t in sorted(t for n, t in solved if n == c.name):
+            s = solved[(c.name, t)]
+            o, r = s["optimization"], s["replay"]
+            rows.append({**_row(c.name, t, r, (o.get("best") or {}).get("objective")), "start": s["start"], "base": False,
+                         "fall_time": r["fall_time"], "replay_objective": (r.get("measures") or {}).get("objective"),
+                         "evaluations": o["evaluations"], "generations": o["generation"],
+                         "optimization_seconds": o["optimizer_seconds"], "optimization_speed": (o.get("final") or {}).get("speed")})
+            values[(c.name, t)] = read_params(s["folder"] / "best.par").values()
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=list(TABLE2), extrasaction="ignore", lineterminator="\n")
+    w.writeheader()
+    w.writerows({k: _fmt(v) for k, v in r.items()} for r in rows)
+    atomic_write_text(out / "table2.csv", buf.getvalue())
+    atomic_write_text(out / "table2.json", json.dumps(rows, indent=2) + "\n")
+    ranges = condition_ranges(spec, rows)
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["condition", "solutions", "walking", *(f"{f}_{e}" for f in FIGURES for e in ("min", "max")),
+                *(f"reference_{f}_{e}" for f in FIGURES for e in ("min", "max"))])
+    for name, rg in ranges.items():
+        ref = spec.reference.get(name)
+        w.writerow([name, rg["solutions"], rg["walking"], *(_fmt(v) for f in FIGURES for v in rg[f]),
+                    *(_fmt(v) for f in FIGURES for v in (getattr(ref, f, None) or [None, None]))])
+    atomic_write_text(out / "ranges.csv", buf.getvalue())
+    corr = correlations(spec, rows, values)
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["condition", "parameter", "solutions", *(f"r_{f}" for f in FIGURES)])
+    for name, found in corr.items():
+        for param, n, rs in found:
+            w.writerow([name, param, n, *(f"{r:.3f}" for r in rs)])
+    atomic_write_text(out / "table3.csv", buf.getvalue())
+    plot(spec, rows, values, out / "speed_modulation.png")
+    return rows
+
+
+def _fmt(v: object) -> object:
+    return f"{v:.4f}" if isinstance(v, float) else ("" if v is None else v)
+
+
+def condition_ranges(spec: SweepSpec, rows: list[dict]) -> dict[str, dict]:
+    """Per condition: the solutions, those that walk, and each figure's [min, max] over those."""
+    out = {}
+    for c in spec.conditions:
+        mine = [r for r in rows if r["condition"] == c.name]
+        ok = [r for r in mine if r["walks"] and r["achieved_speed"] is not None]
+        rg = {"solutions": len(mine), "walking": len(ok)}
+        for f in FIGURES:
+            key = "achieved_speed" if f == "speed" else f
+            vals = [r[key] for r in ok if r[key] is not None]
+            rg[f] = [min(vals), max(vals)] if vals else [None, None]
+        out[c.name] = rg
+    return out
+
+
+def correlations(spec: SweepSpec, rows: list[dict], values: dict) -> dict[str, list[tuple[str, int, list[float]]]]:
+    """Per condition, over its walking solutions (at least three), the parameters whose Pearson r
+    with speed, step length or step duration exceeds :data:`THRESHOLD` in magnitude, strongest first;
+    parameters that do not vary (frozen ones) are left out."""
+    out = {}
+    for c in spec.conditions:
+        ok = [r for r in rows if r["condition"] == c.name and r["walks"]
+              and all(r[k] is not None for k in ("achieved_speed", "step_length", "step_duration"))]
+        found = []
+        if len(ok) >= 3:
+            figs = np.array([[r["achieved_speed"], r["step_length"], r["step_duration"]] for r in ok])
+            vals = [values[(c.name, None if r["base"] else r["target_speed"])] for r in ok]
+            for name in vals[0]:
+                x = np.array([v[name] for v in vals])
+                if np.ptp(x) <= 1e-12 * max(1.0, float(np.abs(x).max())):
+                    continue
+                rs = [float(np.corrcoef(x, figs[:, j])[0, 1]) if np.ptp(figs[:, j]) > 0 else math.nan for j in range(3)]
+                if any(abs(r) > THRESHOLD for r in rs if math.isfinite(r)):
+                    found.append((name, len(ok), rs))
+            found.sort(key=lambda e: -max(abs(r) for r in e[2] if math.isfinite(r)))
+        out[c.name] = found
+    return out
+
+
+def plot(spec: SweepSpec, rows: list[dict], values: dict, path: Path) -> None:
+    """Stride length and stride duration against speed (the reference ranges as boxes) and the CPG
+    frequency against speed, one colour per condition; solutions that fall are hollow."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Rectangle
+
+    fig, ax = plt.subplots(1, 3, figsize=(14, 4.2), constrained_layout=True)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, c in enumerate(spec.conditions):
+        col = colours[i % len(colours)]
+        mine = sorted((r for r in rows if r["condition"] == c.name and r["achieved_speed"] is not None),
+                      key=lambda r: r["achieved_speed"])
+        for ok in (True, False):
+            sel = [r for r in mine if r["walks"] is ok and r["step_length"] is not None]
+            v = [r["achieved_speed"] for r in sel]
+            kw = {"color": col, "label": c.name if ok else None} if ok else {"mfc": "none", "color": col}
+            ax[0].plot(v, [2 * r["step_length"] for r in sel], "o", **kw)
+            ax[1].plot(v, [2 * r["step_duration"] for r in sel], "o", **kw)
+            om = [values[(c.name, None if r["base"] else r["target_speed"])].get("phase_oscillator.omega") for r in sel]
+            ax[2].plot(v, om, "o", **kw)
+        ref = spec.reference.get(c.name)
+        if ref is not None and ref.speed is not None:
+            for a, f in ((0, ref.step_length), (1, ref.step_duration)):
+                if f is not None:
+                    ax[a].add_patch(Rectangle((ref.speed[0], 2 * f[0]), ref.speed[1] - ref.speed[0], 2 * (f[1] - f[0]),
+                                              fill=False, ls="--", ec=col, lw=1))
+    for a, label in zip(ax, ("stride length (m)", "stride duration (s)", "CPG frequency omega (rad/s)"), strict=True):
+        a.set_xlabel("speed (m/s), fresh replay")
+        a.set_ylabel(label)
+        a.grid(alpha=0.3)
+    ax[0].legend(fontsize=8, title="filled: walks 10 s; dashed: reference ranges", title_fontsize=7)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    plt.close(fig)
+    atomic_write_bytes(path, buf.getvalue())
