@@ -14,7 +14,7 @@ from typing import Any
 from pydantic import BaseModel
 from pydantic_core import PydanticUndefined
 
-from netspec import models, paramfile, plant, scenario
+from netspec import models, paramfile, plant, scenario, study
 from netspec.errors import CODES
 from netspec.priors import Prior
 from netspec.registry import (
@@ -73,8 +73,13 @@ SCENARIO_SECTIONS: list[type[BaseModel]] = [
 #: The YAML parameter file's models (``netspec params import``, ``optimize``'s ``best.yaml``).
 PARAMETER_SECTIONS: list[type[BaseModel]] = [paramfile.ParameterFileModel, paramfile.ParameterEntry]
 
+#: The study and sweep specs' models (``netspec study``, ``netspec sweep``).
+STUDY_SECTIONS: list[type[BaseModel]] = [study.StudySpec, study.Variant, study.Adaptation]
+SWEEP_SECTIONS: list[type[BaseModel]] = [study.SweepSpec, study.SweepCondition, study.Search, study.Range]
+
 #: kind -> the reference's part title
-TITLES = {"network": "Network specs", "plant": "Plant specs", "scenario": "Scenario specs", "parameters": "Parameter files"}
+TITLES = {"network": "Network specs", "plant": "Plant specs", "scenario": "Scenario specs", "parameters": "Parameter files",
+          "study": "Study specs", "sweep": "Sweep specs"}
 
 #: kind -> (root model, the reference's sections, schema title)
 KINDS: dict[str, tuple[type[BaseModel], list[type[BaseModel]], str]] = {
@@ -82,11 +87,13 @@ KINDS: dict[str, tuple[type[BaseModel], list[type[BaseModel]], str]] = {
     "plant": (plant.PlantSpec, PLANT_SECTIONS, "netspec plant spec"),
     "scenario": (scenario.ScenarioSpec, SCENARIO_SECTIONS, "netspec scenario spec"),
     "parameters": (paramfile.ParameterFileModel, PARAMETER_SECTIONS, "netspec parameter file"),
+    "study": (study.StudySpec, STUDY_SECTIONS, "netspec study spec"),
+    "sweep": (study.SweepSpec, SWEEP_SECTIONS, "netspec sweep spec"),
 }
 
 
 def json_schema(kind: str = "network") -> dict[str, Any]:
-    """JSON Schema of a spec of ``kind`` (network, plant or scenario)."""
+    """JSON Schema of a spec of ``kind`` (a key of :data:`KINDS`)."""
     root, _, title = KINDS[kind]
     schema = root.model_json_schema(mode="validation")
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
@@ -166,6 +173,12 @@ def spec_reference() -> str:
                     "relative to the scenario's folder.",
         "parameters": "A **parameter file** in YAML (`netspec_parameters: 1`), as `netspec params import` and "
                       "`netspec optimize` write it; a `.par` file (SCONE's) holds the same rows (docs/tutorial.md).",
+        "study": "A **study spec** (`kind: study`, `netspec study`) crosses variants of a scenario (network and plant "
+                 "overlays, parameter changes) with parameter sets, each replayed and/or re-optimized "
+                 "(docs/studies.md). Paths are relative to the study's folder.",
+        "sweep": "A **sweep spec** (`kind: sweep`, `netspec sweep`) optimizes controller conditions (parameter groups "
+                 "frozen at a base solution) for a list of target speeds, each continued from the nearest speed "
+                 "solved (docs/speed_modulation.md). Paths are relative to the sweep's folder.",
     }
     models_in_order = [(kind, m) for kind, (_, sections, _) in KINDS.items() for m in sections]
     current = None

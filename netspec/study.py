@@ -106,7 +106,7 @@ def load_study(path: str | Path) -> tuple[StudySpec, Path]:
 # ---------------------------------------------------------------- speed sweeps
 
 
-class Condition(Strict):
+class SweepCondition(Strict):
     """One configuration of the controller in a sweep: which parameters stay at the base solution."""
 
     name: str = Field(pattern=FOLDER_NAME, description="the condition's folder in the sweep's output")
@@ -152,7 +152,7 @@ class SweepSpec(Strict):
     targets: list[float] = Field(min_length=1, description="target speeds in m/s")
     window: float = Field(0.05, gt=0, description="m/s: each target's gait window is [target - window, target + window]")
     duration: float | None = Field(None, gt=0, description="s per evaluation and replay (default: the scenarios')")
-    conditions: list[Condition] = Field(min_length=1)
+    conditions: list[SweepCondition] = Field(min_length=1)
     search: Search = Field(default_factory=Search)
     reference: dict[str, Range] = Field(default_factory=dict, description="published ranges per condition name, shown "
                                         "beside the sweep's (e.g. the paper's Table 2)")
@@ -202,7 +202,7 @@ def load_sweep(path: str | Path) -> tuple[SweepSpec, Path]:
         targets.add(target_name(t))
     for name in spec.reference:
         if name not in seen:
-            diags.append(Diagnostic("unknown-name", f"reference.{name}: no condition of that name",
+            diags.append(Diagnostic("unknown-condition", f"reference.{name}: no condition of that name",
                                     spec.where("reference", name), ", ".join(sorted(seen))))
     if diags:
         raise SpecError(diags)

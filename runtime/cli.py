@@ -637,7 +637,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("schema", help="JSON Schema of the spec language (for editor completion)")
     p.add_argument("-o", "--output", help="output file (default: stdout)")
-    p.add_argument("--kind", choices=["network", "plant", "scenario", "parameters"], default="network",
+    p.add_argument("--kind", choices=["network", "plant", "scenario", "parameters", "study", "sweep"], default="network",
                    help="which spec kind (default network; docs/ holds one schema per kind)")
     p.set_defaults(func=cmd_schema)
 

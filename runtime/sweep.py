@@ -9,9 +9,10 @@ optimization starts from the nearest target of its condition already solved on t
 the base speed (its replay walks), else from the base solution: the paper's continuation.
 
 The output folder holds, per condition and target, ``CONDITION/TARGET/``: the optimization
-(checkpoint, best.par, history.csv, summary.json, convergence.png), ``start.json`` (the parameter
-file it started from, fixed at its first generation so that ``--resume`` continues the same
-problem) and ``replay/summary.json``, the best replayed afresh on ``replay_scenario`` (the table's
+(checkpoint, best.par, history.csv, summary.json, convergence.png), ``start.par`` and
+``start.json`` (the parameter set it started from, copied at its first generation so that
+``--resume`` continues the same problem after the solution it came from is improved, and where
+that was) and ``replay/summary.json``, the best replayed afresh on ``replay_scenario`` (the table's
 figures). ``base/replay`` and ``base/scored`` are the base solution's replay and its score on the
 optimized scenario. After every finished optimization the tables are rewritten:
 
@@ -43,7 +44,7 @@ import numpy as np
 
 from netspec.errors import Diagnostic, Location, SpecError
 from netspec.fileio import atomic_write_bytes, atomic_write_text
-from netspec.study import Condition, SweepSpec, load_sweep, target_name
+from netspec.study import SweepCondition, SweepSpec, load_sweep, target_name
 
 MANIFEST = "sweep.json"
 TABLE2 = ("condition", "target_speed", "achieved_speed", "walks", "step_length", "step_duration", "objective")
@@ -51,7 +52,7 @@ FIGURES = ("speed", "step_length", "step_duration")
 THRESHOLD = 0.8  # |r| the paper's Table 3 reports (Di Russo et al. 2023, section 2.6)
 
 
-def plan(spec: SweepSpec) -> Iterator[tuple[Condition, float]]:
+def plan(spec: SweepSpec) -> Iterator[tuple[SweepCondition, float]]:
     """(condition, target) in the order they are optimized: ring by ring outward from the base
     speed (nearest targets first, the slower of two at one distance first), every condition at a
     ring before the next ring."""
@@ -121,7 +122,7 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
     names = [c.name for c in spec.conditions]
     unknown = [n for n in only or [] if n not in names]
     if unknown:
-        raise SpecError([Diagnostic("unknown-name", f"--condition {n!r} is not a condition of {path}",
+        raise SpecError([Diagnostic("unknown-condition", f"--condition {n!r} is not a condition of {path}",
                                     Location("<command line>"), ", ".join(names)) for n in unknown])
 
     def rel(value: str) -> str:
@@ -154,7 +155,7 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
     walked: dict[str, dict[float, bool]] = {n: {} for n in names}
     solved: dict[tuple[str, float], dict] = {}
 
-    def record(c: Condition, t: float, folder: Path) -> None:
+    def record(c: SweepCondition, t: float, folder: Path) -> None:
         """A finished optimization's row (its replay made if it is missing or stale)."""
         s = json.loads((folder / "summary.json").read_text())
         r = replay(folder / "best.par", folder / "replay", t, replay_scenario, replay_backend)
@@ -170,22 +171,23 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
                 record(c, t, folder)
             continue
         if not finished:
-            start_file = folder / "start.json"
-            if start_file.exists():  # the start chosen at the first generation, kept on resume
-                start = json.loads(start_file.read_text())
-            else:
+            start_file, start_par = folder / "start.json", folder / "start.par"
+            if not (start_file.exists() and start_par.exists()):  # else the start chosen at the first generation
                 at = start_for(spec, t, walked[c.name])
                 src = base_par if at is None else out / c.name / target_name(at) / "best.par"
-                start = {"from": "base" if at is None else target_name(at), "params": os.path.relpath(src, folder)}
-            src = Path(os.path.normpath(folder / start["params"]))  # (the folder may not exist yet)
-            _check_frozen(src, frozen[c.name], base_values)
-            settings = Settings(scenario=scenario, init=os.path.relpath(src), generations=spec.search.generations,
+                _check_frozen(src, frozen[c.name], base_values)
+                # a copy: the solution it came from may be improved later (more generations) and
+                # the checkpoint's problem must stay the one it was started on
+                atomic_write_bytes(start_par, src.read_bytes())
+                atomic_write_text(start_file, json.dumps({"from": "base" if at is None else target_name(at),
+                                                          "params": os.path.relpath(src, folder)}, indent=2) + "\n")
+            start = json.loads(start_file.read_text())
+            settings = Settings(scenario=scenario, init=str(start_par), generations=spec.search.generations,
                                 popsize=spec.search.popsize, sigma=spec.search.sigma, seed=spec.search.seed,
                                 freeze=list(c.freeze), duration=spec.duration, backend=spec.backend,
                                 speed=window(spec, t))
             opt = Optimization(settings, folder, resume=(folder / CHECKPOINT).exists())
             try:
-                atomic_write_text(start_file, json.dumps(start, indent=2) + "\n")
                 say(f"{c.name} {target_name(t)} m/s (window {window(spec, t)}, from {start['from']}): generation "
                     f"{opt.state['generation']} of {spec.search.generations}")
                 if opt.state["generation"] < spec.search.generations:

@@ -15,7 +15,7 @@ def test_spec_reference_is_up_to_date():
 
 
 @pytest.mark.parametrize("kind, name", [("network", "netspec"), ("plant", "plant"), ("scenario", "scenario"),
-                                        ("parameters", "parameters")])
+                                        ("parameters", "parameters"), ("study", "study"), ("sweep", "sweep")])
 def test_each_kinds_schema_is_up_to_date(kind, name):
     assert json.loads((ROOT / "docs" / f"{name}.schema.json").read_text()) == json_schema(kind), (
         f"run: netspec schema --kind {kind} -o docs/{name}.schema.json"

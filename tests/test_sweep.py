@@ -1,0 +1,170 @@
+"""`netspec sweep`: target speeds x controller conditions, continued outward from the base
+speed, resumable; `--speed`; the tables; the errors."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+from conftest import ROOT
+
+from netspec.errors import SpecError
+from netspec.study import SweepSpec, load_sweep
+from runtime.assembly import with_speed_window
+from runtime.cli import main
+from runtime.sweep import correlations, plan, start_for
+
+SPECS = ROOT / "specs"
+SCENARIO = SPECS / "scenarios" / "dirusso2023_native_stability.yaml"
+BEST = ROOT / "results" / "native_stability" / "best.par"
+
+
+def _sweep(tmp_path, body: str, head: str | None = None):
+    path = tmp_path / "sweep.yaml"
+    path.write_text((head or f"""netspec: 1
+kind: sweep
+name: tiny
+scenario: {SCENARIO}
+backend: compiled
+base: {BEST}
+base_speed: 1.1
+duration: 0.4
+""") + body)
+    return path
+
+
+TINY = """targets: [1.0, 1.3, 0.8]
+conditions:
+  - {name: full}
+  - {name: fixed_freq, freeze: [phase_oscillator.omega]}
+search: {generations: 1, popsize: 2}
+reference:
+  full: {speed: [0.3, 1.9], step_length: [0.2, 1.0], step_duration: [0.5, 0.8]}
+"""
+
+
+def test_targets_run_ring_by_ring_and_continue_from_the_nearest_walking_solution():
+    spec = SweepSpec.model_validate({"name": "s", "scenario": "x", "base": "y", "base_speed": 1.17,
+                                     "targets": [0.3, 0.5, 0.7, 0.9, 1.1, 1.3, 1.5, 2.0],
+                                     "conditions": [{"name": "a"}, {"name": "b"}]})
+    order = [(c.name, t) for c, t in plan(spec)]
+    assert [t for _, t in order[::2]] == [1.1, 1.3, 0.9, 1.5, 0.7, 0.5, 2.0, 0.3]
+    assert [c for c, _ in order[:4]] == ["a", "b", "a", "b"]  # every condition at a ring before the next
+    walked = {1.1: True, 0.9: False, 1.3: True, 1.5: True}
+    assert start_for(spec, 0.7, walked) == 1.1  # 0.9 fell: the nearest solved below the base that walks
+    assert start_for(spec, 2.0, walked) == 1.5  # never across the base, never from farther out
+    assert start_for(spec, 1.1, walked) is None and start_for(spec, 0.5, {}) is None  # the base solution
+
+
+def test_the_speed_window_moves_every_gait_measure_and_is_checked():
+    from netspec.scenario import load_scenario
+
+    spec, _ = load_scenario(SCENARIO)
+    moved = with_speed_window(spec, [0.45, 0.55])
+    gait = [m for m in moved.measures if m.kind == "gait"]
+    assert [(m.min_velocity, m.max_velocity) for m in gait] == [(0.45, 0.55)]
+    assert [m.model_dump() for m in moved.measures if m.kind != "gait"] == \
+        [m.model_dump() for m in spec.measures if m.kind != "gait"]
+    with pytest.raises(SpecError, match="is not a speed window"):
+        with_speed_window(spec, [0.6, 0.5])
+    no_gait = spec.replace({"measures": [m.model_dump() for m in spec.measures if m.kind != "gait"]})
+    with pytest.raises(SpecError, match="no gait measure"):
+        with_speed_window(no_gait, [0.4, 0.6])
+
+
+def test_simulate_scores_with_the_speed_window(tmp_path):
+    """The same run scored for 1.10-1.25 m/s and for a window it misses: only the gait term differs."""
+    args = ["simulate", str(SCENARIO), "--params", str(BEST), "--duration", "1.5", "--no-report", "--backend", "compiled"]
+    assert main([*args, "--out", str(tmp_path / "a")]) == 0
+    assert main([*args, "--out", str(tmp_path / "b"), "--speed", "0.45", "0.55"]) == 0
+    a, b = (json.loads((tmp_path / d / "summary.json").read_text()) for d in "ab")
+    assert a["speed_window"] is None and b["speed_window"] == [0.45, 0.55]
+    ta, tb = ({k: t["weighted"] for k, t in s["measures"]["terms"].items()} for s in (a, b))
+    assert tb["Gait"] > ta["Gait"] and {k: v for k, v in ta.items() if k != "Gait"} == \
+        {k: v for k, v in tb.items() if k != "Gait"}
+    assert main([*args, "--out", str(tmp_path / "c"), "--speed", "0.6", "0.5"]) == 2
+
+
+def test_a_sweep_runs_every_condition_and_target_and_resumes(tmp_path, capsys):
+    sweep, out = _sweep(tmp_path, TINY), tmp_path / "out"
+    assert main(["sweep", str(sweep), "--out", str(out), "--executor", "serial"]) == 0
+    rows = list(csv.DictReader((out / "table2.csv").open()))
+    assert list(rows[0]) == ["condition", "target_speed", "achieved_speed", "walks", "step_length", "step_duration",
+                             "objective"]
+    assert [(r["condition"], r["target_speed"]) for r in rows] == \
+        [(c, t) for c in ("full", "fixed_freq") for t in ("1.1000", "0.8000", "1.0000", "1.3000")]
+    # each optimization's window is its target's, its start the nearest solved; the frozen stay the base's
+    s = json.loads((out / "full" / "0.80" / "summary.json").read_text())
+    assert s["settings"]["speed"] == [0.75, 0.85] and s["settings"]["freeze"] == []
+    assert json.loads((out / "full" / "0.80" / "start.json").read_text())["from"] == "1.00"
+    assert json.loads((out / "full" / "1.30" / "start.json").read_text())["from"] == "base"
+    replay = json.loads((out / "fixed_freq" / "1.30" / "replay" / "summary.json").read_text())
+    assert replay["speed_window"] == [1.25, 1.35] and replay["params"].endswith("fixed_freq/1.30/best.par")
+    from compiler.scone_par import read_params
+
+    omega = {d: read_params(out / "fixed_freq" / d / "best.par").values()["phase_oscillator.omega"]
+             for d in ("0.80", "1.00", "1.30")}
+    assert len(set(omega.values())) == 1 and omega["1.00"] == read_params(BEST).values()["phase_oscillator.omega"]
+    ranges = list(csv.DictReader((out / "ranges.csv").open()))
+    assert ranges[0]["condition"] == "full" and ranges[0]["reference_speed_max"] == "1.9000"
+    assert (out / "table3.csv").read_text().startswith("condition,parameter,solutions,r_speed")
+    assert (out / "speed_modulation.png").stat().st_size > 1000
+    # a second time: refused without --resume; with it nothing is run again; more generations continue
+    assert main(["sweep", str(sweep), "--out", str(out), "--executor", "serial"]) == 2
+    assert "holds a sweep already" in capsys.readouterr().err
+    before = (out / "full" / "1.00" / "checkpoint.pkl").stat().st_mtime_ns
+    assert main(["sweep", str(sweep), "--out", str(out), "--executor", "serial", "--resume"]) == 0
+    assert "generation" not in capsys.readouterr().err
+    assert (out / "full" / "1.00" / "checkpoint.pkl").stat().st_mtime_ns == before
+    more = _sweep(tmp_path, TINY.replace("generations: 1", "generations: 2"))
+    assert main(["sweep", str(more), "--out", str(out), "--executor", "serial", "--resume", "--condition", "full"]) == 0
+    assert json.loads((out / "full" / "0.80" / "summary.json").read_text())["generation"] == 2
+    assert json.loads((out / "fixed_freq" / "0.80" / "summary.json").read_text())["generation"] == 1
+    assert json.loads((out / "full" / "0.80" / "start.json").read_text())["from"] == "1.00"  # kept on resume
+
+
+def test_correlations_find_what_varies_with_speed():
+    spec = SweepSpec.model_validate({"name": "s", "scenario": "x", "base": "y", "base_speed": 1.0, "targets": [0.5],
+                                     "conditions": [{"name": "a"}]})
+    rng = np.random.default_rng(0)
+    speeds = np.linspace(0.4, 1.8, 8)
+    rows = [{"condition": "a", "target_speed": float(v), "base": False, "walks": True, "achieved_speed": float(v),
+             "step_length": float(0.4 * v + 0.2), "step_duration": float(0.9 - 0.15 * v)} for v in speeds]
+    values = {("a", r["target_speed"]): {"omega": 3 * r["achieved_speed"] + 0.01 * rng.normal(), "noise": rng.normal(),
+                                         "frozen": 1.0} for r in rows}
+    found = correlations(spec, rows, values)["a"]
+    assert [name for name, _, _ in found] == ["omega"]
+    name, n, (rs, rl, rd) = found[0]
+    assert n == 8 and rs > 0.99 and rl > 0.99 and rd < -0.99
+    rows[0]["walks"] = rows[1]["walks"] = rows[2]["walks"] = rows[3]["walks"] = rows[4]["walks"] = rows[5]["walks"] = False
+    assert correlations(spec, rows, values)["a"] == []  # fewer than three walking solutions: nothing claimed
+
+
+@pytest.mark.parametrize("body, words", [
+    (TINY.replace("[1.0, 1.3, 0.8]", "[1.0, 1.0]"), "targets[1] 1 is listed twice"),
+    (TINY.replace("[1.0, 1.3, 0.8]", "[0.02]"), "reaches below 0 m/s"),
+    (TINY.replace("{name: fixed_freq,", "{name: full,"), "conditions[1].name 'full' is used twice"),
+    (TINY.replace("  full: {speed", "  fast: {speed"), "reference.fast: no condition of that name"),
+    (TINY.replace("[phase_oscillator.omega]", "[nope.*]"), "conditions[1].freeze 'nope.*' selects no free parameter"),
+    (TINY + "window: -1\n", "window"),
+])
+def test_sweep_errors_are_located_with_exit_code_2(tmp_path, capsys, body, words):
+    sweep, out = _sweep(tmp_path, body), tmp_path / "out"
+    assert main(["sweep", str(sweep), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert words in err and f"{sweep}:" in err and "Traceback" not in err
+    assert not (out / "table2.csv").exists()
+
+
+def test_an_unknown_condition_on_the_command_line_is_refused(tmp_path, capsys):
+    assert main(["sweep", str(_sweep(tmp_path, TINY)), "--out", str(tmp_path / "o"), "--condition", "slow"]) == 2
+    assert "--condition 'slow' is not a condition" in capsys.readouterr().err
+
+
+def test_the_bundled_sweep_checks():
+    assert main(["check", str(SPECS / "studies" / "speed_modulation.yaml")]) == 0
+    spec, _ = load_sweep(SPECS / "studies" / "speed_modulation.yaml")
+    assert min(spec.targets) <= 0.3 and max(spec.targets) >= 2.0
+    assert max(np.diff(sorted(spec.targets))) <= 0.2 + 1e-9
