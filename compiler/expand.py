@@ -8,9 +8,11 @@ Graph conventions (``networkx.MultiDiGraph``):
 
 - nodes ``<muscle><suffix>.<population>`` (``gastroc_r.SN_Ia``), pattern neurons
   ``<pattern><suffix>.<population>`` (``P0_r.PF``), rhythm generators ``cpg<suffix>.RG`` and
-  balance controllers ``balance<suffix>.PD``, direct reflexes' source ``reflex<suffix>.RX``; attributes ``kind``, ``population``, ``muscle``,
+  balance controllers ``balance<suffix>.PD``, direct reflexes' source ``reflex<suffix>.RX``, drives
+  ``<drive>.DRV`` (``<drive><suffix>.DRV`` per side; ``schedule`` and ``schedule_parameters``); attributes ``kind``, ``population``, ``muscle``,
   ``side``, ``activation``, ``receptor``, ``tau``, ``delay``, ``layer`` ...
-- edges with ``rule``, ``action`` (excite, inhibit, pattern, balance, reflex, phase, coupling), ``sign``
+- edges with ``rule``, ``action`` (excite, inhibit, pattern, balance, reflex, phase, coupling,
+  frequency: a drive added to an oscillator's omega), ``sign``
   (+1, -1, or 0 when the parameter carries the sign), ``parameter`` (its name, or several joined
   by commas for the balance PD), ``parameters`` (a tuple), ``gain`` (a fixed multiplier set by
   patches, 1 by default) and ``states`` (gait states that gate it; empty: always on). A direct
@@ -28,6 +30,7 @@ import difflib
 import fnmatch
 import re
 from collections import Counter
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
@@ -41,6 +44,7 @@ from netspec.errors import Diagnostic, Location, SpecError, allowed_list
 from netspec.loader import LoadedSpec, load_spec
 from netspec.models import (
     PARAMETER_NAME,
+    SCHEDULE_FIELDS,
     AddPatch,
     EdgeSpec,
     Muscle,
@@ -55,7 +59,7 @@ from netspec.priors import Prior
 from netspec.registry import ACTIVATIONS, BALANCE_SIGNALS, RECEPTORS, state_mask
 
 SIGN = {"excite": 1, "inhibit": -1}
-LAYER = {"rhythm": 0, "pattern": 1, "sensory": 2, "inter": 3, "motor": 4, "balance": 1, "reflex": 1}
+LAYER = {"rhythm": 0, "pattern": 1, "sensory": 2, "inter": 3, "motor": 4, "balance": 1, "reflex": 1, "drive": 0}
 # What a node that is not a muscle's neuron (rhythm, pattern, balance, reflex) carries for the
 # attributes every node has; a neuron sets them all from its population and muscle.
 NODE_DEFAULTS: dict[str, Any] = {"muscle": "", "muscle_id": "", "segment": "", "activation": "", "tau": 0.0,
@@ -162,6 +166,8 @@ class _Builder:
         self.inhibit = inhibit_default(self.spec)
         #: (maker, other maker, same connection) -> [first name, how many names, where]
         self.collisions: dict[tuple, list] = {}
+        #: the CPG's frequency-drive edges (drive node, rhythm generator, gain), made once the drives exist
+        self.pending_frequency: list[tuple[str, str, str]] = []
 
     # -- helpers ---------------------------------------------------------------------
     def error(self, code: str, msg: str, loc: Location | None, allowed: str | None = None) -> None:
@@ -313,6 +319,8 @@ class _Builder:
         template = rule.parameter or self.spec.naming.weight
         states = tuple(rule.when.states) if rule.when and rule.when.states else ()
         gate = state_mask(states) if states else ""
+        if rule.source.drive is not None:
+            return self.expand_drive_rule(name, rule, muscle, prior, states, gate)
         count = 0
         for src in self.resolve(rule.source.role, muscle):
             for dst in self.resolve(rule.target.role, muscle):
@@ -337,6 +345,62 @@ class _Builder:
                     count += 1
         return count
 
+    def expand_drive_rule(self, name: str, rule: Rule, muscle: str, prior: Prior, states: tuple[str, ...],
+                          gate: str) -> int:
+        """A rule from a drive: one connection per side from the drive's node (the body's, or the
+        side's own) to each target the agonist resolves to, named by ``naming.drive_weight``."""
+        drive = rule.source.drive
+        count = 0
+        for dst in self.resolve(rule.target.role, muscle):
+            for side in self.spec.sides.names:
+                u = self.drive_node(drive, side)
+                pname = (rule.parameter or self.spec.naming.drive_weight).format(
+                    drive=self.drive_pname(drive, side), dst=self.pname_muscle(dst, side), dst_segment=self.segment(dst),
+                    dst_pop=rule.target.population, rule=name, side=side,
+                    # a rule's own template is a weight template: its source fields name the drive
+                    src=self.drive_pname(drive, side), src_segment="ALL", src_pop="DRV",
+                )
+                if gate and rule.parameter is None:
+                    pname = f"{gate}.{pname}"
+                v = self.neuron(dst, side, rule.target.population)
+                owner = (f"rule {name}", f"drive {drive}", dst, "DRV", rule.target.population)
+                self.add_param(pname, owner, self.rule_loc[name], side, prior=prior, group="drive", kind="weight",
+                               origin=name)
+                self.add_edge(u, v, rule=name, action=rule.action, sign=SIGN[rule.action], parameter=pname, states=states)
+                count += 1
+        return count
+
+    # -- drives ----------------------------------------------------------------------
+    def drive_pname(self, drive: str, side: str) -> str:
+        """A drive as parameter names call it: with the side suffix for a per-side drive whose
+        sides do not share parameters."""
+        d = self.spec.drives[drive]
+        return drive if d.scope == "body" or self.shared else drive + self.spec.sides.names[side].suffix
+
+    def drive_node(self, drive: str, side: str) -> str:
+        d = self.spec.drives[drive]
+        return f"{drive}.DRV" if d.scope == "body" else f"{drive}{self.spec.sides.names[side].suffix}.DRV"
+
+    def expand_drives(self) -> None:
+        """Each drive's node(s) and its schedule's parameters (one per number, ``naming.drive``), and
+        the CPG's frequency drive's edges (``frequency``: drive -> rhythm generator)."""
+        for name, d in self.spec.drives.items():
+            sides = [""] if d.scope == "body" else list(self.spec.sides.names)
+            for side in sides:
+                node = self.drive_node(name, side or next(iter(self.spec.sides.names)))
+                params = []
+                for f in SCHEDULE_FIELDS[d.schedule.kind]:
+                    pname = self.spec.naming.drive.format(drive=self.drive_pname(name, side) if side else name, field=f,
+                                                          side=side)
+                    params.append(self.add_param(pname, ("drive", name, f), ("drives", name, "schedule", f), side,
+                                                 prior=getattr(d.schedule, f), group="drive", kind="drive_value",
+                                                 origin=f"drives.{name}.schedule.{f}"))
+                if node not in self.g:
+                    self.add_node(node, "drive", "DRV", side, d.label or name, "drive", drive=name,
+                                  schedule=d.schedule.kind, schedule_parameters=tuple(params))
+        for u, v, gain in self.pending_frequency:
+            self.add_edge(u, v, rule="cpg", action="frequency", sign=0, parameter=gain)
+
     # -- CPG and balance -------------------------------------------------------------
     def expand_cpg(self) -> None:
         cpg = self.spec.cpg
@@ -360,6 +424,14 @@ class _Builder:
                 initial_phase=cpg.initial_phase.get(side, 0.0),
             )
             rgs.append(node)
+            fd = cpg.frequency_drive
+            if fd is not None:  # the drive's node of this side (or the body's) reaches this oscillator
+                gain = self.add_param(
+                    self.spec.naming.frequency_drive.format(drive=self.drive_pname(fd.drive, side), side=side),
+                    ("cpg frequency drive",), ("cpg", "frequency_drive", "gain"), side, prior=fd.gain, group="drive",
+                    kind="weight", origin="cpg.frequency_drive",
+                )
+                self.pending_frequency.append((self.drive_node(fd.drive, side), node, gain))
         for a in rgs:
             for b in rgs:
                 if a != b:
@@ -599,7 +671,7 @@ class _Builder:
                 path: tuple = ("patches",)
                 why = " after the patches"
             else:
-                path = ("populations", pop) if pop in self.spec.populations else ("cpg",)
+                path = ("populations", pop) if pop in self.spec.populations else ("drives",) if pop == "DRV" else ("cpg",)
                 why = ""
             self.diags.append(Diagnostic(
                 "pruned-neuron",
@@ -730,6 +802,7 @@ class _Builder:
         self.expand_cpg()
         self.expand_balance()
         self.expand_reflexes()
+        self.expand_drives()
         self.expand_rules(self.rules)
         self.expand_patterns()
         before = list(self.params)
@@ -742,6 +815,7 @@ class _Builder:
         used = {p for *_, d in self.g.edges(data=True) for p in d["parameters"]}
         used |= {d.get(k) for _, d in self.g.nodes(data=True) for k in ("offset_parameter", "omega_parameter", "phase_offset_parameter")}
         used |= set(gait_params)
+        used |= {p for _, d in self.g.nodes(data=True) for p in d.get("schedule_parameters", ())}
         params = [p for n, p in self.params.items() if n in used]
         template = self.where("naming", "weight") if "weight" in self.spec.naming.model_fields_set else None
         by_template = [(k, v) for k, v in self.collisions.items() if template is not None and v[2] == template]
@@ -790,6 +864,34 @@ def expand(loaded: LoadedSpec) -> Circuit:
     return _Builder(loaded).run()
 
 
-def compile_spec(path: str | Path) -> Circuit:
-    """Load and expand a spec file in one call."""
-    return expand(load_spec(path))
+def compile_spec(path: str | Path, inputs: Mapping[str, Any] | None = None,
+                 where: Callable[..., Location] | None = None) -> Circuit:
+    """Load and expand a spec file in one call. ``inputs`` (a scenario's ``inputs:``, drive name
+    -> schedule) replace the schedules of the spec's drives; ``where(name)`` locates each.
+
+    Raises
+    ------
+    SpecError
+        Any error of the spec; ``unknown-drive`` for an input that names no drive, ``bad-value``
+        for a schedule that cannot happen (both located by ``where``).
+    """
+    loaded = load_spec(path)
+    if inputs:
+        from netspec.checks import schedule_problems
+
+        def at(*keys: str | int) -> Location | None:
+            return where(*keys) if where is not None else None
+
+        drives = dict(loaded.spec.drives)
+        diags: list[Diagnostic] = []
+        for name, sch in inputs.items():
+            if name not in drives:
+                diags.append(Diagnostic("unknown-drive", f"inputs.{name}: the network {path} has no drive of that name",
+                                        at(name), allowed_list(drives) if drives else "(its drives: defines none)"))
+                continue
+            diags += schedule_problems(sch, lambda *k, n=name: at(n, *k), (), f"inputs.{name}")
+            drives[name] = drives[name].model_copy(update={"schedule": sch})
+        if diags:
+            raise SpecError(diags)
+        loaded = replace(loaded, spec=loaded.spec.model_copy(update={"drives": drives}))
+    return expand(loaded)

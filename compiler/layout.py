@@ -7,7 +7,8 @@ decides orders and sizes only; it computes nothing.
 Vectors of ``network_step(x, sensors, events, p) -> (x_next, excitation, probes)``:
 
 - ``x``: neuron states ``y`` (sensory, inter and motor neurons, in graph order), then the
-  oscillator phases (one per rhythm generator), then the delay lines (slot 0 newest);
+  oscillator phases (one per rhythm generator), then the delay lines (slot 0 newest), then, when
+  the circuit has drives, the clock (control steps since the start);
 - ``sensors``: one channel per plant signal the circuit reads: ``<muscle_id>.<signal>`` for
   muscle receptors and direct reflexes, ``<side>.<signal>`` for leg receptors, ``<signal>.angle``
   and ``<signal>.rate`` for the balance signal and DofReflexes;
@@ -17,7 +18,8 @@ Vectors of ``network_step(x, sensors, events, p) -> (x_next, excitation, probes)
 - ``p``: the parameter table's vector;
 - ``excitation``: one per motoneuron, in side-then-muscle order (``muscles``);
 - ``probes``: per motoneuron the CPG input, the reflex input and the balance input, in three
-  blocks of ``len(muscles)``.
+  blocks of ``len(muscles)``, and a fourth, the drives' input, when a drive reaches a motoneuron
+  (``probe_kinds``).
 """
 
 from __future__ import annotations
@@ -63,21 +65,35 @@ class NetworkLayout:
     #: per rhythm reset by ``load_onset``: (its leg-load channel, a delay line one step longer than
     #: the reset delay, so that it holds the delayed load and the step before it)
     reset_input: dict[str, tuple[int, int]] = field(default_factory=dict)
+    #: the drives' nodes (their schedules read the clock, the last entry of ``x``: control steps since the start)
+    drives: tuple[str, ...] = ()
+    #: the probe blocks: the CPG, reflex and balance inputs, and the drives' when one reaches a motoneuron
+    probe_kinds: tuple[str, ...] = ("cpg", "reflex", "balance")
+
+    @property
+    def has_clock(self) -> bool:
+        return bool(self.drives)
+
+    @property
+    def clock_index(self) -> int:
+        """Where the clock is in ``x`` (the step count; time is ``clock * dt``)."""
+        assert self.has_clock
+        return self.n_x - 1
 
     @property
     def n_x(self) -> int:
-        return len(self.neurons) + len(self.rhythms) + sum(d.length for d in self.delay_lines)
+        return len(self.neurons) + len(self.rhythms) + sum(d.length for d in self.delay_lines) + int(self.has_clock)
 
     @property
     def probes(self) -> tuple[str, ...]:
-        return tuple(f"{m}.{k}" for k in ("cpg", "reflex", "balance") for m in self.motors)
+        return tuple(f"{m}.{k}" for k in self.probe_kinds for m in self.motors)
 
     @property
     def state_names(self) -> tuple[str, ...]:
         names = [f"{n}.y" for n in self.neurons] + [f"{r}.phase" for r in self.rhythms]
         for d in self.delay_lines:
             names += [f"{self.sensors[d.channel]}[t-{k + 1}]" for k in range(d.length)]
-        return tuple(names)
+        return tuple(names + (["clock"] if self.has_clock else []))
 
     def neuron_index(self, node: str) -> int:
         return self.neurons.index(node)
@@ -168,6 +184,8 @@ def make_layout(circuit: Circuit, dt: float) -> NetworkLayout:
     for ch, n in lines:
         delay_lines.append(DelayLine(ch, n, start))
         start += n
+    drives = tuple(n for n, d in g.nodes(data=True) if d["kind"] == "drive")
+    to_motors = any(g.nodes[u]["kind"] == "drive" for u, v in g.edges() if g.nodes[v]["kind"] == "motor")
     return NetworkLayout(
         dt=dt,
         neurons=neurons,
@@ -182,4 +200,6 @@ def make_layout(circuit: Circuit, dt: float) -> NetworkLayout:
         parameters=circuit.parameters.names,
         reflex_input=reflex_input,
         reset_input=reset_input,
+        drives=drives,
+        probe_kinds=("cpg", "reflex", "balance", "drive") if to_motors else ("cpg", "reflex", "balance"),
     )

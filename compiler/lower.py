@@ -15,7 +15,11 @@ Integration scheme (one step, inputs held over the step):
   CPG's reset event (a heel strike from the gait machine, or ``load_onset``: the leg load read
   from a delay line rising through its threshold) in the step sets the leg's phase to 0 (eq. 7); with more
   than two sides each oscillator is coupled to every other one;
-- delays: shift registers in the state, one slot per control step, so the function is pure.
+- delays: shift registers in the state, one slot per control step, so the function is pure;
+- drives: a clock in the state counts control steps (exact in floating point); a drive's value in
+  a step is its schedule at the step's middle, ``t = (clock + 1/2) dt``, so that no rounding
+  decides a boundary: a change at ``at`` takes effect in the first step that starts at or after
+  it, and a pulse of width ``w`` lasts ``w / dt`` steps when both are whole numbers of steps.
 
 Outputs: a motoneuron's output ``m = f(y')`` (after the step); for balance targets
 ``max(0, u_balance + m)`` (eq. 4) with SCONE's ``u_balance = KP (P0 - q) - KV dq`` on the
@@ -33,6 +37,7 @@ import casadi as ca
 
 from compiler.expand import Circuit
 from compiler.layout import NetworkLayout, make_layout
+from netspec.models import SCHEDULE_FIELDS
 from netspec.registry import ACTIVATIONS, OSCILLATORS, PATTERN_SHAPES, RECEPTORS
 
 MIN_EXCITATION = 0.01
@@ -84,10 +89,28 @@ class _Lowering:
             return 1.0  # conducts when the leg is in any of the states (flags are 0 or 1)
         return ca.fmin(1.0, ca.sum1(ca.vertcat(*[self.e[self.lay.event_index(side, st)] for st in states])))
 
+    def schedule(self, d: dict) -> ca.SX:
+        """A drive's value over the step: its schedule at the step's middle, ``t = (clock + 1/2) dt``."""
+        t = (self.x[self.lay.clock_index] + 0.5) * self.dt
+        v = dict(zip(SCHEDULE_FIELDS[d["schedule"]], (self.param(n) for n in d["schedule_parameters"]), strict=True))
+        kind = d["schedule"]
+        if kind == "constant":
+            return v["value"]
+        if kind == "step":
+            return ca.if_else(t >= v["at"], v["final"], v["initial"])
+        if kind == "ramp":
+            frac = ca.fmin(1.0, ca.fmax(0.0, (t - v["start"]) / (v["stop"] - v["start"])))
+            return v["initial"] + (v["final"] - v["initial"]) * frac
+        assert kind == "pulses", kind
+        on = ca.logic_and(ca.logic_and(t >= v["start"], t < v["stop"]), ca.fmod(t - v["start"], v["period"]) < v["width"])
+        return v["baseline"] + v["amplitude"] * on
+
     def outputs(self) -> dict[str, ca.SX]:
-        """Every neuron's and pattern's output at the start of the step."""
+        """Every neuron's, pattern's and drive's output at the start of the step."""
         lay, g, x = self.lay, self.g, self.x
         out: dict[str, ca.SX] = {n: ACTIVATIONS[g.nodes[n]["activation"]].fn(x[i], ca) for i, n in enumerate(lay.neurons)}
+        for n in lay.drives:
+            out[n] = self.schedule(g.nodes[n])
         for n, d in g.nodes(data=True):
             if d["kind"] == "pattern":
                 (rg,) = [u for u in g.predecessors(n) if g.nodes[u]["kind"] == "rhythm"]
@@ -129,7 +152,7 @@ class _Lowering:
                 u[n] = u[n] + self.param(d["offset_parameter"])
         motors = set(lay.motors)
         res = _Inputs(u, {m: ca.SX(0) for m in lay.motors}, {m: ca.SX(0) for m in lay.motors},
-                      {m: ca.SX(0) for m in lay.motors}, set(), {})
+                      {m: ca.SX(0) for m in lay.motors}, set(), {}, {m: ca.SX(0) for m in lay.motors})
         for src, dst, key, d in g.edges(keys=True, data=True):
             action = d["action"]
             if action == "reflex":
@@ -141,7 +164,7 @@ class _Lowering:
                 term = d["gain"] * self.param(d["parameter"]) * self.gate(g.nodes[dst]["side"], d["states"]) * out[src]
                 u[dst] = u[dst] + term
                 if dst in motors:
-                    part = res.cpg if action == "pattern" else res.ref
+                    part = res.cpg if action == "pattern" else res.drv if g.nodes[src]["kind"] == "drive" else res.ref
                     part[dst] = part[dst] + term
             elif action == "balance":
                 res.bal[dst] = res.bal[dst] + self.balance(d, src)
@@ -162,12 +185,19 @@ class _Lowering:
         phase = {r: x[lay.phase_index(r)] for r in lay.rhythms}
         models = {r: OSCILLATORS.get(g.nodes[r]["oscillator"], None, "cpg.oscillator") for r in lay.rhythms}
 
+        omega = {}
+        for r in lay.rhythms:  # omega, plus the frequency drive (held over the step)
+            omega[r] = self.param(g.nodes[r]["omega_parameter"])
+            for u, _, d in g.in_edges(r, data=True):
+                if d["action"] == "frequency":
+                    omega[r] = omega[r] + d["gain"] * self.param(d["parameter"]) * self.schedule(g.nodes[u])
+
         def f(phis: dict[str, ca.SX]) -> dict[str, ca.SX]:
             rates = {}
             for r in lay.rhythms:
                 d = g.nodes[r]
                 others = [phis[o] for o in g.successors(r) if g.nodes[o]["kind"] == "rhythm"]
-                rates[r] = models[r].rate(phis[r], others, self.param(d["omega_parameter"]), d["coupling"], ca)
+                rates[r] = models[r].rate(phis[r], others, omega[r], d["coupling"], ca)
             return rates
 
         k1 = f(phase)
@@ -218,8 +248,11 @@ class _Lowering:
             x_next[dl.start] = self.s[dl.channel]
             for k in range(1, dl.length):
                 x_next[dl.start + k] = self.x[dl.start + k - 1]
+        if lay.has_clock:
+            x_next[lay.clock_index] = self.x[lay.clock_index] + 1.0
         excitation = self.excitation(y_next, inp)
-        probes = [inp.cpg[m] for m in lay.motors] + [inp.ref[m] for m in lay.motors] + [inp.bal[m] for m in lay.motors]
+        blocks = {"cpg": inp.cpg, "reflex": inp.ref, "balance": inp.bal, "drive": inp.drv}
+        probes = [blocks[k][m] for k in lay.probe_kinds for m in lay.motors]
         return ca.Function(
             "network_step",
             [self.x, self.s, self.e, self.p],
@@ -250,6 +283,7 @@ class _Inputs:
     bal: dict[str, ca.SX]
     balance_targets: set[str]
     direct: dict[str, ca.SX]  # direct reflexes, added to the motoneuron's output
+    drv: dict[str, ca.SX]  # the drives' part of the motoneurons' input
 
 
 def lower(circuit: Circuit, dt: float = 0.001) -> LoweredNetwork:

@@ -14,6 +14,7 @@ import numpy as np
 
 from compiler.expand import Circuit
 from compiler.layout import NetworkLayout, make_layout
+from compiler.schedules import schedule_value, step_time
 from netspec.registry import ACTIVATIONS, OSCILLATORS, PATTERN_SHAPES, RECEPTORS, Oscillator
 
 MIN_EXCITATION = 0.01
@@ -46,6 +47,7 @@ class _Rhythm:
     phase_offset: int
     model: Oscillator
     onset: tuple[int, int, float] | None = None  # load_onset: (channel, delay line, threshold)
+    frequency: tuple[tuple[int, int, float], ...] = ()  # frequency drives: (drive's index in lay.drives, weight, gain)
 
 class ReferenceNetwork:
     """``init(p, sensors) -> x0`` and ``step(x, sensors, events, p) -> (x_next, excitation, probes)``."""
@@ -64,11 +66,14 @@ class ReferenceNetwork:
         for i, n in enumerate(lay.neurons):
             self.by_activation.setdefault(g.nodes[n]["activation"], []).append(i)  # type: ignore[union-attr]
         self.by_activation = {k: np.array(v) for k, v in self.by_activation.items()}
-        # pattern neurons get indices after the neurons in the output vector
+        # pattern neurons, then drives, get indices after the neurons in the output vector
         self.patterns = [n for n, d in g.nodes(data=True) if d["kind"] == "pattern"]
+        self.drives = [(g.nodes[n]["schedule"], [pidx[q] for q in g.nodes[n]["schedule_parameters"]]) for n in lay.drives]
         out_index = dict(self.index)
         for k, n in enumerate(self.patterns):
             out_index[n] = self.n + k
+        for k, n in enumerate(lay.drives):
+            out_index[n] = self.n + len(self.patterns) + k
         self.pattern_rg = [next(u for u in g.predecessors(n) if g.nodes[u]["kind"] == "rhythm") for n in self.patterns]
         self.sensory = [
             (self.index[n], RECEPTORS[g.nodes[n]["receptor"]].fn, ch, line,
@@ -96,7 +101,7 @@ class ReferenceNetwork:
                 par.append(pidx[d["parameter"]])
                 gain.append(d["gain"])
                 gates.append([lay.event_index(side, st) for st in d["states"]])
-                kind.append(0 if d["action"] == "pattern" else 1)
+                kind.append(0 if d["action"] == "pattern" else 3 if g.nodes[u]["kind"] == "drive" else 1)
                 mot.append(motors.get(v, -1))
             elif d["action"] == "balance":
                 states = g.nodes[u]["gate"].split(",")
@@ -110,9 +115,11 @@ class ReferenceNetwork:
             partners = [lay.phase_index(o) for o in g.successors(r) if g.nodes[o]["kind"] == "rhythm"]
             onset = (*lay.reset_input[r], d["reset_threshold"]) if d["reset"] == "load_onset" else None
             reset = lay.event_index(d["side"], d["reset"]) if d["reset"] and onset is None else -1
+            freq = tuple((lay.drives.index(u), pidx[e["parameter"]], e["gain"]) for u, _, e in g.in_edges(r, data=True)
+                         if e["action"] == "frequency")
             self.rhythm.append(_Rhythm(lay.phase_index(r), pidx[d["omega_parameter"]], d["coupling"], partners,
                                        reset, d["initial_phase"], pidx[d["phase_offset_parameter"]],
-                                       OSCILLATORS.get(d["oscillator"], None, "cpg.oscillator"), onset))
+                                       OSCILLATORS.get(d["oscillator"], None, "cpg.oscillator"), onset, freq))
         self.balance_targets = {b[0] for b in self.balance}
 
     # -------------------------------------------------------------------------
@@ -139,12 +146,15 @@ class ReferenceNetwork:
     def step(self, x: np.ndarray, s: np.ndarray, e: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         lay, g, n = self.layout, self.g, self.n
         y = x[:n]
-        out = np.concatenate([self.outputs(y), np.zeros(len(self.patterns))])
+        out = np.concatenate([self.outputs(y), np.zeros(len(self.patterns) + len(self.drives))])
         for k, node in enumerate(self.patterns):
             d = g.nodes[node]
             phi = x[lay.phase_index(self.pattern_rg[k])] % TWO_PI / TWO_PI
             value = pattern_value(d["shape"], phi, d["mean"], d["half_width"], d["periodic"])
             out[n + k] = ACTIVATIONS[d["activation"]].fn(value, np)
+        for k, (kind, idx) in enumerate(self.drives):
+            out[n + len(self.patterns) + k] = schedule_value(kind, [float(p[i]) for i in idx],
+                                                                  step_time(x[lay.clock_index], self.dt))
         u = np.zeros(n)
         for i, fn, ch, line, off in self.sensory:
             u[i] = fn(self.delayed(x, s, ch, line), np) + (p[off] if off >= 0 else 0.0)
@@ -152,10 +162,10 @@ class ReferenceNetwork:
         terms = self.e_gain * p[self.e_par] * gate * out[self.e_src]
         np.add.at(u, self.e_dst, terms)
         m = len(lay.motors)
-        u_cpg, u_ref, u_bal = np.zeros(m), np.zeros(m), np.zeros(m)
+        u_cpg, u_ref, u_bal, u_drv = np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(m)
         to_motor = self.e_motor >= 0
-        np.add.at(u_cpg, self.e_motor[to_motor & (self.e_kind == 0)], terms[to_motor & (self.e_kind == 0)])
-        np.add.at(u_ref, self.e_motor[to_motor & (self.e_kind == 1)], terms[to_motor & (self.e_kind == 1)])
+        for block, k in ((u_cpg, 0), (u_ref, 1), (u_drv, 3)):
+            np.add.at(block, self.e_motor[to_motor & (self.e_kind == k)], terms[to_motor & (self.e_kind == k)])
         if self.balance:
             (a_ch, a_line), (r_ch, r_line) = lay.balance_input
             angle, rate = self.delayed(x, s, a_ch, a_line), self.delayed(x, s, r_ch, r_line)
@@ -180,8 +190,12 @@ class ReferenceNetwork:
         idx = [r.index for r in self.rhythm]
 
         def rates(ph: dict[int, float]) -> dict[int, float]:
-            return {r.index: r.model.rate(ph[r.index], [ph[o] for o in r.partners], p[r.omega], r.coupling, np)
+            return {r.index: r.model.rate(ph[r.index], [ph[o] for o in r.partners], omega[r.index], r.coupling, np)
                     for r in self.rhythm}
+
+        first_drive = n + len(self.patterns)
+        omega = {r.index: p[r.omega] + sum(gain * p[w] * out[first_drive + k] for k, w, gain in r.frequency)
+                 for r in self.rhythm}
 
         ph0 = {ix: float(x[ix]) for ix in idx}
         k1 = rates(ph0)
@@ -201,6 +215,8 @@ class ReferenceNetwork:
         for dl in lay.delay_lines:
             x_next[dl.start] = s[dl.channel]
             x_next[dl.start + 1:dl.start + dl.length] = x[dl.start:dl.start + dl.length - 1]
+        if lay.has_clock:
+            x_next[lay.clock_index] = x[lay.clock_index] + 1.0
         y_next = x_next[:n]
         exc = np.empty(m)
         for k, mn in enumerate(lay.motors):
@@ -210,4 +226,5 @@ class ReferenceNetwork:
             if any(r[0] == k for r in self.reflexes):
                 o = o + u_dir[k]
             exc[k] = min(max(o, MIN_EXCITATION), 1.0)
-        return x_next, exc, np.concatenate([u_cpg, u_ref, u_bal])
+        blocks = {"cpg": u_cpg, "reflex": u_ref, "balance": u_bal, "drive": u_drv}
+        return x_next, exc, np.concatenate([blocks[k] for k in lay.probe_kinds])

@@ -239,7 +239,8 @@ def match(pf: ParFile, table: ParameterTable, removed: tuple[str, ...] = ()) -> 
                 Location(pf.where, r.line, 1) if r.line else Location(pf.where), severity="warning",
             ))
     names = {r.name for r in pf.rows}
-    missing = [n for n in table.names if n not in names]
+    # a fixed parameter the file lacks is not filled from a prior: the spec states its value
+    missing = [n for n in table.names if n not in names and not table[n].fixed]
     for n in missing:
         diags.append(Diagnostic("missing-parameter", f"{n} is not in the file; it takes its prior mean", Location(pf.where), severity="warning"))
     return Matching(tuple(matched), tuple(scenario), tuple(gone), tuple(unmatched), tuple(missing), tuple(diags))

@@ -43,6 +43,9 @@ TEMPLATE_FIELDS: dict[str, set[str]] = {
     "balance": {"gate", "muscle", "segment", "signal", "gain", "side"},
     "reflex": {"gate", "reflex", "target", "source", "segment", "gain", "side"},
     "gait": {"threshold"},
+    "drive": {"drive", "field", "side"},
+    "drive_weight": {"drive", "dst", "dst_segment", "dst_pop", "rule", "side"},
+    "frequency_drive": {"drive", "side"},
 }
 
 #: Per source kind, the channels a direct reflex may have.
@@ -390,6 +393,8 @@ def populations_exist(ctx: Context) -> Iterator[Diagnostic]:
     for name, r, path in ctx.rules():
         for end in ("source", "target"):
             pop = getattr(r, end).population
+            if pop is None:  # a drive (drives_exist)
+                continue
             if pop not in pops:
                 yield Diagnostic("unknown-population", f"rule {name}: {end} population '{pop}': no such population{did_you_mean(pop, pops)}",
                                  ctx.where(*path, end, "population"), allowed_list(pops))
@@ -403,6 +408,78 @@ def populations_exist(ctx: Context) -> Iterator[Diagnostic]:
     if spec.balance is not None and spec.balance.population not in pops:
         yield Diagnostic("unknown-population", f"balance.population '{spec.balance.population}': no such population",
                          ctx.where("balance", "population"), allowed_list(pops))
+
+
+def drives_exist(ctx: Context) -> Iterator[Diagnostic]:
+    """A rule's ``drive`` names a drive of ``drives:`` (``unknown-drive``), and only as the source:
+    a drive has no input (``bad-value``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        rules:
+          d: {source: {drive: brainstem}, action: excite, target: {drive: brainstem}}
+    """
+    drives = ctx.spec.drives
+    for name, r, path in ctx.rules():
+        if r.target.drive is not None:
+            yield Diagnostic("bad-value", f"rule {name}: the target is drive {r.target.drive}; a drive has no inputs",
+                             ctx.where(*path, "target", "drive"), "a role and a population as the target")
+        d = r.source.drive
+        if d is not None and d not in drives:
+            yield Diagnostic("unknown-drive", f"rule {name}: source drive '{d}': no such drive{did_you_mean(d, drives)}",
+                             ctx.where(*path, "source", "drive"), allowed_list(drives) if drives else "(drives: defines none)")
+    fd = ctx.spec.cpg.frequency_drive if ctx.spec.cpg is not None else None
+    if fd is not None and fd.drive not in drives:
+        yield Diagnostic("unknown-drive", f"cpg.frequency_drive.drive '{fd.drive}': no such drive{did_you_mean(fd.drive, drives)}",
+                         ctx.where("cpg", "frequency_drive", "drive"), allowed_list(drives) if drives else "(drives: defines none)")
+
+
+def drive_schedules_valid(ctx: Context) -> Iterator[Diagnostic]:
+    """A drive's schedule is one that can happen: a ramp stops after it starts, pulses have a
+    positive period and a width within it, and times are not negative, for every value their
+    priors allow (``bad-value``).
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        drives:
+          stim: {schedule: {kind: pulses, period: 0.1, width: 0.2, amplitude: 1}}
+    """
+    for name, d in ctx.spec.drives.items():
+        yield from schedule_problems(d.schedule, ctx.where, ("drives", name, "schedule"), f"drives.{name}")
+
+
+def schedule_problems(sch: object, where: Callable[..., Location | None], path: KeyPath,
+                      label: str) -> Iterator[Diagnostic]:
+    """The ``bad-value`` findings of one schedule (shared with the scenario's ``inputs:``)."""
+    kind = sch.kind
+
+    def lo(f: str) -> float:  # the range a parameter may take: a constant is its value
+        p = getattr(sch, f)
+        return p.mean if p.is_constant else p.lower
+
+    def hi(f: str) -> float:
+        p = getattr(sch, f)
+        return p.mean if p.is_constant else p.upper
+
+    times = {"step": ("at",), "ramp": ("start", "stop"), "pulses": ("start", "stop", "period", "width")}.get(kind, ())
+    for f in times:
+        if lo(f) < 0:
+            yield Diagnostic("bad-value", f"{label}.schedule.{f} may be {lo(f):g} s: times are not negative",
+                             where(*path, f), "a prior whose lower bound is at least 0")
+    if kind == "ramp" and hi("start") >= lo("stop"):
+        yield Diagnostic("bad-value", f"{label}.schedule: the ramp may stop (from {lo('stop'):g} s) before it starts "
+                         f"(up to {hi('start'):g} s)", where(*path, "stop"), "stop > start for every value the priors allow")
+    if kind == "pulses":
+        if lo("period") <= 0 or lo("width") <= 0:
+            yield Diagnostic("bad-value", f"{label}.schedule: the period and width must be above 0 s",
+                             where(*path, "period"), "period > 0 and width > 0")
+        elif hi("width") > lo("period"):
+            yield Diagnostic("bad-value", f"{label}.schedule: a pulse ({hi('width'):g} s) may last longer than its period "
+                             f"({lo('period'):g} s)", where(*path, "width"), "width <= period")
 
 
 def rules_avoid_pattern_populations(ctx: Context) -> Iterator[Diagnostic]:
@@ -825,6 +902,8 @@ CHECKERS: list[Checker] = [
     muscle_globs_match,
     # populations that are referred to
     populations_exist,
+    drives_exist,
+    drive_schedules_valid,
     rules_avoid_pattern_populations,
     sensory_populations_not_targeted,
     cpg_population_is_pattern,

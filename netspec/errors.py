@@ -36,6 +36,7 @@ CODES: dict[str, str] = {
     "unknown-receptor": "a receptor that is not registered",
     "unknown-state": "a gait state that is not registered",
     "unknown-side": "a side name that the spec does not define",
+    "unknown-drive": "a drive name that the network spec does not define (drives:)",
     "unknown-condition": "a sweep condition name that the sweep does not define",
     "receptor-mismatch": "sensory populations need a receptor, other kinds must not have one",
     "sensory-target": "a rule or edge targets a sensory population (they are driven by receptors)",

@@ -57,7 +57,8 @@ def _display(path: Path) -> str:
 def _merge(
     base: dict[str, Any], bpos: Positions, child: dict[str, Any], cpos: Positions, path: PathT = ()
 ) -> None:
-    """Merge ``child`` into ``base`` in place (positions too)."""
+    """Merge ``child`` into ``base`` in place (positions too). Mappings merge key by key, unless
+    the child's says another ``kind`` than the base's: then it replaces it."""
     for key, value in child.items():
         here = (*path, key)
         if path == () and key == "extends":
@@ -83,9 +84,12 @@ def _merge(
             bpos.values.pop(here, None)
             bpos.keys.pop(here, None)
             continue
-        if isinstance(value, dict) and isinstance(base.get(key), dict):
+        if isinstance(value, dict) and isinstance(base.get(key), dict) and \
+                ("kind" not in value or value["kind"] == base[key].get("kind")):
             _merge(base[key], bpos, value, cpos, here)
             continue
+        # otherwise replaced whole: a value, a list, or a mapping of another kind (a step schedule
+        # in place of a constant one keeps none of its keys)
         base[key] = copy.deepcopy(value)
         bpos.update_under(here, cpos.rebased(here))
         if here in cpos.keys:

@@ -79,13 +79,24 @@ class Muscle(Strict):
 
 
 class Endpoint(Strict):
-    """One end of a rule: which muscle(s) relative to the rule's agonist, and which population."""
+    """One end of a rule: which muscle(s) relative to the rule's agonist, and which population;
+    or, as a source only, a drive (``drives:``), which reaches the agonist's targets on each side."""
 
-    role: Literal["agonist", "antagonist", "synergist", "extensor", "flexor"] = Field(
-        description="agonist: the muscle itself; antagonist/synergist: each one it lists; "
-        "extensor/flexor: the muscle itself if it has that role"
+    role: Literal["agonist", "antagonist", "synergist", "extensor", "flexor"] | None = Field(
+        None, description="agonist: the muscle itself; antagonist/synergist: each one it lists; "
+        "extensor/flexor: the muscle itself if it has that role (required with population)"
     )
-    population: PopulationName
+    population: PopulationName | None = Field(None, description="the neuron population (required unless drive)")
+    drive: Name | None = Field(None, description="a drive of `drives:` as the source, instead of role and population")
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> Endpoint:
+        if self.drive is not None:
+            if self.role is not None or self.population is not None:
+                raise ValueError("an endpoint is either a drive or a role and a population, not both")
+        elif self.role is None or self.population is None:
+            raise ValueError("an endpoint needs a role and a population (or, as a source, a drive)")
+        return self
 
 
 class Condition(Strict):
@@ -148,6 +159,15 @@ class PatternWeights(Strict):
     prior: PriorField = Field(description="prior of each weight")
 
 
+class FrequencyDrive(Strict):
+    """A drive that sets the oscillators' frequency: ``omega + gain * drive`` (rad/s), the
+    brainstem command of speed that CPG models take (each side's oscillator reads the drive's
+    node of its side, or the body's)."""
+
+    drive: Name = Field(description="a drive of `drives:`")
+    gain: PriorField = Field(description="rad/s per unit of the drive (a parameter, named by naming.frequency_drive)")
+
+
 class CPG(Strict):
     """Two coupled phase oscillators with pattern formation (Di Russo 2023 section 2.2.2)."""
 
@@ -163,6 +183,8 @@ class CPG(Strict):
     phase_offset: PriorField = Field(description="prior of the free offset on each initial phase")
     patterns: dict[Name, Pattern] = Field(min_length=1)
     weights: PatternWeights
+    frequency_drive: FrequencyDrive | None = Field(None, description="a drive added to omega (a descending speed "
+                                                   "command)")
 
 
 class Gains(Strict):
@@ -262,6 +284,67 @@ class Reflex(Strict):
     description: str | None = None
 
 
+class ConstantSchedule(Strict):
+    """A drive that holds one value (a prior makes it a free parameter: a tonic drive to optimize)."""
+
+    kind: Literal["constant"]
+    value: PriorField = Field(description="the drive's value")
+
+
+class StepSchedule(Strict):
+    """``initial`` before ``at``, ``final`` from ``at`` on (a change of command mid-run)."""
+
+    kind: Literal["step"]
+    at: PriorField = Field(description="s: the time of the step")
+    initial: PriorField = Field(0.0, description="the value before")
+    final: PriorField = Field(description="the value after")
+
+
+class RampSchedule(Strict):
+    """``initial`` until ``start``, then linearly to ``final`` at ``stop``, held after."""
+
+    kind: Literal["ramp"]
+    start: PriorField = Field(description="s")
+    stop: PriorField = Field(description="s, after start")
+    initial: PriorField = Field(0.0, description="the value until start")
+    final: PriorField = Field(description="the value from stop on")
+
+
+class PulsesSchedule(Strict):
+    """A pulse train (stimulation): ``baseline``, plus ``amplitude`` during the first ``width`` s of
+    every ``period`` from ``start`` until ``stop``."""
+
+    kind: Literal["pulses"]
+    start: PriorField = Field(0.0, description="s: the first pulse's onset")
+    stop: PriorField = Field(1.0e9, description="s: no pulse starts from here on (default: never)")
+    period: PriorField = Field(description="s between onsets (> 0)")
+    width: PriorField = Field(description="s each pulse lasts (> 0, at most the period)")
+    amplitude: PriorField = Field(description="added during a pulse")
+    baseline: PriorField = Field(0.0, description="the value between pulses")
+
+
+Schedule = Annotated[ConstantSchedule | StepSchedule | RampSchedule | PulsesSchedule, Field(discriminator="kind")]
+#: the numeric fields of each schedule kind, in parameter order
+SCHEDULE_FIELDS: dict[str, tuple[str, ...]] = {
+    "constant": ("value",), "step": ("at", "initial", "final"), "ramp": ("start", "stop", "initial", "final"),
+    "pulses": ("start", "stop", "period", "width", "amplitude", "baseline"),
+}
+
+
+class Drive(Strict):
+    """A descending or tonic input: a source with no neuron behind it whose value follows a
+    schedule of time (the network's own clock, 0 at the start). Rules connect it as a source
+    (``source: {drive: NAME}``); a scenario may replace its schedule by name (``inputs:``), so a
+    run can change a drive without touching the network. Every number of the schedule is a
+    parameter (group ``drive``, fixed unless given a prior), named by ``naming.drive``."""
+
+    scope: Literal["body", "side"] = Field("body", description="body: one source for the whole body; side: one per "
+                                           "side (each reaches its own side's targets)")
+    schedule: Schedule = Field(description="the drive's time course: constant, step, ramp or pulses")
+    label: str | None = Field(None, description="short label for drawings")
+    description: str | None = None
+
+
 class Naming(Strict):
     """Parameter-name templates. The defaults are SCONE's, so names match its .par files.
 
@@ -270,7 +353,8 @@ class Naming(Strict):
     ``{offset}``, ``{pattern}``, ``{side}``, ``{gate}`` (SCONE state mask, e.g. S00011),
     ``{signal}``, ``{gain}`` (P0, KP, KV; for reflexes also KL, L0, KF, F0, V0, C0), ``{reflex}``
     (SCONE's reflex name: the target muscle, or ``<target>-<source>`` for another source),
-    ``{threshold}`` (a gait machine's threshold name).
+    ``{threshold}`` (a gait machine's threshold name), ``{drive}`` and ``{field}`` (a drive's name, with the
+    side suffix for a per-side drive whose sides do not share, and its schedule's field).
     """
 
     weight: str = "{src}.{src_segment}.{src_pop}->{dst}.{dst_segment}.{dst_pop}.w"
@@ -281,6 +365,9 @@ class Naming(Strict):
     balance: str = "{gate}.{muscle}-{signal}.{gain}"
     reflex: str = "{gate}.{reflex}.{gain}"
     gait: str = "{threshold}"
+    drive: str = "{drive}.{field}"
+    drive_weight: str = "{drive}->{dst}.{dst_segment}.{dst_pop}.w"
+    frequency_drive: str = "{drive}->phase_oscillator.omega.w"
 
 
 class Defaults(Strict):
@@ -409,5 +496,7 @@ class NetworkSpec(Strict):
         None, description="gait-state machine (default: machine load, the scenario's stance_threshold)")
     reflexes: dict[Name, Reflex] = Field(
         default_factory=dict, description="direct reflexes and feed-forward drives, in parameter order")
+    drives: dict[Name, Drive] = Field(
+        default_factory=dict, description="descending and tonic inputs: constants, schedules, scenario-set inputs")
     naming: Naming = Field(default_factory=Naming)
     patches: list[Patch] = Field(default_factory=list, description="applied in order, base first")

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Annotated, Literal
 from pydantic import Field, PrivateAttr
 
 from netspec.errors import Diagnostic, Location, SpecError
-from netspec.models import Strict
+from netspec.models import Schedule, Strict
 from netspec.priors import PriorField
 
 if TYPE_CHECKING:
@@ -199,6 +199,9 @@ class ScenarioSpec(Strict):
     sensor_noise: float = Field(0.0, ge=0, description="proportional noise on every sensor channel (std)")
     seed: int = 0
     perturbations: list[Perturbation] = Field(default_factory=list)
+    inputs: dict[str, Schedule] = Field(default_factory=dict, description="the network's drives set by name: each "
+                                        "schedule replaces the one its drive states (a scenario changes a descending "
+                                        "command without touching the network)")
     _positions: object = PrivateAttr(None)  # where each value was written (for located errors)
     _source: str = PrivateAttr("<scenario>")
     _files: tuple = PrivateAttr(())  # the file, then the ones it extends

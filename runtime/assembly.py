@@ -232,7 +232,7 @@ def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None
         raise SpecError(bad)
     scenario_file(spec, base, "initial_state", "file")
     with named_by(spec, "network"):
-        circuit = compile_spec(scenario_file(spec, base, "network"))
+        circuit = compile_spec(scenario_file(spec, base, "network"), spec.inputs, lambda *k: spec.where("inputs", *k))
     network = lower(circuit, spec.dt)
     lp = lower_plant_stepped(plant, spec.dt, spec.muscle_substeps, spec.plant_substeps, spec.muscle_forces,
                              default_pins(plant) if spec.custom_joints == "pinned" else {}, spec.muscle_scheme)

@@ -95,7 +95,7 @@ def _check_network_option(args: argparse.Namespace) -> None:
 
 
 def cmd_check(args: argparse.Namespace) -> int:
-    from compiler.expand import expand
+    from compiler.expand import compile_spec, expand
     from netspec.loader import load_spec
 
     failed = False
@@ -133,7 +133,8 @@ def cmd_check(args: argparse.Namespace) -> int:
                     plant = load_plant(scenario_file(scenario, base, "plant"))
                 with named_by(scenario, "network"):
                     network = load_spec(scenario_file(scenario, base, "network"))
-                    expand(network)
+                    compile_spec(scenario_file(scenario, base, "network"), scenario.inputs,
+                                 lambda *k, sc=scenario: sc.where("inputs", *k))
                 from netspec.scenario import check_driven_muscles
 
                 sides = [sd.suffix for sd in network.spec.sides.names.values()]

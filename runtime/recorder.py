@@ -43,6 +43,8 @@ TRAJECTORY: dict[str, str] = {
     "plant_muscles": "the plant's muscles: names of the `activation` and `fiber_length` columns",
     "probe_names": "names of the `probes` columns",
     "sides": "the network's sides, names of the `gait_state` columns",
+    "drives": "every drive's value (`drive_names`; no columns when the network has no drives)",
+    "drive_names": "names of the `drives` columns (the drives' nodes)",
 }
 
 #: what a run records per step: RunResult field -> the backend View's array
@@ -99,13 +101,32 @@ class Recorder:
         return RunResult(time=np.arange(m) * dt, **r, **kw)
 
 
+def drive_courses(graph: object, table: object, steps: int, dt: float) -> tuple[list[str], np.ndarray]:
+    """Every drive's value in each of ``steps`` control steps, as the network evaluates it (its
+    schedule at the step's middle, :func:`compiler.schedules.step_time`) with the parameter
+    values of ``table``: (drive nodes, steps x drives)."""
+    from compiler.schedules import schedule_value, step_time
+
+    names = [n for n, d in graph.nodes(data=True) if d["kind"] == "drive"]
+    out = np.zeros((steps, len(names)))
+    for j, n in enumerate(names):
+        d = graph.nodes[n]
+        values = [float(table[q].value) for q in d["schedule_parameters"]]
+        out[:, j] = [schedule_value(d["schedule"], values, step_time(k, dt)) for k in range(steps)]
+    return names, out
+
+
 def trajectory_arrays(run: RunResult, coordinates: Sequence[str], muscles: Sequence[str], plant_muscles: Sequence[str],
-                      neurons: Sequence[str], probes: Sequence[str], sides: Sequence[str]) -> dict[str, np.ndarray]:
-    """The arrays of ``trajectories.npz`` for a run (every key of :data:`TRAJECTORY`)."""
+                      neurons: Sequence[str], probes: Sequence[str], sides: Sequence[str],
+                      drives: tuple[Sequence[str], np.ndarray] | None = None) -> dict[str, np.ndarray]:
+    """The arrays of ``trajectories.npz`` for a run (every key of :data:`TRAJECTORY`); ``drives``
+    from :func:`drive_courses`."""
     data = {k: getattr(run, k) for k in ("time", "q", "qdot", "grf", "com", "com_velocity", "excitation", "probes",
                                           "activation", "fiber_length", "neurons", "gait_state")}
+    names, values = drives if drives is not None else ([], np.zeros((len(run.time), 0)))
     data.update(neuron_names=np.array(neurons), coordinates=np.array(coordinates), muscles=np.array(muscles),
-                plant_muscles=np.array(plant_muscles), probe_names=np.array(probes), sides=np.array(sides))
+                plant_muscles=np.array(plant_muscles), probe_names=np.array(probes), sides=np.array(sides),
+                drives=values, drive_names=np.array(list(names), dtype=str))
     assert set(data) == set(TRAJECTORY), "TRAJECTORY and trajectory_arrays disagree"
     return data
 

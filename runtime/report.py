@@ -134,6 +134,29 @@ def make_report(summary: dict, data: dict, plant, frames: int = 120) -> str:  # 
     axes[0].legend(fontsize=7)
     images.append(("Inputs to the right motoneurons: CPG, reflexes, balance (the paper's figure 8)", _png(fig)))
 
+    # drives: their time courses and the walk stride by stride (a command changed mid-run)
+    names = list(data["drive_names"]) if "drive_names" in data else []
+    if names:
+        fig, axes = plt.subplots(1, 3, figsize=(16, 3.2))
+        for j, n in enumerate(names):
+            axes[0].plot(t, data["drives"][:, j], lw=1.5, label=n)
+        axes[0].set_title("drives")
+        axes[0].legend(fontsize=8)
+        if len(strikes) >= 2:
+            com_x = np.interp(strikes, t, data["com"][:, 0])
+            mid = 0.5 * (np.array(strikes[1:]) + np.array(strikes[:-1]))
+            dur = np.diff(strikes)
+            axes[1].plot(mid, np.diff(com_x) / dur, "o-", color="#B23A48")
+            axes[2].plot(mid, np.diff(com_x), "o-", color="#B23A48", label="stride length (m)")
+            axes[2].plot(mid, dur, "s-", color="#4C9BE8", label="stride duration (s)")
+            axes[2].legend(fontsize=8)
+        axes[1].set_title("speed per right stride (m/s)")
+        axes[2].set_title("stride length and duration")
+        for ax in axes:
+            ax.set_xlabel("time (s)")
+            ax.set_xlim(0, float(t[-1]) if len(t) else 1)
+        images.append(("Drives, and the walk stride by stride", _png(fig)))
+
     # stick figure
     anim = _stick_figure(plant, q, t, frames)
     rows = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(_fmt(v))}</td></tr>" for k, v in summary.items()

@@ -18,7 +18,7 @@ from netspec.errors import Diagnostic, Location, SpecError
 from netspec.fileio import atomic_write_bytes, atomic_write_text
 from runtime.assembly import network_override, overlay_scope
 from runtime.closed_loop import ClosedLoop
-from runtime.recorder import TRAJECTORY_FILE, RunResult, npz_bytes, trajectory_arrays
+from runtime.recorder import TRAJECTORY_FILE, RunResult, drive_courses, npz_bytes, trajectory_arrays
 
 
 @dataclass(frozen=True)
@@ -104,7 +104,7 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
             summary["measures"] = loop.score(r, duration).as_dict()
         lay = loop.layout
         data = trajectory_arrays(r, loop.names, lay.muscles, loop.lowered_plant.muscles, lay.neurons, lay.probes,
-                                 loop.assembly.sides)
+                                 loop.assembly.sides, drive_courses(loop.circuit.graph, table, len(r.time), loop.spec.dt))
         html = None
         if report:
             from runtime.report import make_report
