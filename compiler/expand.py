@@ -237,7 +237,7 @@ class _Builder:
             "tau": p.tau or self.spec.defaults.tau,
             "receptor": p.receptor or "",
             "signal": RECEPTORS[p.receptor].signal if p.receptor else "",
-            "delay": m.delay if p.kind == "sensory" else 0.0,
+            "delay": self.afferent_delay(p, m) if p.kind == "sensory" else 0.0,
             "offset_parameter": "",
             "synaptic_input": p.synaptic_input,
             "label": p.label or pop,
@@ -258,6 +258,14 @@ class _Builder:
             )
         self.g.add_node(node, **attrs)
         return node
+
+    @staticmethod
+    def afferent_delay(p: Any, m: Muscle) -> float:
+        """A sensory neuron's delay: its population's, else its receptor's own, else its muscle's."""
+        if p.delay is not None:
+            return p.delay
+        own = RECEPTORS[p.receptor].delay if p.receptor in RECEPTORS else None
+        return own if own is not None else m.delay
 
     def add_node(self, node: str, kind: str, population: str, side: str, label: str, muscle_label: str,
                  **attrs: Any) -> None:

@@ -156,7 +156,7 @@ def make_layout(circuit: Circuit, dt: float) -> NetworkLayout:
     for n in sensory:
         d = g.nodes[n]
         rec = RECEPTORS[d["receptor"]]
-        name = f"{d['muscle_id']}.{rec.signal}" if rec.scope == "muscle" else f"{d['side']}.{rec.signal}"
+        name = {"muscle": f"{d['muscle_id']}.{rec.signal}", "leg": f"{d['side']}.{rec.signal}", "body": rec.signal}[rec.scope]
         ch = channel(name)
         sensor_input[n] = (ch, line(ch, steps_of(d["delay"], dt)))
     balance_input = None

@@ -16,8 +16,8 @@ import numpy as np
 from netspec.errors import Location
 from netspec.priors import Prior
 
-Group = Literal["reflex", "cpg", "balance", "gait", "scenario"]
-GROUPS: tuple[Group, ...] = ("reflex", "cpg", "balance", "gait", "scenario")
+Group = Literal["reflex", "cpg", "balance", "gait", "scenario", "drive"]
+GROUPS: tuple[Group, ...] = ("reflex", "cpg", "balance", "gait", "scenario", "drive")
 
 
 @dataclass(frozen=True)

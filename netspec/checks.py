@@ -212,8 +212,8 @@ def activations_registered(ctx: Context) -> Iterator[Diagnostic]:
 
 
 def receptors_on_sensory_only(ctx: Context) -> Iterator[Diagnostic]:
-    """A sensory population has a receptor; other kinds have no receptor, receptor offset or
-    ``synaptic_input`` (``receptor-mismatch``).
+    """A sensory population has a receptor; other kinds have no receptor, receptor offset,
+    afferent ``delay`` or ``synaptic_input`` (``receptor-mismatch``).
 
     Not allowed
     -----------
@@ -236,6 +236,9 @@ def receptors_on_sensory_only(ctx: Context) -> Iterator[Diagnostic]:
         if p.offset is not None and p.kind != "sensory":
             yield Diagnostic("receptor-mismatch", f"{p.kind} population {name} cannot have a receptor offset",
                              ctx.where("populations", name, "offset"), "offsets on sensory populations only")
+        if p.delay is not None and p.kind != "sensory":
+            yield Diagnostic("receptor-mismatch", f"{p.kind} population {name} cannot have an afferent delay",
+                             ctx.where("populations", name, "delay"), "delay on sensory populations only")
 
 
 def receptors_registered(ctx: Context) -> Iterator[Diagnostic]:

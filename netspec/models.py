@@ -54,6 +54,8 @@ class Population(Strict):
     receptor: str | None = Field(None, description="registered receptor (sensory only)")
     tau: float | None = Field(None, gt=0, description="time constant in s (default: defaults.tau)")
     offset: Offset | None = Field(None, description="free offset added to the receptor signal")
+    delay: float | None = Field(None, ge=0, description="sensory only: afferent delay in s (default: the receptor's "
+                                "own if it has one, else the muscle's delay)")
     synaptic_input: bool = Field(
         False,
         description="sensory only: also sum weighted inputs from other neurons (e.g. presynaptic "

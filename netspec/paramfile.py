@@ -18,7 +18,7 @@ class ParameterEntry(BaseModel):
     value: float = Field(description="the value a run uses")
     mean: float | None = Field(None, description="the search distribution's mean (default: the value)")
     std: float | None = Field(None, ge=0, description="the search distribution's standard deviation (default 0)")
-    group: Literal["reflex", "cpg", "balance", "gait", "scenario", ""] = Field(
+    group: Literal["reflex", "cpg", "balance", "gait", "scenario", "drive", ""] = Field(
         "", description="which part of the circuit it belongs to (written by netspec; scenario: an initial-state offset)")
 
 

@@ -119,8 +119,10 @@ class Activation:
 class Receptor:
     """A sensory signal ``r(t)`` computed from one normalized plant quantity.
 
-    ``signal`` names the plant quantity; ``scope`` says whether it is measured per muscle or per
-    leg (a leg signal is shared by the sensory neurons of every muscle on that side).
+    ``signal`` names the plant quantity; ``scope`` says whether it is measured per muscle, per
+    leg (shared by the sensory neurons of every muscle on that side) or once for the body (shared
+    by all). ``delay`` is its afferent delay in s when the receptor has its own (the vestibular
+    and load pathways); ``None``: the muscle's ``delay``. A population's ``delay`` overrides both.
     """
 
     name: str
@@ -128,6 +130,7 @@ class Receptor:
     scope: str
     formula: str
     fn: Callable[[Any, Ops], Any]
+    delay: float | None = None
 
 
 ACTIVATIONS: dict[str, Activation] = {}
@@ -140,10 +143,11 @@ def register_activation(name: str, formula: str, fn: Callable[[Any, Ops], Any]) 
 
 
 def register_receptor(
-    name: str, signal: str, formula: str, fn: Callable[[Any, Ops], Any], scope: str = "muscle"
+    name: str, signal: str, formula: str, fn: Callable[[Any, Ops], Any], scope: str = "muscle",
+    delay: float | None = None,
 ) -> None:
     """Register a receptor under ``name``; ``signal`` is the plant quantity it reads."""
-    RECEPTORS[name] = Receptor(name, signal, scope, formula, fn)
+    RECEPTORS[name] = Receptor(name, signal, scope, formula, fn, delay)
 
 
 register_activation("relu", "max(0, y)", lambda y, ops: ops.fmax(y, 0.0))
@@ -165,6 +169,22 @@ register_receptor("tendon_force", "tendon_force_norm", "f_norm", lambda x, ops: 
 register_receptor(
     "foot_contact", "foot_contact_force_norm", "f_contact / body weight", lambda x, ops: x, scope="leg"
 )
+# Load receptors of the foot (Ib from the ground reaction, SCONE's LegLoadSensor): the magnitude of
+# the leg's contact force in body weights. Its delay is the muscle's unless the population gives one.
+register_receptor("leg_load", "leg_load", "|F_contact| / body weight", lambda x, ops: x, scope="leg")
+# The vestibular organ's trunk orientation and angular velocity in the sagittal plane (the model's
+# torso is welded to the pelvis, so the pelvis tilt is the trunk's; OpenSim's sign: + backward), rad
+# and rad/s, with the paper's balance delay (5 ms) as their own.
+register_receptor("trunk_tilt", "pelvis_tilt.angle", "pelvis tilt (rad, + backward)", lambda x, ops: x,
+                  scope="body", delay=0.005)
+register_receptor("trunk_tilt_rate", "pelvis_tilt.rate", "pelvis tilt rate (rad/s)", lambda x, ops: x,
+                  scope="body", delay=0.005)
+# Joint angle and velocity receptors of each leg (the coordinate of the leg's side), rad and rad/s.
+for _joint, _coordinate in (("hip", "hip_flexion"), ("knee", "knee_angle"), ("ankle", "ankle_angle")):
+    register_receptor(f"{_joint}_angle", f"{_coordinate}.angle", f"{_coordinate} (rad, OpenSim's sign)",
+                      lambda x, ops: x, scope="leg")
+    register_receptor(f"{_joint}_velocity", f"{_coordinate}.rate", f"d {_coordinate} / dt (rad/s)",
+                      lambda x, ops: x, scope="leg")
 
 #: SCONE's gait states, in its order: a state set's bit i is state i, so EarlyStance and
 #: LateStance give the parameter prefix ``S00011``.

@@ -112,7 +112,7 @@ class SweepCondition(Strict):
     name: str = Field(pattern=FOLDER_NAME, description="the condition's folder in the sweep's output")
     description: str | None = None
     freeze: list[str] = Field(default_factory=list, description="globs over parameter names or @groups (@reflex, @cpg, "
-                              "@balance, @gait, @scenario) kept at the base solution's values; none: full control")
+                              "@balance, @gait, @scenario, @drive) kept at the base solution's values; none: full control")
 
 
 class Search(Strict):

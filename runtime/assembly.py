@@ -185,7 +185,8 @@ def with_speed_window(spec: ScenarioSpec, window: Sequence[float], where: str = 
 
 def overlay_scope(scenario: str | Path, network: str | Path | None) -> Diagnostic | None:
     """A warning when the network ``network`` (a ``--network`` overlay) differs from the
-    scenario's own network in more than its patches: an overlay written for another circuit
+    scenario's own network in more than its patches, populations, rules and drives (what a
+    variant of the circuit adds): an overlay written for another circuit
     (``specs/pathologies/*.yaml`` extend the paper's circuit as written, ``native/*.yaml`` the
     circuit as its fork runs it) changes the gait machine or the phase reset too, and the variant
     then differs from its healthy gait by more than the lesion. ``None`` when it does not."""
@@ -196,7 +197,10 @@ def overlay_scope(scenario: str | Path, network: str | Path | None) -> Diagnosti
     spec, base = load_scenario(scenario)
     own = load_spec(scenario_file(spec, base, "network")).spec.model_dump()
     other = load_spec(network).spec.model_dump()
-    skip = {"name", "description", "patches", "extends", "netspec", "kind"}
+    # what a variant of the circuit adds (its neurons, pathways, drives and patches) is the variant;
+    # the warning is for the rest: the machine, the rhythm, the muscles, the balance, the names
+    skip = {"name", "description", "patches", "extends", "netspec", "kind", "populations", "rules", "drives",
+            "references"}
     keys = sorted(k for k in set(own) | set(other) if k not in skip and own.get(k) != other.get(k))
     if not keys:
         return None

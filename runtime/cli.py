@@ -192,7 +192,7 @@ def cmd_compile(args: argparse.Namespace) -> int:
     e = summary["edges"]
     print(f"{circuit.name}: {summary['neurons']['total']} neurons, {e['total']} connections")
     print(f"parameters: {c['total']} = {c['reflex']} reflex + {c['cpg']} CPG + {c['balance']} balance"
-          + (f" + {c['gait']} gait" if c["gait"] else ""))
+          + (f" + {c['gait']} gait" if c["gait"] else "") + (f" + {c['drive']} drive" if c["drive"] else ""))
     print("connections by action: " + ", ".join(f"{a} {n}" for a, n in e["by_action"].items()))
     changes = [f"{c['fixed']} parameters fixed"] if c["fixed"] else []
     changes += [f"{e['scaled']} connections scaled"] if e["scaled"] else []
@@ -595,7 +595,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--sigma", type=_number(float, above=0), default=1.0, help="initial step, in prior standard deviations (default 1)")
     p.add_argument("--seed", type=_number(int, least=0), default=1, help="random seed (default 1)")
     p.add_argument("--freeze", action="extend", nargs="+", metavar="PATTERN",
-                   help="keep these parameters at their start value: globs over names, or @reflex, @cpg, @balance, @gait, @scenario")
+                   help="keep these parameters at their start value: globs over names, or @reflex, @cpg, @balance, @gait, @scenario, @drive")
     p.add_argument("--init-std", action="store_true", help="initial stds from the --init file's std column, not the priors")
     p.add_argument("--duration", type=_number(float, above=0), help="simulated seconds per evaluation (default: the scenario's)")
     p.add_argument("--executor", default="process", help="serial, process (default), dask (local cluster) or dask://HOST:PORT")

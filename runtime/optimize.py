@@ -119,7 +119,7 @@ class Optimization:
         frozen, empty = select_frozen(candidates, groups, settings.freeze)
         if empty:
             raise SpecError([Diagnostic("patch-selects-nothing", f"--freeze {p!r} selects no free parameter", Location("<command line>"),
-                                        "glob patterns over parameter names, or @reflex, @cpg, @balance, @gait, @scenario")
+                                        "glob patterns over parameter names, or @reflex, @cpg, @balance, @gait, @scenario, @drive")
                              for p in empty])
         self.free = [n for n in candidates if n not in frozen]
         if not self.free:

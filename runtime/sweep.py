@@ -92,7 +92,7 @@ def _frozen_names(spec: SweepSpec, scenario: str, base_par: Path) -> tuple[dict[
         names, empty = select_frozen(free, groups, c.freeze)
         diags += [Diagnostic("patch-selects-nothing", f"conditions[{i}].freeze {p!r} selects no free parameter",
                              spec.where("conditions", i, "freeze"), "globs over parameter names, or @reflex, @cpg, "
-                             "@balance, @gait, @scenario") for p in empty]
+                             "@balance, @gait, @scenario, @drive") for p in empty]
         if len(names) == len(free):
             diags.append(Diagnostic("bad-value", f"conditions[{i}].freeze leaves nothing to optimize",
                                     spec.where("conditions", i, "freeze"), "patterns that leave some parameters free"))

@@ -127,7 +127,10 @@ def test_schema_accepts_the_bundled_specs(tmp_path):
         files = sorted(folder.rglob("*.yaml"))
         assert files
         for f in files:
-            errors = list(validator.iter_errors(load_yaml(f)[0]))
+            data = load_yaml(f)[0]
+            if "extends" in data:  # completed by its base (the schema describes a whole file)
+                continue
+            errors = list(validator.iter_errors(data))
             assert not errors, (f, errors[:3])
         bad = load_yaml(files[0])[0]
         bad["colour"] = "red"

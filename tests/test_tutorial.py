@@ -19,7 +19,8 @@ def yaml_blocks() -> list[str]:
 @pytest.mark.parametrize(
     "name, total, neurons, edges",
     [("presynaptic_inhibition", 264, 188, 504), ("group_II_synergist", 242, 170, 460),
-     ("descending_presynaptic", 243, 171, 460), ("descending_speed", 242, 171, 458)],
+     ("descending_presynaptic", 243, 171, 460), ("descending_speed", 242, 171, 458),
+     ("load_and_vestibular", 249, 186, 472)],
 )
 def test_example_compiles_as_the_tutorial_says(name, total, neurons, edges):
     path = ROOT / "specs" / "examples" / f"{name}.yaml"

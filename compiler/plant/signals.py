@@ -76,10 +76,15 @@ def network_inputs(plant: PlantSpec, lay: NetworkLayout, sides: Mapping[str, Sid
             chan.append(grf[vertical_grf(foot[head])] / weight)
         elif signal == "leg_load" and head in foot:  # SCONE's LegLoadSensor: |contact force| / BW
             chan.append(leg_load(grf, foot[head], weight))
+        elif signal in ("angle", "rate") and head.partition(".")[0] in sides and \
+                head.partition(".")[2] + sides[head.partition(".")[0]].suffix in names:  # a leg's joint
+            side, _, coordinate = head.partition(".")
+            k = names.index(coordinate + sides[side].suffix)
+            chan.append(q[k] if signal == "angle" else qd[k])
         else:
             raise SpecError([Diagnostic("bad-value", f"the plant has no signal for the network's sensor channel {name}",
                                         Location(where), "muscle signals of the plant's muscles, "
-                                        f"{', '.join(BALANCE_SIGNALS)} (angle, rate), foot contact, leg load")])
+                                        f"{', '.join(BALANCE_SIGNALS)} (angle, rate), a leg's coordinates (angle, rate), foot contact, leg load")])
     ev = [ca.SX(0)] * len(lay.events)
     tr = machine.transition(q, grf, [foot[s] for s in sides], weight, prev, p)
     for i, s in enumerate(sides):
