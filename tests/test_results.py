@@ -34,9 +34,14 @@ def test_a_committed_result_replays_as_recorded(path):
         pytest.skip("the OpenSim referee needs opensim and the paper's model (../shared/reference)")
     r, speed, objective = replay(s)
     assert r.fell == s["fell"] and r.failed is None
-    if s["backend"] in ("pybullet", "compiled"):  # our own compiled plant: the same numbers (to what another CPU may round)
-        assert objective == pytest.approx(s["measures"]["objective"], rel=1e-4)
-        assert speed == pytest.approx(s["speed"], abs=1e-4)
+    if s["backend"] in ("pybullet", "compiled"):
+        # our own plant: on the machine that recorded it, the same digits (scripts/replay_table.py
+        # checks that before and after a change); on another, its C library rounds exp and pow in
+        # the last bit and a 10 s walk amplifies that to about 1e-3 (measured: at most 7e-4 in the
+        # objective, 8e-4 m/s in the speed, between two of our machines), well below what a
+        # change to the model moves (docs/fidelity.md: 3e-3 m/s and 0.5 % for the smallest)
+        assert objective == pytest.approx(s["measures"]["objective"], rel=2e-3)
+        assert speed == pytest.approx(s["speed"], abs=2e-3)
     else:  # another library's integrator: the walk, not the digits
         assert objective == pytest.approx(s["measures"]["objective"], rel=0.02)
         assert speed == pytest.approx(s["speed"], abs=0.02)
