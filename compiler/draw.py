@@ -32,6 +32,7 @@ NODE_COLOURS = {
     "rhythm": "#2E6B3A",
     "balance": "#7D6BA8",
     "signal": "#8A8A8A",
+    "drive": "#2C3E50",
 }
 #: the short labels of the sensor signals a direct reflex reads
 SIGNAL_LABELS = {"fiber_length_norm": "L", "fiber_velocity_norm": "V", "fiber_velocity": "V", "tendon_force_norm": "F"}
@@ -43,6 +44,7 @@ EDGE_STYLE: dict[str, dict[str, Any]] = {
     "phase": {"color": "#2E6B3A", "arrowstyle": "-|>", "linestyle": "-", "label": "phase"},
     "coupling": {"color": "#2E6B3A", "arrowstyle": "<|-|>", "linestyle": "--", "label": "oscillator coupling"},
     "reflex": {"color": "#6A3D9A", "arrowstyle": "-|>", "linestyle": "-", "label": "direct reflex (no neurons; gain signed by its parameter)"},
+    "frequency": {"color": "#2C3E50", "arrowstyle": "-|>", "linestyle": "--", "label": "drive on the oscillator's frequency"},
 }
 
 
@@ -96,6 +98,8 @@ def select(
     g = circuit.graph
 
     def keep(n: str, d: dict[str, Any]) -> bool:
+        if d["kind"] == "drive" or (not d["muscle"] and d["kind"] in ("sensory", "inter")):
+            return not d["side"] or d["side"] in keep_sides  # drives and neurons of a group, leg or body
         if d["side"] not in keep_sides:
             return False
         if d["kind"] in ("pattern", "rhythm"):
@@ -108,7 +112,7 @@ def select(
     sub = g.subgraph(nodes).copy()
     _direct_reflexes(circuit, sub, keep_muscles, keep_sides)
     # drop CPG/balance nodes left without targets in the selection
-    sub.remove_nodes_from([n for n, d in sub.nodes(data=True) if d["kind"] in ("balance",) and sub.out_degree(n) == 0])
+    sub.remove_nodes_from([n for n, d in sub.nodes(data=True) if d["kind"] in ("balance", "drive") and sub.out_degree(n) == 0])
     return sub
 
 
@@ -226,6 +230,18 @@ def layout(circuit: Circuit, g: nx.MultiDiGraph, per_row: int = 5) -> Layout:
         others = [n for n, d in g.nodes(data=True) if d["kind"] == "signal" and d["side"] == side and not d["muscle"]]
         for k, n in enumerate(sorted(others)):  # pelvis tilt and constant drive of direct reflexes
             pos[n] = (start + (k + 1) * span / (len(others) + 1), y_cpg)
+    # neurons of a group, leg or body under the CPG, the drives under them, each side's in its half
+    coarse = [n for n, d in g.nodes(data=True) if d["kind"] in ("sensory", "inter") and not d["muscle"]]
+    drives = [n for n, d in g.nodes(data=True) if d["kind"] == "drive"]
+    for k_row, group in enumerate((coarse, drives)):
+        y = y_cpg - 2.8 - 1.3 * k_row
+        for side_i, side in enumerate([*spec.sides.names, ""]):
+            mine = sorted(n for n in group if g.nodes[n]["side"] == side)
+            span = total / max(1, len(spec.sides.names))
+            start = left + (side_i * span if side else 0.0)
+            width_here = span if side else total
+            for k, n in enumerate(mine):
+                pos[n] = (start + (k + 1) * width_here / (len(mine) + 1), y - (0.6 if not side else 0.0))
     order_sig = ["L", "V", "F"]
     for n, d in g.nodes(data=True):  # a muscle's signals read by direct reflexes: its sensory row
         if d["kind"] == "signal" and d["muscle"] and d["muscle_id"] in origin:
@@ -298,7 +314,7 @@ def render(circuit: Circuit, g: nx.MultiDiGraph, fmt: str, title: str | None = N
     actions = {d["action"] for _, _, d in g.edges(data=True)}
     kinds = {d["kind"] for _, d in g.nodes(data=True)}
     handles = [
-        Line2D([], [], marker="o", linestyle="", markersize=9, markerfacecolor=NODE_COLOURS[k], markeredgecolor="#222222", label=f"{k} neuron" if k in ("sensory", "inter", "motor", "pattern") else {"rhythm": "rhythm generator", "balance": "balance PD", "signal": "signal read by a direct reflex (L, V, F, PT, C0)"}[k])
+        Line2D([], [], marker="o", linestyle="", markersize=9, markerfacecolor=NODE_COLOURS[k], markeredgecolor="#222222", label=f"{k} neuron" if k in ("sensory", "inter", "motor", "pattern") else {"rhythm": "rhythm generator", "balance": "balance PD", "signal": "signal read by a direct reflex (L, V, F, PT, C0)", "drive": "drive (descending or tonic input)"}[k])
         for k in NODE_COLOURS if k in kinds
     ]
     handles += [
@@ -314,7 +330,8 @@ def render(circuit: Circuit, g: nx.MultiDiGraph, fmt: str, title: str | None = N
     ax.set_title(
         title or f"{circuit.name}: {neuron_count(g)} neurons, {g.number_of_edges()} connections shown "
         f"(circuit: {counts['total']} parameters = {counts['reflex']} reflex + {counts['cpg']} CPG + {counts['balance']} balance"
-        + (f" + {counts['gait']} gait" if counts.get("gait") else "") + ")",
+        + (f" + {counts['gait']} gait" if counts.get("gait") else "")
+        + (f" + {counts['drive']} drive" if counts.get("drive") else "") + ")",
         fontsize=12, loc="left",
     )
     ax.set_xlim(min(xs) - 2.2, max(xs) + 1.0)
@@ -374,7 +391,8 @@ def to_dot(circuit: Circuit, g: nx.MultiDiGraph) -> str:
         same = [q(n) for n, d in g.nodes(data=True) if d["kind"] == kind]
         if same:
             lines.append(f"  {{ rank=same; {' '.join(same)} }}")
-    heads = {"excite": "normal", "inhibit": "tee", "pattern": "normal", "balance": "normal", "phase": "normal", "coupling": "normal"}
+    heads = {"excite": "normal", "inhibit": "tee", "pattern": "normal", "balance": "normal", "phase": "normal", "coupling": "normal",
+             "reflex": "normal", "frequency": "normal"}
     for u, v, d in g.edges(data=True):
         st = EDGE_STYLE[d["action"]]
         style = {"-": "solid", ":": "dotted", "-.": "dashed", "--": "dashed"}[st["linestyle"]]

@@ -330,28 +330,83 @@ class _Builder:
         if rule.source.drive is not None:
             return self.expand_drive_rule(name, rule, muscle, prior, states, gate)
         count = 0
+        contra = rule.target.side == "contralateral"
+        if contra and rule.parameter is None:
+            template = self.spec.naming.commissural
         for src in self.resolve(rule.source.role, muscle):
             for dst in self.resolve(rule.target.role, muscle):
                 for side in self.spec.sides.names:
-                    pname = template.format(
-                        src=self.pname_muscle(src, side),
-                        dst=self.pname_muscle(dst, side),
-                        src_segment=self.segment(src),
-                        dst_segment=self.segment(dst),
-                        src_pop=rule.source.population,
-                        dst_pop=rule.target.population,
-                        rule=name,
-                        side=side,
-                    )
-                    if gate and rule.parameter is None:
-                        pname = f"{gate}.{pname}"  # SCONE prefixes state-gated parameters
-                    u = self.neuron(src, side, rule.source.population)
-                    v = self.neuron(dst, side, rule.target.population)
-                    owner = (f"rule {name}", src, dst, rule.source.population, rule.target.population)
-                    self.add_param(pname, owner, loc_path, side, prior=prior, group="reflex", kind="weight", origin=name)
-                    self.add_edge(u, v, rule=name, action=rule.action, sign=SIGN[rule.action], parameter=pname, states=states)
-                    count += 1
+                    us = self.neurons_for(src, side, rule.source.population)
+                    for dside in self.target_sides(side, contra):
+                        vs = self.neurons_for(dst, dside, rule.target.population)
+                        for u, (s_name, s_seg, s_owner) in us:
+                            for v, (d_name, d_seg, d_owner) in vs:
+                                if self.g.has_edge(u, v, f"{u}->{v}#{name}"):
+                                    continue  # coarser neurons: another agonist made this connection
+                                pname = template.format(
+                                    src=s_name, dst=d_name, src_segment=s_seg, dst_segment=d_seg,
+                                    src_pop=rule.source.population, dst_pop=rule.target.population, rule=name, side=side,
+                                )
+                                if gate and rule.parameter is None:
+                                    pname = f"{gate}.{pname}"  # SCONE prefixes state-gated parameters
+                                owner = (f"rule {name}", s_owner, d_owner, rule.source.population, rule.target.population)
+                                self.add_param(pname, owner, loc_path, side, prior=prior, group="reflex", kind="weight",
+                                               origin=name)
+                                self.add_edge(u, v, rule=name, action=rule.action, sign=SIGN[rule.action], parameter=pname,
+                                              states=states)
+                                count += 1
         return count
+
+    def target_sides(self, side: str, contra: bool) -> list[str]:
+        """The sides a rule's target is on: the source's own, or (commissural) every other one."""
+        return [o for o in self.spec.sides.names if o != side] if contra else [side]
+
+    def neurons_for(self, muscle: str, side: str, pop: str) -> list[tuple[str, tuple[str, str, str]]]:
+        """The neurons of ``pop`` that hold ``muscle`` on ``side`` (created on first use), each with
+        its (name in parameter names, segment, owner): the muscle's own for a muscle population;
+        its groups', its leg's or the body's for a coarser one (none when no group of the
+        population holds the muscle)."""
+        p = self.spec.populations[pop]
+        if p.scope == "muscle":
+            return [(self.neuron(muscle, side, pop), (self.pname_muscle(muscle, side), self.segment(muscle), muscle))]
+        suffix = self.spec.sides.names[side].suffix
+        if p.scope == "group":
+            owners = [g for g in (p.groups or list(self.spec.groups)) if muscle in self.spec.groups.get(g, ())]
+        else:
+            owners = [p.scope]  # "leg" or "body"
+        out = []
+        for owner in owners:
+            body = p.scope == "body"
+            name = owner if body or self.shared else owner + suffix
+            out.append((self.coarse_neuron(owner, "" if body else side, pop), (name, "ALL", owner)))
+        return out
+
+    def coarse_neuron(self, owner: str, side: str, pop: str) -> str:
+        """The neuron of a group, leg or body population (``<group><suffix>.<pop>``,
+        ``leg<suffix>.<pop>``, ``body.<pop>``), created on first use."""
+        suffix = self.spec.sides.names[side].suffix if side else ""
+        node = f"{owner}{suffix}.{pop}"
+        if node in self.g:
+            return node
+        p = self.spec.populations[pop]
+        rec = RECEPTORS.get(p.receptor) if p.receptor else None
+        attrs: dict[str, Any] = {
+            "kind": p.kind, "population": pop, "muscle": "", "muscle_id": f"{owner}{suffix}", "side": side,
+            "segment": "ALL", "activation": p.activation, "tau": p.tau or self.spec.defaults.tau,
+            "receptor": p.receptor or "", "signal": rec.signal if rec else "",
+            "delay": (p.delay if p.delay is not None else (rec.delay or 0.0)) if p.kind == "sensory" else 0.0,
+            "offset_parameter": "", "synaptic_input": p.synaptic_input, "label": p.label or pop, "muscle_label": owner,
+            "layer": LAYER[p.kind], "scope": p.scope,
+        }
+        if p.offset is not None:
+            name = self.spec.naming.offset.format(muscle=owner if not side or self.shared else owner + suffix,
+                                                  segment="ALL", pop=pop, offset=p.offset.name, side=side)
+            attrs["offset_parameter"] = self.add_param(
+                name, ("population " + pop, owner, pop), ("populations", pop, "offset"), side,
+                prior=p.offset.prior, group="reflex", kind="offset", origin=f"populations.{pop}.offset",
+            )
+        self.g.add_node(node, **attrs)
+        return node
 
     def expand_drive_rule(self, name: str, rule: Rule, muscle: str, prior: Prior, states: tuple[str, ...],
                           gate: str) -> int:
@@ -359,23 +414,28 @@ class _Builder:
         side's own) to each target the agonist resolves to, named by ``naming.drive_weight``."""
         drive = rule.source.drive
         count = 0
+        contra = rule.target.side == "contralateral"
         for dst in self.resolve(rule.target.role, muscle):
             for side in self.spec.sides.names:
                 u = self.drive_node(drive, side)
-                pname = (rule.parameter or self.spec.naming.drive_weight).format(
-                    drive=self.drive_pname(drive, side), dst=self.pname_muscle(dst, side), dst_segment=self.segment(dst),
-                    dst_pop=rule.target.population, rule=name, side=side,
-                    # a rule's own template is a weight template: its source fields name the drive
-                    src=self.drive_pname(drive, side), src_segment="ALL", src_pop="DRV",
-                )
-                if gate and rule.parameter is None:
-                    pname = f"{gate}.{pname}"
-                v = self.neuron(dst, side, rule.target.population)
-                owner = (f"rule {name}", f"drive {drive}", dst, "DRV", rule.target.population)
-                self.add_param(pname, owner, self.rule_loc[name], side, prior=prior, group="drive", kind="weight",
-                               origin=name)
-                self.add_edge(u, v, rule=name, action=rule.action, sign=SIGN[rule.action], parameter=pname, states=states)
-                count += 1
+                for dside in self.target_sides(side, contra):
+                    for v, (d_name, d_seg, d_owner) in self.neurons_for(dst, dside, rule.target.population):
+                        if self.g.has_edge(u, v, f"{u}->{v}#{name}"):
+                            continue
+                        pname = (rule.parameter or self.spec.naming.drive_weight).format(
+                            drive=self.drive_pname(drive, side) + (".contra" if contra else ""), dst=d_name,
+                            dst_segment=d_seg, dst_pop=rule.target.population, rule=name, side=side,
+                            # a rule's own template is a weight template: its source fields name the drive
+                            src=self.drive_pname(drive, side), src_segment="ALL", src_pop="DRV",
+                        )
+                        if gate and rule.parameter is None:
+                            pname = f"{gate}.{pname}"
+                        owner = (f"rule {name}", f"drive {drive}", d_owner, "DRV", rule.target.population)
+                        self.add_param(pname, owner, self.rule_loc[name], side, prior=prior, group="drive", kind="weight",
+                                       origin=name)
+                        self.add_edge(u, v, rule=name, action=rule.action, sign=SIGN[rule.action], parameter=pname,
+                                      states=states)
+                        count += 1
         return count
 
     # -- drives ----------------------------------------------------------------------
@@ -617,7 +677,8 @@ class _Builder:
             # one connection of one side: its name carries the side, shared or not
             src=du["muscle_id"] or u.split(".")[0],
             dst=dv["muscle_id"] or v.split(".")[0],
-            src_segment=du["segment"], dst_segment=dv["segment"], src_pop=du["population"], dst_pop=dv["population"],
+            src_segment=du["segment"] or "ALL", dst_segment=dv["segment"] or "ALL", src_pop=du["population"],
+            dst_pop=dv["population"],
             rule=f"patches[{i}]", side=side,
         )
         prior = e.prior or (self.spec.defaults.excite if e.action == "excite" else self.inhibit)

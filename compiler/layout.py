@@ -150,8 +150,9 @@ def make_layout(circuit: Circuit, dt: float) -> NetworkLayout:
     side_order, muscle_order, pop_order = list(spec.sides.names), list(spec.muscles), list(spec.populations)
     sensory = sorted(
         (n for n in neurons if g.nodes[n]["kind"] == "sensory"),
-        key=lambda n: (side_order.index(g.nodes[n]["side"]), muscle_order.index(g.nodes[n]["muscle"]),
-                       pop_order.index(g.nodes[n]["population"])),
+        key=lambda n: (side_order.index(g.nodes[n]["side"]) if g.nodes[n]["side"] else -1,
+                       muscle_order.index(g.nodes[n]["muscle"]) if g.nodes[n]["muscle"] else len(muscle_order),
+                       pop_order.index(g.nodes[n]["population"]), n),
     )
     for n in sensory:
         d = g.nodes[n]

@@ -46,6 +46,7 @@ TEMPLATE_FIELDS: dict[str, set[str]] = {
     "drive": {"drive", "field", "side"},
     "drive_weight": {"drive", "dst", "dst_segment", "dst_pop", "rule", "side"},
     "frequency_drive": {"drive", "side"},
+    "commissural": {"src", "dst", "src_segment", "dst_segment", "src_pop", "dst_pop", "rule", "side"},
 }
 
 #: Per source kind, the channels a direct reflex may have.
@@ -485,6 +486,75 @@ def schedule_problems(sch: object, where: Callable[..., Location | None], path: 
                              f"({lo('period'):g} s)", where(*path, "width"), "width <= period")
 
 
+def population_scopes_valid(ctx: Context) -> Iterator[Diagnostic]:
+    """A population coarser than a muscle fits its uses (``bad-value``, ``unknown-muscle``): a
+    group population needs groups of ``groups:`` (whose members are muscles); the motoneurons and
+    the CPG's and the balance's targets are per muscle; a sensory population reads a receptor of
+    its scope or coarser (a muscle's spindle has no group neuron) and, coarser than a muscle, has
+    a delay (its own or its receptor's); a commissural target needs two sides; a body neuron has
+    no side whose gait state could gate a rule into it.
+
+    Not allowed
+    -----------
+    .. code-block:: yaml
+
+        populations:
+          SN_Ia: {scope: leg}
+    """
+    spec, pops = ctx.spec, ctx.pops
+    for g, members in spec.groups.items():
+        for i, m in enumerate(members):
+            if m not in spec.muscles:
+                yield Diagnostic("unknown-muscle", f"groups.{g}[{i}] '{m}' is not a muscle{did_you_mean(m, spec.muscles)}",
+                                 ctx.where("groups", g, i), allowed_list(spec.muscles))
+    for name, p in pops.items():
+        at = ("populations", name, "scope")
+        if p.scope != "muscle" and p.kind in ("motor", "pattern"):
+            yield Diagnostic("bad-value", f"population {name}: a {p.kind} population is per muscle", ctx.where(*at),
+                             "scope: muscle")
+        if p.scope == "group":
+            if not spec.groups:
+                yield Diagnostic("bad-value", f"population {name} is per group but the spec has no groups:", ctx.where(*at),
+                                 "groups: {NAME: [muscles]}")
+            for i, g in enumerate(p.groups or []):
+                if g not in spec.groups:
+                    yield Diagnostic("bad-value", f"populations.{name}.groups[{i}] '{g}': no such group",
+                                     ctx.where("populations", name, "groups", i), allowed_list(spec.groups) or "(none)")
+        elif p.groups is not None:
+            yield Diagnostic("bad-value", f"population {name}: groups is for scope group", ctx.where("populations", name, "groups"),
+                             "scope: group")
+        rec = RECEPTORS.get(p.receptor) if p.receptor else None
+        if p.kind == "sensory" and rec is not None and p.scope != "muscle":
+            order = {"muscle": 0, "group": 1, "leg": 2, "body": 3}
+            if order[rec.scope] < order[p.scope] or rec.scope == "muscle":
+                yield Diagnostic("bad-value", f"population {name} ({p.scope}) reads {p.receptor}, a {rec.scope} signal",
+                                 ctx.where(*at), f"a receptor measured per {p.scope} or coarser, or scope: muscle")
+            elif p.delay is None and rec.delay is None:
+                yield Diagnostic("bad-value", f"population {name} ({p.scope}) has no muscle to take its delay from",
+                                 ctx.where("populations", name, key=True), "delay: SECONDS on the population")
+    for pop_key in ("cpg", "balance"):
+        block = getattr(spec, pop_key)
+        pop = (block.weights.population if pop_key == "cpg" else block.population) if block is not None else None
+        if pop in pops and pops[pop].scope != "muscle":
+            yield Diagnostic("bad-value", f"{pop_key} targets {pop}, a {pops[pop].scope} population",
+                             ctx.where(pop_key, key=True), "a population per muscle")
+    for name, r, path in ctx.rules():
+        if r.source.side != "ipsilateral":
+            yield Diagnostic("bad-value", f"rule {name}: side is the target's (the source is where the rule starts)",
+                             ctx.where(*path, "source", "side"), "side on the target only")
+        if r.target.side == "contralateral" and len(spec.sides.names) < 2:
+            yield Diagnostic("bad-value", f"rule {name}: a commissural target needs another side",
+                             ctx.where(*path, "target", "side"), "two sides or more")
+        tp = pops.get(r.target.population) if r.target.population else None
+        if tp is not None and tp.scope == "body" and r.when is not None and r.when.states:
+            yield Diagnostic("bad-value", f"rule {name}: gated by gait state into {r.target.population}, a body neuron",
+                             ctx.where(*path, "when", "states"), "ungated rules into body populations")
+        sp = pops.get(r.source.population) if r.source.population else None
+        if r.target.side == "contralateral" and ((tp is not None and tp.scope == "body") or (sp is not None and sp.scope == "body")):
+            yield Diagnostic("bad-value", f"rule {name}: a body neuron has no other side", ctx.where(*path, "target", "side"),
+                             "commissural rules between side neurons")
+
+
 def rules_avoid_pattern_populations(ctx: Context) -> Iterator[Diagnostic]:
     """A rule neither starts nor ends at a pattern population; pattern neurons belong to the
     ``cpg`` block (``bad-value``).
@@ -907,6 +977,7 @@ CHECKERS: list[Checker] = [
     populations_exist,
     drives_exist,
     drive_schedules_valid,
+    population_scopes_valid,
     rules_avoid_pattern_populations,
     sensory_populations_not_targeted,
     cpg_population_is_pattern,

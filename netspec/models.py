@@ -50,6 +50,12 @@ class Population(Strict):
         description="sensory: driven by a receptor; inter/motor: driven by weighted inputs; "
         "pattern: a CPG pattern-formation neuron"
     )
+    scope: Literal["muscle", "group", "leg", "body"] = Field(
+        "muscle", description="how many neurons: one per muscle and side; per muscle group of `groups:` and side; "
+        "per leg (side), e.g. a half-centre; or one for the body. A rule's endpoint reaches the neuron whose "
+        "muscle, group, leg or body holds the muscle its role resolves to")
+    groups: list[Name] | None = Field(None, description="scope group: the groups of `groups:` that get a neuron "
+                                      "(default: all)")
     activation: str = Field("clip01", description="registered activation function f(y)")
     receptor: str | None = Field(None, description="registered receptor (sensory only)")
     tau: float | None = Field(None, gt=0, description="time constant in s (default: defaults.tau)")
@@ -90,6 +96,9 @@ class Endpoint(Strict):
     )
     population: PopulationName | None = Field(None, description="the neuron population (required unless drive)")
     drive: Name | None = Field(None, description="a drive of `drives:` as the source, instead of role and population")
+    side: Literal["ipsilateral", "contralateral"] = Field(
+        "ipsilateral", description="target only: the neuron on the source's side, or on each other side (a "
+        "commissural pathway, named by naming.commissural unless the rule gives a parameter template)")
 
     @model_validator(mode="after")
     def _one_kind(self) -> Endpoint:
@@ -351,7 +360,8 @@ class Naming(Strict):
     """Parameter-name templates. The defaults are SCONE's, so names match its .par files.
 
     Fields: ``{src} {dst} {muscle}`` (muscle names, with the side suffix when sides do not share
-    parameters), ``{src_segment} {dst_segment} {segment}``, ``{src_pop} {dst_pop} {pop}``,
+    parameters; a group's name, ``leg`` or ``body`` for a coarser population, whose segment is
+    ``ALL``), ``{src_segment} {dst_segment} {segment}``, ``{src_pop} {dst_pop} {pop}``,
     ``{offset}``, ``{pattern}``, ``{side}``, ``{gate}`` (SCONE state mask, e.g. S00011),
     ``{signal}``, ``{gain}`` (P0, KP, KV; for reflexes also KL, L0, KF, F0, V0, C0), ``{reflex}``
     (SCONE's reflex name: the target muscle, or ``<target>-<source>`` for another source),
@@ -370,6 +380,7 @@ class Naming(Strict):
     drive: str = "{drive}.{field}"
     drive_weight: str = "{drive}->{dst}.{dst_segment}.{dst_pop}.w"
     frequency_drive: str = "{drive}->phase_oscillator.omega.w"
+    commissural: str = "{src}.{src_segment}.{src_pop}->contra.{dst}.{dst_segment}.{dst_pop}.w"
 
 
 class Defaults(Strict):
@@ -500,5 +511,8 @@ class NetworkSpec(Strict):
         default_factory=dict, description="direct reflexes and feed-forward drives, in parameter order")
     drives: dict[Name, Drive] = Field(
         default_factory=dict, description="descending and tonic inputs: constants, schedules, scenario-set inputs")
+    groups: dict[Name, list[Name]] = Field(
+        default_factory=dict, description="muscle groups (a synergy, a joint's muscles): name -> its muscles, for "
+        "populations of scope group")
     naming: Naming = Field(default_factory=Naming)
     patches: list[Patch] = Field(default_factory=list, description="applied in order, base first")

@@ -20,7 +20,7 @@ def yaml_blocks() -> list[str]:
     "name, total, neurons, edges",
     [("presynaptic_inhibition", 264, 188, 504), ("group_II_synergist", 242, 170, 460),
      ("descending_presynaptic", 243, 171, 460), ("descending_speed", 242, 171, 458),
-     ("load_and_vestibular", 249, 186, 472)],
+     ("load_and_vestibular", 249, 186, 472), ("triceps_Ib_shared", 244, 172, 464), ("half_centre_cpg", 221, 174, 403)],
 )
 def test_example_compiles_as_the_tutorial_says(name, total, neurons, edges):
     path = ROOT / "specs" / "examples" / f"{name}.yaml"
