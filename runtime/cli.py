@@ -340,8 +340,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise SpecError([Diagnostic("bad-value", str(exc), Location("<command line>"), EXECUTORS)]) from None
     try:
-        rows = run_sweep(args.sweep, args.out, resume=args.resume, executor=args.executor, workers=args.workers,
-                         only=args.condition, display=print_line)
+        rows = run_sweep(args.sweep, args.out, resume=args.resume or args.tables, executor=args.executor,
+                         workers=args.workers, only=args.condition, display=print_line, tables_only=args.tables)
     except KeyboardInterrupt:
         print("interrupted; continue with --resume", file=sys.stderr)
         return 130
@@ -570,6 +570,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", action="store_true", help="continue the sweep in --out (finished runs are kept)")
     p.add_argument("--condition", action="extend", nargs="+", metavar="NAME",
                    help="run only these conditions (the others' finished runs stay in the tables)")
+    p.add_argument("--tables", action="store_true", help="run nothing: rewrite the tables and plot from the finished runs")
     p.add_argument("--executor", default="process", help="the optimizations' executor: serial, process (default), "
                    "dask or dask://HOST:PORT")
     p.add_argument("--workers", type=_number(int, least=1), help="worker processes (default: one per core)")

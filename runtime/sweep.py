@@ -23,6 +23,8 @@ optimized scenario. After every finished optimization the tables are rewritten:
   solutions that walk, beside the ``reference`` ranges;
 - ``table3.csv``: per condition, the parameters whose Pearson correlation with speed, step length
   or step duration over the walking solutions reaches ``|r| > 0.8`` (the paper's threshold);
+  ``table3.json`` the same with, per condition, how many parameters vary and how many would pass
+  by chance (:func:`chance_rate`: a parameter that only drifts along the continuation);
 - ``speed_modulation.png``: stride length, stride duration and the CPG frequency against speed.
 
 A finished optimization is not run again and an unfinished one resumes from its checkpoint, so a
@@ -104,9 +106,11 @@ def _frozen_names(spec: SweepSpec, scenario: str, base_par: Path) -> tuple[dict[
 
 def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor: str | None = None,
               workers: int | None = None, only: list[str] | None = None,
-              display: Callable[[str], None] | None = None) -> list[dict]:
+              display: Callable[[str], None] | None = None, tables_only: bool = False) -> list[dict]:
     """Run (or continue) a sweep; returns the table's rows (also written to ``out``). ``only``
-    limits it to these conditions (the others' finished runs still go in the tables).
+    limits it to these conditions (the others' finished runs still go in the tables);
+    ``tables_only`` runs nothing and rewrites the tables from the finished runs (with
+    ``resume``, on a folder that holds the sweep).
 
     Raises
     ------
@@ -133,6 +137,9 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
     if manifest.exists() and not resume:
         raise SpecError([Diagnostic("io-error", f"{out} holds a sweep already", Location(str(manifest)),
                                     "--resume to continue it, or another --out")])
+    if tables_only and not manifest.exists():
+        raise SpecError([Diagnostic("io-error", f"{out} holds no sweep to make tables from", Location(str(manifest)),
+                                    "the --out folder of a sweep")])
     scenario, replay_scenario = rel(spec.scenario), rel(spec.replay_scenario or spec.scenario)
     base_par = Path(rel(spec.base))
     frozen, base_values = _frozen_names(spec, scenario, base_par)
@@ -166,7 +173,7 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
     for c, t in plan(spec):
         folder = out / c.name / target_name(t)
         finished = _finished(folder, spec.search.generations)
-        if only and c.name not in only:
+        if tables_only or (only and c.name not in only):
             if finished:
                 record(c, t, folder)
             continue
@@ -275,6 +282,20 @@ def write_tables(spec: SweepSpec, out: Path, solved: dict, base_replay: dict, ba
         for param, n, rs in found:
             w.writerow([name, param, n, *(f"{r:.3f}" for r in rs)])
     atomic_write_text(out / "table3.csv", buf.getvalue())
+    summary = {}
+    for c in spec.conditions:
+        ok = [r for r in rows if r["condition"] == c.name and r["walks"]
+              and all(r[k] is not None for k in ("achieved_speed", "step_length", "step_duration"))]
+        tested = sum(1 for n in (values[(c.name, None)] if ok else {}) if len({round(values[(c.name, None if r["base"] else
+                                                                                           r["target_speed"])][n], 12)
+                                                                               for r in ok}) > 1)
+        rate = chance_rate(ok)
+        summary[c.name] = {"solutions": len(ok), "parameters_varying": tested, "above_threshold": len(corr[c.name]),
+                           "expected_by_chance": None if rate is None else rate * tested, "chance_rate": rate,
+                           "threshold": THRESHOLD}
+    atomic_write_text(out / "table3.json", json.dumps({"summary": summary, "rows": {
+        n: [{"parameter": p, "solutions": k, **{f"r_{f}": r for f, r in zip(FIGURES, rs, strict=True)}} for p, k, rs in found]
+        for n, found in corr.items()}}, indent=2) + "\n")
     plot(spec, rows, values, out / "speed_modulation.png")
     return rows
 
@@ -320,6 +341,36 @@ def correlations(spec: SweepSpec, rows: list[dict], values: dict) -> dict[str, l
             found.sort(key=lambda e: -max(abs(r) for r in e[2] if math.isfinite(r)))
         out[c.name] = found
     return out
+
+
+def chance_rate(rows: list[dict], draws: int = 2000, seed: int = 0) -> float | None:
+    """The share of parameters that would pass :data:`THRESHOLD` by chance: each solution starts
+    from its neighbour, so a parameter that only drifts (a random walk along the continuation,
+    one independent normal step per optimization) still correlates with speed, which grows along
+    the same chains. ``rows`` are one condition's walking solutions with their ``start`` (``None``
+    for the base, else ``base`` or the target it started from); ``None`` below three solutions."""
+    if len(rows) < 3:
+        return None
+    key = {("base" if r["base"] else f"{r['target_speed']:.2f}"): i for i, r in enumerate(rows)}
+    parent = [None if r["base"] else key.get(r["start"]) for r in rows]
+    order = sorted(range(len(rows)), key=lambda i: abs(rows[i]["target_speed"] - rows[key["base"]]["target_speed"])
+                   if "base" in key else 0.0)
+    figs = np.array([[r["achieved_speed"], r["step_length"], r["step_duration"]] for r in rows])
+    rng = np.random.default_rng(seed)
+    steps = rng.normal(size=(draws, len(rows)))
+    walk = np.zeros((draws, len(rows)))
+    for i in order:  # parents before children (nearer the base)
+        walk[:, i] = steps[:, i] + (walk[:, parent[i]] if parent[i] is not None else 0.0)
+    hits = np.zeros(draws, dtype=bool)
+    for j in range(3):
+        f = figs[:, j]
+        if np.ptp(f) <= 0:
+            continue
+        a = walk - walk.mean(axis=1, keepdims=True)
+        b = f - f.mean()
+        r = (a @ b) / (np.linalg.norm(a, axis=1) * np.linalg.norm(b) + 1e-300)
+        hits |= np.abs(r) > THRESHOLD
+    return float(hits.mean())
 
 
 def plot(spec: SweepSpec, rows: list[dict], values: dict, path: Path) -> None:

@@ -118,6 +118,12 @@ def test_a_sweep_runs_every_condition_and_target_and_resumes(tmp_path, capsys):
     assert main(["sweep", str(sweep), "--out", str(out), "--executor", "serial", "--resume"]) == 0
     assert "generation" not in capsys.readouterr().err
     assert (out / "full" / "1.00" / "checkpoint.pkl").stat().st_mtime_ns == before
+    (out / "table3.json").unlink()
+    assert main(["sweep", str(sweep), "--out", str(out), "--tables"]) == 0  # the tables alone, nothing run
+    assert "generation" not in capsys.readouterr().err
+    t3 = json.loads((out / "table3.json").read_text())
+    # 0.4 s runs have no gait cycle to measure a step on: no solution enters the correlations
+    assert t3["summary"]["full"]["solutions"] == 0 and t3["summary"]["full"]["chance_rate"] is None
     more = _sweep(tmp_path, TINY.replace("generations: 1", "generations: 2"))
     assert main(["sweep", str(more), "--out", str(out), "--executor", "serial", "--resume", "--condition", "full"]) == 0
     assert json.loads((out / "full" / "0.80" / "summary.json").read_text())["generation"] == 2
@@ -168,3 +174,24 @@ def test_the_bundled_sweep_checks():
     spec, _ = load_sweep(SPECS / "studies" / "speed_modulation.yaml")
     assert min(spec.targets) <= 0.3 and max(spec.targets) >= 2.0
     assert max(np.diff(sorted(spec.targets))) <= 0.2 + 1e-9
+
+
+def test_the_chance_rate_counts_drift_along_the_continuation():
+    """A parameter that only drifts from solution to solution correlates with speed along a chain
+    (each solution starts from its neighbour) far more often than across independent starts."""
+    from runtime.sweep import chance_rate
+
+    speeds = [1.1, 1.3, 1.5, 1.7, 1.9, 2.1, 2.3]
+
+    def rows(start_of):
+        out = [{"base": True, "target_speed": 1.1, "start": None, "achieved_speed": 1.1, "step_length": 0.7,
+                "step_duration": 0.68}]
+        for i, v in enumerate(speeds[1:], 1):
+            out.append({"base": False, "target_speed": v, "start": start_of(i), "achieved_speed": v,
+                        "step_length": 0.5 * v, "step_duration": 0.75 - 0.05 * v})
+        return out
+
+    chain = chance_rate(rows(lambda i: "base" if i == 1 else f"{speeds[i - 1]:.2f}"))
+    star = chance_rate(rows(lambda i: "base"))
+    assert 0 < star < chain < 1 and chain > 0.3
+    assert chance_rate(rows(lambda i: "base")[:2]) is None
