@@ -191,7 +191,7 @@ class StepFunction:
         self._arrays = {
             "x": np.zeros(lay.n_x), "sensors": np.zeros(len(lay.sensors)), "events": np.zeros(len(lay.events)),
             "p": np.zeros(len(lay.parameters)), "x_next": np.zeros(lay.n_x),
-            "excitation": np.zeros(len(lay.motors)), "probes": np.zeros(3 * len(lay.motors)),
+            "excitation": np.zeros(len(lay.motors)), "probes": np.zeros(len(lay.probes)),
         }
         a = self._arrays
         # the buffer keeps raw pointers into these arrays: they live as long as self does

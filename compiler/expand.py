@@ -311,15 +311,86 @@ class _Builder:
         return True
 
     def expand_rules(self, rules: dict[str, Rule]) -> None:
-        """Expand rules muscle by muscle (SCONE's parameter order), warn on rules without edges."""
+        """Expand rules muscle by muscle (SCONE's parameter order), then the rules from group
+        populations group by group; normalize the weights of rules that ask; warn on rules without edges."""
         counts = dict.fromkeys(rules, 0)
+        by_group = {n for n, r in rules.items() if r.source.population
+                    and self.spec.populations[r.source.population].scope == "group"}
         for muscle in self.spec.muscles:
             for name, rule in rules.items():
-                if self.applies(rule, muscle):
+                if name not in by_group and self.applies(rule, muscle):
                     counts[name] += self.expand_rule_for(name, rule, muscle)
+        for group in self.spec.groups:
+            for name in (n for n in rules if n in by_group):
+                rule = rules[name]
+                if rule.when is None or not rule.when.muscles or any(fnmatch.fnmatchcase(group, g) for g in rule.when.muscles):
+                    counts[name] += self.expand_group_rule(name, rule, group)
+        for name, rule in rules.items():
+            if rule.normalize:
+                into = Counter(v for _, v, d in self.g.edges(data=True) if d["rule"] == name)
+                for _, v, d in self.g.edges(data=True):
+                    if d["rule"] == name:
+                        d["gain"] /= into[v]
         for name, n in counts.items():
             if n == 0:
                 self.warn_no_edge(name)
+
+    def group_muscles(self, group: str) -> list[str]:
+        g = self.spec.groups[group]
+        return list(g) if isinstance(g, list) else list(g.muscles)
+
+    def group_relation(self, group: str, role: str) -> list[str]:
+        """The groups ``role`` names relative to ``group``: itself, its antagonists, its related ones."""
+        g = self.spec.groups[group]
+        if role == "agonist":
+            return [group]
+        if isinstance(g, list):
+            return []
+        return list(g.antagonists if role == "antagonist" else g.related if role == "synergist" else [])
+
+    def expand_group_rule(self, name: str, rule: Rule, group: str) -> int:
+        """A rule from a group population, with ``group`` as the agonist: its target role resolves
+        to groups (itself, its antagonists, its related groups) and then to their neurons of the
+        target population (their group neuron, their muscles' neurons, the leg's or the body's)."""
+        src_pop, dst_pop = rule.source.population, rule.target.population
+        sp, tp = self.spec.populations[src_pop], self.spec.populations[dst_pop]
+        if group not in (sp.groups or list(self.spec.groups)):
+            return 0
+        prior = rule.prior or (self.spec.defaults.excite if rule.action == "excite" else self.inhibit)
+        contra = rule.target.side == "contralateral"
+        template = rule.parameter or (self.spec.naming.commissural if contra else self.spec.naming.weight)
+        states = tuple(rule.when.states) if rule.when and rule.when.states else ()
+        gate = state_mask(states) if states else ""
+        role = rule.target.role
+        groups = self.group_relation(group, "agonist" if role in ("extensor", "flexor") else role)
+        count = 0
+        for side in self.spec.sides.names:
+            u = self.coarse_neuron(group, side, src_pop)
+            s_name = group if self.shared else group + self.spec.sides.names[side].suffix
+            for dside in self.target_sides(side, contra):
+                targets: list[tuple[str, tuple[str, str, str]]] = []
+                if tp.scope == "group":
+                    targets = [(self.coarse_neuron(g, dside, dst_pop), (g if self.shared else g + self.spec.sides.names[dside].suffix,
+                                                                        "ALL", g))
+                               for g in groups if g in (tp.groups or list(self.spec.groups))]
+                else:
+                    members = list(dict.fromkeys(m for g in groups for m in self.group_muscles(g)))
+                    if role in ("extensor", "flexor"):
+                        members = [m for m in members if self.resolve(role, m)]
+                    for m in members:
+                        targets += [t for t in self.neurons_for(m, dside, dst_pop) if t not in targets]
+                for v, (d_name, d_seg, d_owner) in targets:
+                    if self.g.has_edge(u, v, f"{u}->{v}#{name}"):
+                        continue
+                    pname = template.format(src=s_name, dst=d_name, src_segment="ALL", dst_segment=d_seg, src_pop=src_pop,
+                                            dst_pop=dst_pop, rule=name, side=side)
+                    if gate and rule.parameter is None:
+                        pname = f"{gate}.{pname}"
+                    self.add_param(pname, (f"rule {name}", group, d_owner, src_pop, dst_pop), self.rule_loc[name], side,
+                                   prior=prior, group="reflex", kind="weight", origin=name)
+                    self.add_edge(u, v, rule=name, action=rule.action, sign=SIGN[rule.action], parameter=pname, states=states)
+                    count += 1
+        return count
 
     def expand_rule_for(self, name: str, rule: Rule, muscle: str) -> int:
         loc_path = self.rule_loc[name]
@@ -371,7 +442,8 @@ class _Builder:
             return [(self.neuron(muscle, side, pop), (self.pname_muscle(muscle, side), self.segment(muscle), muscle))]
         suffix = self.spec.sides.names[side].suffix
         if p.scope == "group":
-            owners = [g for g in (p.groups or list(self.spec.groups)) if muscle in self.spec.groups.get(g, ())]
+            owners = [g for g in (p.groups or list(self.spec.groups)) if g in self.spec.groups
+                      and muscle in self.group_muscles(g)]
         else:
             owners = [p.scope]  # "leg" or "body"
         out = []

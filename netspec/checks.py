@@ -502,11 +502,18 @@ def population_scopes_valid(ctx: Context) -> Iterator[Diagnostic]:
           SN_Ia: {scope: leg}
     """
     spec, pops = ctx.spec, ctx.pops
-    for g, members in spec.groups.items():
+    for g, entry in spec.groups.items():
+        members = entry if isinstance(entry, list) else entry.muscles
+        at = ("groups", g) if isinstance(entry, list) else ("groups", g, "muscles")
         for i, m in enumerate(members):
             if m not in spec.muscles:
                 yield Diagnostic("unknown-muscle", f"groups.{g}[{i}] '{m}' is not a muscle{did_you_mean(m, spec.muscles)}",
-                                 ctx.where("groups", g, i), allowed_list(spec.muscles))
+                                 ctx.where(*at, i), allowed_list(spec.muscles))
+        for rel in ("antagonists", "related"):
+            for i, other in enumerate([] if isinstance(entry, list) else getattr(entry, rel)):
+                if other not in spec.groups or other == g:
+                    yield Diagnostic("bad-value", f"groups.{g}.{rel}[{i}] '{other}' is not another group",
+                                     ctx.where("groups", g, rel, i), allowed_list([x for x in spec.groups if x != g]))
     for name, p in pops.items():
         at = ("populations", name, "scope")
         if p.scope != "muscle" and p.kind in ("motor", "pattern"):
@@ -550,6 +557,10 @@ def population_scopes_valid(ctx: Context) -> Iterator[Diagnostic]:
             yield Diagnostic("bad-value", f"rule {name}: gated by gait state into {r.target.population}, a body neuron",
                              ctx.where(*path, "when", "states"), "ungated rules into body populations")
         sp = pops.get(r.source.population) if r.source.population else None
+        if sp is not None and sp.scope == "group" and r.when is not None and (r.when.tags or r.when.roles):
+            yield Diagnostic("bad-value", f"rule {name}: from {r.source.population}, a group population, the rule is "
+                             "expanded per group: when: can name groups (muscles:) and states, not tags or roles",
+                             ctx.where(*path, "when"), "when: {muscles: [GROUP globs], states: [...]}")
         if r.target.side == "contralateral" and ((tp is not None and tp.scope == "body") or (sp is not None and sp.scope == "body")):
             yield Diagnostic("bad-value", f"rule {name}: a body neuron has no other side", ctx.where(*path, "target", "side"),
                              "commissural rules between side neurons")

@@ -50,6 +50,7 @@ SECTIONS: list[type[BaseModel]] = [
     models.Reflex,
     models.ReflexChannel,
     models.Drive,
+    models.MuscleGroup,
     models.ConstantSchedule,
     models.StepSchedule,
     models.RampSchedule,

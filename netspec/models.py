@@ -130,6 +130,8 @@ class Rule(Strict):
     action: Literal["excite", "inhibit"] = Field(description="the sign of the connection")
     target: Endpoint
     prior: PriorField | None = Field(None, description="weight prior (default: by action)")
+    normalize: bool = Field(False, description="divide each connection's weight by the number of this rule's "
+                            "connections into the same neuron (SCONE's 1/n over a group's sources)")
     when: Condition | None = None
     parameter: str | None = Field(
         None, description="parameter-name template for this rule (default: naming.weight)"
@@ -342,6 +344,15 @@ SCHEDULE_FIELDS: dict[str, tuple[str, ...]] = {
 }
 
 
+class MuscleGroup(Strict):
+    """A muscle group with its relations to other groups (SCONE's MuscleGroup): a rule from a
+    group population is expanded per group, its target roles resolving to groups."""
+
+    muscles: list[Name] = Field(min_length=1, description="its muscles")
+    antagonists: list[Name] = Field(default_factory=list, description="groups it opposes (role antagonist)")
+    related: list[Name] = Field(default_factory=list, description="groups that act with it (role synergist)")
+
+
 class Drive(Strict):
     """A descending or tonic input: a source with no neuron behind it whose value follows a
     schedule of time (the network's own clock, 0 at the start). Rules connect it as a source
@@ -511,8 +522,8 @@ class NetworkSpec(Strict):
         default_factory=dict, description="direct reflexes and feed-forward drives, in parameter order")
     drives: dict[Name, Drive] = Field(
         default_factory=dict, description="descending and tonic inputs: constants, schedules, scenario-set inputs")
-    groups: dict[Name, list[Name]] = Field(
-        default_factory=dict, description="muscle groups (a synergy, a joint's muscles): name -> its muscles, for "
-        "populations of scope group")
+    groups: dict[Name, list[Name] | MuscleGroup] = Field(
+        default_factory=dict, description="muscle groups (a synergy, a joint's muscles) for populations of scope "
+        "group: name -> its muscles, or a mapping with its muscles and its antagonist and related groups")
     naming: Naming = Field(default_factory=Naming)
     patches: list[Patch] = Field(default_factory=list, description="applied in order, base first")

@@ -41,8 +41,8 @@ def test_a_group_neuron_is_shared_by_its_muscles():
     assert sorted(v for _, v in g.out_edges("triceps_surae_r.IN_Ib_TS")) == ["gastroc_r.MN", "soleus_r.MN"]
     assert not any("tib_ant" in u and "TS" in v for u, v in g.edges())  # a muscle of no group: no connection
     names = [p.name for p in c.parameters if "IN_Ib_TS" in p.name]
-    assert names == ["gastroc.L5.SN_Ib->triceps_surae.ALL.IN_Ib_TS.w", "triceps_surae.ALL.IN_Ib_TS->gastroc.L5.MN.w",
-                     "soleus.L5.SN_Ib->triceps_surae.ALL.IN_Ib_TS.w", "triceps_surae.ALL.IN_Ib_TS->soleus.L5.MN.w"]
+    assert names == ["gastroc.L5.SN_Ib->triceps_surae.ALL.IN_Ib_TS.w", "soleus.L5.SN_Ib->triceps_surae.ALL.IN_Ib_TS.w",
+                     "triceps_surae.ALL.IN_Ib_TS->gastroc.L5.MN.w", "triceps_surae.ALL.IN_Ib_TS->soleus.L5.MN.w"]
     assert _parity(c) < 1e-12
 
 
@@ -125,3 +125,35 @@ def test_drawings_show_coarse_neurons_and_drives(tmp_path):
     assert "drive (descending or tonic input)" in (tmp_path / "hc.svg").read_text()
     g = draw(compile_spec(EXAMPLES / "descending_speed.yaml"), tmp_path / "speed.dot")
     assert any(d["action"] == "frequency" for *_, d in g.edges(data=True))
+
+
+def test_scone_spinal_controller_in_the_language(tmp_path):
+    """SCONE's SpinalController (5d): groups with antagonist groups, per-group IA and IB, weights
+    normalised by their sources, per-side VES and LD (LD also to the other side), RC, CPG neurons,
+    a bias drive onto the motoneurons (a fourth probe block)."""
+    c = compile_spec(EXAMPLES / "scone_spinal_controller.yaml")
+    g = c.graph
+    assert (len(c.parameters), g.number_of_nodes(), g.number_of_edges()) == (159, 107, 316)
+    ins = {(u, d["rule"]): d["gain"] for u, _, d in g.in_edges("ankle_extensors_r.IA", data=True)}
+    assert ins[("gastroc_r.L", "L_IA")] == ins[("soleus_r.L", "L_IA")] == 0.5  # 1/n over the group's muscles
+    # group to group by the groups' own relation: the ankle extensors' IA hears only the ankle flexors' IA
+    assert [u for (u, r) in ins if r == "IA_IA_ant"] == ["ankle_flexors_r.IA"]
+    assert ("leg_l.LD", "LD_IA_com") in ins and ("leg_r.LD", "LD_IA") in ins
+    assert sorted(u for u, _, d in g.in_edges("rect_fem_r.MN", data=True) if d["rule"] == "IA_MN_ant") == \
+        ["hip_extensors_r.IA", "knee_flexors_r.IA"]  # rect_fem is in two groups: both antagonists, no other joint's
+    assert _parity(c) < 1e-12
+    out = tmp_path / "run"
+    assert main(["simulate", str(ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml"), "--network",
+                 str(EXAMPLES / "scone_spinal_controller.yaml"), "--out", str(out), "--duration", "0.3", "--no-report",
+                 "--backend", "compiled"]) == 0
+    d = np.load(out / "trajectories.npz")
+    assert d["probes"].shape[1] == 4 * 18 and str(d["probe_names"][-1]).endswith(".MN.drive")
+    assert np.allclose(d["probes"][5:, -18:], d["probes"][5, -18:])  # the bias: constant
+
+
+def test_a_group_relation_names_another_group(tmp_path, capsys):
+    path = tmp_path / "bad.yaml"
+    path.write_text(f"extends: {EXAMPLES / 'scone_spinal_controller.yaml'}\nname: bad\n"
+                    "groups:\n  ankle_flexors: {muscles: [tib_ant], antagonists: [ankle_extensor]}\n")
+    assert main(["check", str(path)]) == 2
+    assert "groups.ankle_flexors.antagonists[0] 'ankle_extensor' is not another group" in capsys.readouterr().err

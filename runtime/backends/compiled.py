@@ -177,7 +177,7 @@ class CompiledBackend(FusedBackend):
         a = self.a = {
             "x": np.zeros(lay.n_x), "muscles": np.zeros(2 * nm), "prev": np.zeros(len(asm.sides)),
             "p": np.zeros(len(lay.parameters)), "x_next": np.zeros(lay.n_x), "muscles_next": np.zeros(2 * nm),
-            "stance": np.zeros(len(asm.sides)), "exc": np.zeros(nm), "probes": np.zeros(3 * len(lay.motors)),
+            "stance": np.zeros(len(asm.sides)), "exc": np.zeros(nm), "probes": np.zeros(len(lay.probes)),
             "grf": np.zeros(4), "com": np.zeros(2), "com_v": np.zeros(2), "q_next": np.zeros(n), "qdot_next": np.zeros(n),
             "sensors0": np.zeros(len(lay.sensors)),
         }

@@ -157,7 +157,7 @@ class OpenSimBackend(PlantBackend):
         self.q, self.qdot, self.psens, act, lce, self.grf, com, com_v = (self.r[o[i]:o[i + 1]] for i in range(8))
         a = self.a = {"x": np.zeros(lay.n_x), "prev": np.zeros(sides), "p": np.zeros(len(lay.parameters)),
                       "x_next": np.zeros(lay.n_x), "stance": np.zeros(sides), "exc": np.zeros(nm),
-                      "plant_exc": np.zeros(nm), "probes": np.zeros(3 * len(lay.motors)), "channels": np.zeros(len(lay.sensors))}
+                      "plant_exc": np.zeros(nm), "probes": np.zeros(len(lay.probes)), "channels": np.zeros(len(lay.sensors))}
         # raw pointers into these arrays: keep them alive
         self._buf, self._trigger = bind(self.step_fn, (self.q, self.qdot, self.psens, self.grf, a["x"], a["prev"], a["p"],
                                                        self.noise),

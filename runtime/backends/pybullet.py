@@ -362,7 +362,7 @@ class PyBulletBackend(FusedBackend):
         a = self.a = {
             "x": np.zeros(lay.n_x), "muscles": np.zeros(2 * nm), "prev": np.zeros(sides), "p": np.zeros(len(lay.parameters)),
             "tau": np.zeros(n), "x_next": np.zeros(lay.n_x), "muscles_next": np.zeros(2 * nm), "stance": np.zeros(sides),
-            "exc": np.zeros(nm), "probes": np.zeros(3 * len(lay.motors)), "grf": np.zeros(4), "com": np.zeros(2),
+            "exc": np.zeros(nm), "probes": np.zeros(len(lay.probes)), "grf": np.zeros(4), "com": np.zeros(2),
             "com_v": np.zeros(2), "sensors0": np.zeros(len(lay.sensors)), "tau_held": np.zeros(n), "tau_c": np.zeros(n),
             "tau_l": np.zeros(n), "scratch": np.zeros(n), "tau_push": np.zeros(n), "u": np.zeros(nm),
             "tau_sub": np.zeros(n), "muscles_sub": np.zeros(2 * nm),
