@@ -27,3 +27,59 @@ def paper_circuit():
     from compiler import compile_spec
 
     return compile_spec(PAPER_SPEC)
+
+
+_PROBE = """<script>
+window.__errors = [];
+window.addEventListener('error', e => window.__errors.push(String(e.message || e.type)));
+window.addEventListener('load', () => {
+  const im = [...document.images];
+  document.title = 'PROBE' + JSON.stringify({
+    images: im.length,
+    decoded: im.filter(i => i.complete && i.naturalWidth > 0 && i.naturalHeight > 0).length,
+    sizes: im.map(i => [i.naturalWidth, i.naturalHeight]),
+    tables: document.querySelectorAll('table').length,
+    rows: document.querySelectorAll('tr').length,
+    headings: [...document.querySelectorAll('h1, h2')].map(h => h.textContent),
+    errors: window.__errors,
+    text: document.body.innerText.length,
+  });
+});
+</script>"""
+
+
+def chromium() -> str:
+    """The headless browser a report is checked in (Debian's ``chromium``); skip, saying how to get it."""
+    import shutil
+
+    for name in ("chromium", "chromium-browser", "google-chrome", "chrome"):
+        exe = shutil.which(name)
+        if exe:
+            return exe
+    pytest.skip("no headless Chromium on this machine (Debian: apt-get install chromium): the report's "
+                "browser check did not run")
+
+
+def render_in_chromium(page: Path, folder: Path) -> dict:
+    """Open ``page`` in headless Chromium and return what the browser made of it: how many images
+    it has and how many it decoded (with their pixel sizes), its tables, rows and headings, the
+    script errors it raised, and the length of its visible text. The page is read from a copy with
+    a probe script added before ``</body>`` (the report itself is left as written); Chromium
+    dumps the DOM after the load event, and the probe's figures come back in the title."""
+    import json
+    import re
+    import subprocess
+
+    exe = chromium()
+    text = page.read_text()
+    assert "</body>" in text, f"{page}: no </body>"
+    probe = folder / f"probe_{page.name}"
+    probe.write_text(text.replace("</body>", _PROBE + "</body>", 1))
+    res = subprocess.run([exe, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+                          "--virtual-time-budget=20000", "--dump-dom", probe.as_uri()],
+                         capture_output=True, text=True, timeout=180)
+    found = re.search(r"<title>PROBE(.*?)</title>", res.stdout, re.S)
+    assert found, f"Chromium did not load {page} (rc {res.returncode}): {res.stderr[-2000:]}"
+    import html
+
+    return json.loads(html.unescape(found.group(1)))

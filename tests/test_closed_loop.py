@@ -102,6 +102,22 @@ def test_report_is_self_contained(tmp_path):
         assert heading in text
 
 
+def test_report_renders_in_headless_chromium(tmp_path):
+    """The simulate report as a browser shows it: four plots and the stick-figure animation decoded,
+    no script error (skipped, saying so, where no Chromium is installed)."""
+    from conftest import render_in_chromium
+
+    from runtime.cli import main
+
+    out = tmp_path / "run"
+    assert main(["simulate", str(SCENARIO), "--params", str(reference_file(INIT / "spinal.par")), "--out", str(out),
+                 "--duration", "0.2"]) == 0
+    seen = render_in_chromium(out / "report.html", tmp_path)
+    assert seen["errors"] == [] and seen["images"] == 5 and seen["decoded"] == 5
+    assert all(w >= 200 and h >= 200 for w, h in seen["sizes"]), seen["sizes"]
+
+
+
 def test_replay_of_the_papers_solution_does_not_regress(loop):
     """Where the replay stands (docs/fidelity.md): it falls at about 1.4 s. A change that makes
     it fall earlier is a regression; one that makes it walk longer should update this bound."""

@@ -81,3 +81,18 @@ def test_compare_errors_are_located_with_exit_code_2(runs, tmp_path, capsys, cas
     err = capsys.readouterr().err
     assert words in err and "Traceback" not in err
     assert not (tmp_path / "r.html").exists()
+
+
+def test_the_page_renders_in_headless_chromium(runs, tmp_path):
+    """The page as a browser shows it: every image decoded at its size, the tables there, no script
+    error (skipped, saying so, where no Chromium is installed)."""
+    from conftest import render_in_chromium
+
+    healthy, spastic = runs
+    page = tmp_path / "report.html"
+    assert main(["compare", str(healthy), str(spastic), "-o", str(page)]) == 0
+    seen = render_in_chromium(page, tmp_path)
+    assert seen["errors"] == []
+    assert seen["images"] == 3 and seen["decoded"] == 3
+    assert all(w >= 300 and h >= 200 for w, h in seen["sizes"])
+    assert seen["tables"] >= 1 and seen["rows"] >= 10 and seen["text"] > 500
