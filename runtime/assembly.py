@@ -183,10 +183,16 @@ def with_speed_window(spec: ScenarioSpec, window: Sequence[float], where: str = 
     return spec.replace({"measures": measures})
 
 
+def _same_but_delays(own: Mapping[str, dict], other: Mapping[str, dict]) -> bool:
+    """The same muscles with the same roles and antagonists, differing at most in their delays."""
+    strip = lambda d: {k: v for k, v in d.items() if k != "delay"}  # noqa: E731
+    return own.keys() == other.keys() and all(strip(own[m]) == strip(other[m]) for m in own)
+
+
 def overlay_scope(scenario: str | Path, network: str | Path | None) -> Diagnostic | None:
     """A warning when the network ``network`` (a ``--network`` overlay) differs from the
-    scenario's own network in more than its patches, populations, rules and drives (what a
-    variant of the circuit adds): an overlay written for another circuit
+    scenario's own network in more than its patches, populations, rules, drives and muscle delays
+    (what a variant of the circuit adds or lesions): an overlay written for another circuit
     (``specs/pathologies/*.yaml`` extend the paper's circuit as written, ``native/*.yaml`` the
     circuit as its fork runs it) changes the gait machine or the phase reset too, and the variant
     then differs from its healthy gait by more than the lesion. ``None`` when it does not."""
@@ -202,6 +208,8 @@ def overlay_scope(scenario: str | Path, network: str | Path | None) -> Diagnosti
     skip = {"name", "description", "patches", "extends", "netspec", "kind", "populations", "rules", "drives",
             "references"}
     keys = sorted(k for k in set(own) | set(other) if k not in skip and own.get(k) != other.get(k))
+    if "muscles" in keys and _same_but_delays(own["muscles"], other["muscles"]):
+        keys.remove("muscles")  # a conduction delay is a lesion of the circuit (slowed_conduction.yaml)
     if not keys:
         return None
     return Diagnostic("overlay-scope", f"{network} differs from the scenario's network ({spec.network}) in "

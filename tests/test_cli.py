@@ -297,7 +297,8 @@ def test_a_plant_muscle_the_network_does_not_drive_is_refused_by_check_too(tmp_p
     assert "soleus2_r" in err[0] and not (tmp_path / "out").exists()
 
 
-BUNDLED = sorted(p for d in ("networks", "plants", "scenarios", "examples", "pathologies", "pathologies/plants")
+BUNDLED = sorted(p for d in ("networks", "plants", "scenarios", "examples", "pathologies", "pathologies/native",
+                              "pathologies/plants")
                  for p in (ROOT / "specs" / d).glob("*.yaml"))
 
 
@@ -448,3 +449,28 @@ def test_a_plant_overlay_changes_the_plant_and_the_gait(tmp_path, capsys):
     bad.write_text(f"extends: {weak}\nmuscles:\n  soleus_r: {{max_isometric_forse: 1}}\n")
     assert main(["check", str(bad)]) == 2
     assert f"{bad}:3:" in capsys.readouterr().err
+
+
+def test_a_network_overlay_changes_the_delays():
+    """specs/pathologies/native/slowed_conduction.yaml: every muscle's sensory delay doubled (halved
+    conduction velocity); each sensory neuron's delay line is twice as long, and nothing else in the
+    circuit changes."""
+    from compiler import compile_spec
+    from compiler.layout import make_layout
+
+    healthy = compile_spec(ROOT / "specs" / "examples" / "dirusso2023_native.yaml")
+    slowed = compile_spec(ROOT / "specs" / "pathologies" / "native" / "slowed_conduction.yaml")
+    a, b = make_layout(healthy, 0.001), make_layout(slowed, 0.001)
+    assert a.neurons == b.neurons and a.parameters == b.parameters
+    before, after = ({n: lay.delay_lines[line].length for n, (_, line) in lay.sensor_input.items() if line >= 0}
+                     for lay in (a, b))
+    assert before.keys() == after.keys() and len(before) >= 18 * 3
+    assert {after[n] / before[n] for n in before} == {2.0}
+    assert set(before.values()) == {5, 10, 20}  # the paper's Table 1, in 1 ms steps
+    assert a.balance_input == b.balance_input and a.reset_input == b.reset_input  # the trunk and load signals as they were
+    from runtime.assembly import overlay_scope  # a delay is a lesion of the circuit, not another circuit: no warning
+
+    native = ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml"
+    assert overlay_scope(native, ROOT / "specs" / "pathologies" / "native" / "slowed_conduction.yaml") is None
+    assert "gait" in overlay_scope(native, ROOT / "specs" / "pathologies" / "no_renshaw.yaml").message
+
