@@ -65,6 +65,25 @@ def _pearson(x: list[float], y: list[float]) -> float:
     return float(np.corrcoef(x, y)[0, 1]) if np.ptp(x) > 0 and np.ptp(y) > 0 else math.nan
 
 
+def compute(out: Path, rows: list[dict]) -> dict[str, dict]:
+    """Per condition: the optimizations finished, their evaluations, the optimizer's wall time
+    (every evaluation's simulation on the workers, CMA-ES and the checkpoints) and the replays'."""
+    spent: dict[str, dict] = {}
+    for r in rows:
+        if r["base"]:
+            continue
+        folder = out / r["condition"] / f"{r['target_speed']:.2f}"
+        opt = json.loads((folder / "summary.json").read_text())
+        replay = folder / "replay" / "summary.json"
+        c = spent.setdefault(r["condition"], {"optimizations": 0, "evaluations": 0, "optimizer_s": 0.0, "replay_s": 0.0})
+        c["optimizations"] += 1
+        c["evaluations"] += int(opt["evaluations"])
+        c["optimizer_s"] += float(opt["optimizer_seconds"])
+        c["replay_s"] += float(json.loads(replay.read_text())["wall_time"]) if replay.exists() else 0.0
+    total = {k: sum(c[k] for c in spent.values()) for k in ("optimizations", "evaluations", "optimizer_s", "replay_s")}
+    return {**spent, "total": total}
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("folder", nargs="?", default=str(ROOT / "results" / "speed_modulation"))
@@ -88,8 +107,9 @@ def main(argv: list[str] | None = None) -> int:
         figs = [[r["achieved_speed"] for r in ok], [r["step_length"] for r in ok], [r["step_duration"] for r in ok]]
         ours[cond] = [(paper, name, rs, tuple(_pearson([v[name] for v in vals], f) for f in figs))
                       for paper, name, rs in entries]
+    spent = compute(out, rows)
     if args.json:
-        print(json.dumps({"rows": rows, "ranges": ranges, "table3": table3,
+        print(json.dumps({"compute": spent, "rows": rows, "ranges": ranges, "table3": table3,
                           "paper_table3": {c: [{"paper": p, "name": n, "paper_r": list(a), "r": list(b)} for p, n, a, b in e]
                                            for c, e in ours.items()}}, indent=2))
         return 0
@@ -105,6 +125,12 @@ def main(argv: list[str] | None = None) -> int:
 
         print(f"| {r['condition']} | {r['solutions']} ({r['walking']}) | {both('speed')} | {both('step_length')} | "
               f"{both('step_duration')} |")
+    print("\nCompute: the optimizations finished, their evaluations (10 s each), the optimizer's wall time "
+          "(simulations on the workers, CMA-ES, checkpoints) and the fresh replays'\n")
+    print("| condition | optimizations | evaluations | optimizer wall (min) | replays (s) |")
+    print("|---|---|---|---|---|")
+    for name, c in spent.items():
+        print(f"| {name} | {c['optimizations']} | {c['evaluations']} | {c['optimizer_s'] / 60:.1f} | {c['replay_s']:.0f} |")
     print("\nEvery solution (target: the gait window's centre; achieved: the fresh replay)\n")
     print("| condition | target | achieved | walks | step length | step duration | objective | from | evaluations |")
     print("|---|---|---|---|---|---|---|---|---|")
