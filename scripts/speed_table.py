@@ -125,7 +125,7 @@ def main(argv: list[str] | None = None) -> int:
 
         print(f"| {r['condition']} | {r['solutions']} ({r['walking']}) | {both('speed')} | {both('step_length')} | "
               f"{both('step_duration')} |")
-    print("\nCompute: the optimizations finished, their evaluations (10 s each), the optimizer's wall time "
+    print("\nCompute: the optimizations finished, their evaluations (10 s each, a fall ends one early), the optimizer's wall time "
           "(simulations on the workers, CMA-ES, checkpoints) and the fresh replays'\n")
     print("| condition | optimizations | evaluations | optimizer wall (min) | replays (s) |")
     print("|---|---|---|---|---|")
