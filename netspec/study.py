@@ -151,7 +151,9 @@ class SweepSpec(Strict):
     base_speed: float = Field(gt=0, description="m/s: the base solution's speed, where the continuation starts")
     targets: list[float] = Field(min_length=1, description="target speeds in m/s")
     window: float = Field(0.05, gt=0, description="m/s: each target's gait window is [target - window, target + window]")
-    duration: float | None = Field(None, gt=0, description="s per evaluation and replay (default: the scenarios')")
+    duration: float | None = Field(None, gt=0, description="s per evaluation (default: the scenario's)")
+    replay_duration: float | None = Field(None, gt=0, description="s per table replay (default: the replay scenario's "
+                                          "own, 10 s for the paper's)")
     conditions: list[SweepCondition] = Field(min_length=1)
     search: Search = Field(default_factory=Search)
     reference: dict[str, Range] = Field(default_factory=dict, description="published ranges per condition name, shown "

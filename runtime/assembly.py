@@ -161,7 +161,11 @@ def network_override(network: str | Path | None, plant: str | Path | None = None
 
 def with_speed_window(spec: ScenarioSpec, window: Sequence[float], where: str = "--speed") -> ScenarioSpec:
     """``spec`` with every gait measure's ``min_velocity`` and ``max_velocity`` set to ``window``
-    (how a target speed is asked for: the paper's speed study moves this window).
+    (how a target speed is asked for: the paper's speed study moves this window) and its
+    ``threshold`` set to 0, so that the window binds: the paper's threshold of 0.05 counts a gait
+    result below it as 0, and the result is the steps' time-weighted mean violation relative to
+    the window's lower speed, so under it any speed within 5 % of the window costs nothing (a 1.25-1.35 m/s window
+    would accept 1.19 m/s, and a sweep's solutions would bunch near the speed they started from).
 
     Raises
     ------
@@ -179,7 +183,7 @@ def with_speed_window(spec: ScenarioSpec, window: Sequence[float], where: str = 
                                     "be set", spec.where("measures"), "a scenario with a `kind: gait` measure")])
     measures = [m.model_dump() for m in spec.measures]
     for i in gait:
-        measures[i].update(min_velocity=lo, max_velocity=hi)
+        measures[i].update(min_velocity=lo, max_velocity=hi, threshold=0.0)
     return spec.replace({"measures": measures})
 
 

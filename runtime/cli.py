@@ -544,7 +544,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plant", help="run the scenario with this plant instead of its own (a plant overlay, e.g. "
                    "specs/pathologies/plants/plantar_flexor_weakness.yaml)")
     p.add_argument("--speed", type=_number(float, least=0), nargs=2, metavar=("MIN", "MAX"),
-                   help="score the run with the gait measures' window set to MIN-MAX m/s (a target speed)")
+                   help="score the run with the gait measures' window set to MIN-MAX m/s (a target speed; the window binds: "
+                   "their threshold is set to 0)")
     p.add_argument("--integrator", choices=OPENSIM_INTEGRATORS,
                    help="the OpenSim referee's integrator (--backend opensim; default SemiExplicitEuler2, the paper's)")
     p.add_argument("--accuracy", type=_number(float, above=0),
@@ -570,7 +571,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", action="store_true", help="continue the sweep in --out (finished runs are kept)")
     p.add_argument("--condition", action="extend", nargs="+", metavar="NAME",
                    help="run only these conditions (the others' finished runs stay in the tables)")
-    p.add_argument("--tables", action="store_true", help="run nothing: rewrite the tables and plot from the finished runs")
+    p.add_argument("--tables", action="store_true", help="run no optimization: rewrite the tables and plot from the finished runs "
+                   "(replaying those whose replay is missing or stale)")
     p.add_argument("--executor", default="process", help="the optimizations' executor: serial, process (default), "
                    "dask or dask://HOST:PORT")
     p.add_argument("--workers", type=_number(int, least=1), help="worker processes (default: one per core)")
@@ -590,7 +592,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--network", help="optimize the scenario with this network instead of its own (an overlay)")
     p.add_argument("--plant", help="optimize the scenario with this plant instead of its own (a plant overlay)")
     p.add_argument("--speed", type=_number(float, least=0), nargs=2, metavar=("MIN", "MAX"),
-                   help="target speed: the gait measures' window set to MIN-MAX m/s (default: the scenario's)")
+                   help="target speed: the gait measures' window set to MIN-MAX m/s, binding (their threshold set to 0; "
+                   "default: the scenario's window and threshold)")
     p.add_argument("--generations", type=_number(int, least=1), default=100, help="stop after this many generations (default 100)")
     p.add_argument("--popsize", type=_number(int, least=2), help="lambda, candidates per generation (default: CMA-ES's 4 + 3 ln n)")
     p.add_argument("--sigma", type=_number(float, above=0), default=1.0, help="initial step, in prior standard deviations (default 1)")

@@ -12,8 +12,9 @@ The output folder holds, per condition and target, ``CONDITION/TARGET/``: the op
 (checkpoint, best.par, history.csv, summary.json, convergence.png), ``start.par`` and
 ``start.json`` (the parameter set it started from, copied at its first generation so that
 ``--resume`` continues the same problem after the solution it came from is improved, and where
-that was) and ``replay/summary.json``, the best replayed afresh on ``replay_scenario`` (the table's
-figures). ``base/replay`` and ``base/scored`` are the base solution's replay and its score on the
+that was) and ``replay/summary.json``, the best replayed afresh on ``replay_scenario`` for its own
+duration (or ``replay_duration``): the table's figures. A replay is made again when its
+parameters are newer or its scenario, backend, duration or window is not the spec's. ``base/replay`` and ``base/scored`` are the base solution's replay and its score on the
 optimized scenario. After every finished optimization the tables are rewritten:
 
 - ``table2.csv``: ``condition,target_speed,achieved_speed,walks,step_length,step_duration,objective``
@@ -29,7 +30,10 @@ optimized scenario. After every finished optimization the tables are rewritten:
 
 A finished optimization is not run again and an unfinished one resumes from its checkpoint, so a
 sweep is continued in pieces with ``--resume`` (and given more generations by raising
-``search.generations``); without it, a folder that holds a sweep already is refused.
+``search.generations``, more targets or more conditions); a ``--resume`` whose spec would give
+the finished runs another meaning (another scenario, base, window, duration, backend, search, or
+a condition of the same name freezing other parameters) is refused (:func:`check_same_sweep`),
+and without it a folder that holds a sweep already is refused.
 """
 
 from __future__ import annotations
@@ -140,32 +144,45 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
     if tables_only and not manifest.exists():
         raise SpecError([Diagnostic("io-error", f"{out} holds no sweep to make tables from", Location(str(manifest)),
                                     "the --out folder of a sweep")])
+    check_backends(spec)
+    if manifest.exists():
+        check_same_sweep(spec, json.loads(manifest.read_text()).get("spec") or {}, out)
     scenario, replay_scenario = rel(spec.scenario), rel(spec.replay_scenario or spec.scenario)
     base_par = Path(rel(spec.base))
     frozen, base_values = _frozen_names(spec, scenario, base_par)
-    out.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(manifest, json.dumps({"sweep": str(path), "spec": spec.model_dump()}, indent=2) + "\n")
     say = display or (lambda _line: None)
     replay_backend = spec.replay_backend or spec.backend
 
-    def replay(params: Path, folder: Path, target: float, scen: str, backend: str | None) -> dict:
+    def replay(params: Path, folder: Path, target: float, scen: str, backend: str | None,
+               duration: float | None) -> dict:
+        """The run of ``params`` on ``scen`` (made afresh unless the one in ``folder`` is of the same
+        parameters, newer than them, on the same scenario, backend, duration and window)."""
         done = folder / "summary.json"
         if done.exists():
             s = json.loads(done.read_text())
-            if s.get("params") == str(params) and done.stat().st_mtime_ns >= params.stat().st_mtime_ns:
+            same = (Path(s.get("params", "")).resolve() == params.resolve()
+                    and Path(s.get("scenario", "")).resolve() == Path(scen).resolve()
+                    and s.get("backend") == (backend or s.get("backend"))
+                    and (duration is None or s.get("requested_duration") == duration)
+                    and s.get("speed_window") == window(spec, target))
+            if same and done.stat().st_mtime_ns >= params.stat().st_mtime_ns:
                 return s
         say(f"replaying {params} on {scen}")
-        return simulate(scen, folder, params, spec.duration, backend, report=False, speed=window(spec, target)).summary
+        return simulate(scen, folder, params, duration, backend, report=False, speed=window(spec, target)).summary
 
-    base_replay = replay(base_par, out / "base" / "replay", spec.base_speed, replay_scenario, replay_backend)
-    base_scored = replay(base_par, out / "base" / "scored", spec.base_speed, scenario, spec.backend)
+    out.mkdir(parents=True, exist_ok=True)
+    base_replay = replay(base_par, out / "base" / "replay", spec.base_speed, replay_scenario, replay_backend,
+                         spec.replay_duration)
+    base_scored = replay(base_par, out / "base" / "scored", spec.base_speed, scenario, spec.backend, spec.duration)
+    # written once the sweep has started: a mistake found before this leaves no folder to refuse
+    atomic_write_text(manifest, json.dumps({"sweep": str(path), "spec": spec.model_dump()}, indent=2) + "\n")
     walked: dict[str, dict[float, bool]] = {n: {} for n in names}
     solved: dict[tuple[str, float], dict] = {}
 
     def record(c: SweepCondition, t: float, folder: Path) -> None:
         """A finished optimization's row (its replay made if it is missing or stale)."""
         s = json.loads((folder / "summary.json").read_text())
-        r = replay(folder / "best.par", folder / "replay", t, replay_scenario, replay_backend)
+        r = replay(folder / "best.par", folder / "replay", t, replay_scenario, replay_backend, spec.replay_duration)
         start = json.loads((folder / "start.json").read_text())
         walked[c.name][t] = not r["fell"] and not r["failed"]
         solved[(c.name, t)] = {"optimization": s, "replay": r, "start": start["from"], "folder": folder}
@@ -208,6 +225,51 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
         rows = write_tables(spec, out, solved, base_replay, base_scored, read_params)
     rows = write_tables(spec, out, solved, base_replay, base_scored, read_params)
     return rows
+
+
+def check_backends(spec: SweepSpec) -> None:
+    """``backend`` and ``replay_backend`` name registered plant backends (a located error)."""
+    from runtime.backends import PLANT_BACKENDS
+
+    for key in ("backend", "replay_backend"):
+        name = getattr(spec, key)
+        if name is not None and name not in PLANT_BACKENDS:
+            PLANT_BACKENDS.get(name, spec.where(key), key)
+
+
+#: what a sweep's finished runs depend on: a --resume with any of these changed is refused
+#: (more targets, more conditions, more generations, descriptions and the reference may change)
+SAME_ON_RESUME = ("scenario", "replay_scenario", "backend", "replay_backend", "base", "base_speed", "window",
+                  "duration", "replay_duration")
+
+
+def check_same_sweep(spec: SweepSpec, before: dict, out: Path) -> None:
+    """Refuse to continue the sweep in ``out`` (its manifest's spec ``before``) with a spec whose
+    finished runs would mean something else: another scenario, base, window, duration or backend,
+    a condition of the same name that freezes other parameters, or another search (its generations
+    aside)."""
+    now = spec.model_dump()
+    diags = []
+
+    def differs(key: str, where: Location, was: object) -> None:
+        diags.append(Diagnostic("bad-value", f"{key} differs from the sweep in {out} (it was {was!r}): its finished "
+                                "runs would be tabulated as this spec's", where,
+                                f"the value the sweep in {out} was started with, or another --out"))
+
+    for key in SAME_ON_RESUME:
+        if key in before and before[key] != now[key]:
+            differs(key, spec.where(key), before[key])
+    old_search = {k: v for k, v in (before.get("search") or {}).items() if k != "generations"}
+    new_search = {k: v for k, v in now["search"].items() if k != "generations"}
+    if old_search and old_search != new_search:
+        differs("search (its generations aside)", spec.where("search"), old_search)
+    old_conditions = {c["name"]: c.get("freeze", []) for c in before.get("conditions", [])}
+    for i, c in enumerate(spec.conditions):
+        if c.name in old_conditions and old_conditions[c.name] != list(c.freeze):
+            differs(f"conditions[{i}].freeze of {c.name!r}", spec.where("conditions", i, "freeze"),
+                    old_conditions[c.name])
+    if diags:
+        raise SpecError(diags)
 
 
 def _finished(folder: Path, generations: int) -> bool:
@@ -284,12 +346,11 @@ def write_tables(spec: SweepSpec, out: Path, solved: dict, base_replay: dict, ba
     atomic_write_text(out / "table3.csv", buf.getvalue())
     summary = {}
     for c in spec.conditions:
-        ok = [r for r in rows if r["condition"] == c.name and r["walks"]
-              and all(r[k] is not None for k in ("achieved_speed", "step_length", "step_duration"))]
-        tested = sum(1 for n in (values[(c.name, None)] if ok else {}) if len({round(values[(c.name, None if r["base"] else
-                                                                                           r["target_speed"])][n], 12)
-                                                                               for r in ok}) > 1)
-        rate = chance_rate(ok)
+        mine = [r for r in rows if r["condition"] == c.name]
+        ok = [r for r in mine if _usable(r)]
+        vals = [values[(c.name, None if r["base"] else r["target_speed"])] for r in ok]
+        tested = sum(1 for n in (vals[0] if vals else {}) if _varies(np.array([v[n] for v in vals])))
+        rate = chance_rate(mine, spec.base_speed)
         summary[c.name] = {"solutions": len(ok), "parameters_varying": tested, "above_threshold": len(corr[c.name]),
                            "expected_by_chance": None if rate is None else rate * tested, "chance_rate": rate,
                            "threshold": THRESHOLD}
@@ -325,15 +386,14 @@ def correlations(spec: SweepSpec, rows: list[dict], values: dict) -> dict[str, l
     parameters that do not vary (frozen ones) are left out."""
     out = {}
     for c in spec.conditions:
-        ok = [r for r in rows if r["condition"] == c.name and r["walks"]
-              and all(r[k] is not None for k in ("achieved_speed", "step_length", "step_duration"))]
+        ok = [r for r in rows if r["condition"] == c.name and _usable(r)]
         found = []
         if len(ok) >= 3:
             figs = np.array([[r["achieved_speed"], r["step_length"], r["step_duration"]] for r in ok])
             vals = [values[(c.name, None if r["base"] else r["target_speed"])] for r in ok]
             for name in vals[0]:
                 x = np.array([v[name] for v in vals])
-                if np.ptp(x) <= 1e-12 * max(1.0, float(np.abs(x).max())):
+                if not _varies(x):
                     continue
                 rs = [float(np.corrcoef(x, figs[:, j])[0, 1]) if np.ptp(figs[:, j]) > 0 else math.nan for j in range(3)]
                 if any(abs(r) > THRESHOLD for r in rs if math.isfinite(r)):
@@ -343,24 +403,38 @@ def correlations(spec: SweepSpec, rows: list[dict], values: dict) -> dict[str, l
     return out
 
 
-def chance_rate(rows: list[dict], draws: int = 2000, seed: int = 0) -> float | None:
+def _usable(r: dict) -> bool:
+    """A solution that enters the correlations: it walks and has its three gait figures."""
+    return bool(r["walks"]) and all(r[k] is not None for k in ("achieved_speed", "step_length", "step_duration"))
+
+
+def _varies(x: np.ndarray) -> bool:
+    """A parameter that takes more than one value over the solutions (a frozen one does not)."""
+    return bool(np.ptp(x) > 1e-12 * max(1.0, float(np.abs(x).max())))
+
+
+def chance_rate(rows: list[dict], base_speed: float, draws: int = 2000, seed: int = 0) -> float | None:
     """The share of parameters that would pass :data:`THRESHOLD` by chance: each solution starts
     from its neighbour, so a parameter that only drifts (a random walk along the continuation,
     one independent normal step per optimization) still correlates with speed, which grows along
-    the same chains. ``rows`` are one condition's walking solutions with their ``start`` (``None``
-    for the base, else ``base`` or the target it started from); ``None`` below three solutions."""
-    if len(rows) < 3:
+    the same chains. ``rows`` are all of one condition's solutions with their ``start`` (``None``
+    for the base, else ``base`` or the target it started from): the walk runs over every one of
+    them, those that fell included (a solution that fell still passed its drift on), and the
+    correlation over those that walk; ``None`` below three of those."""
+    use = [i for i, r in enumerate(rows) if _usable(r)]
+    if len(use) < 3:
         return None
-    key = {("base" if r["base"] else f"{r['target_speed']:.2f}"): i for i, r in enumerate(rows)}
+    key = {("base" if r["base"] else target_name(r["target_speed"])): i for i, r in enumerate(rows)}
     parent = [None if r["base"] else key.get(r["start"]) for r in rows]
-    order = sorted(range(len(rows)), key=lambda i: abs(rows[i]["target_speed"] - rows[key["base"]]["target_speed"])
-                   if "base" in key else 0.0)
-    figs = np.array([[r["achieved_speed"], r["step_length"], r["step_duration"]] for r in rows])
+    # parents before children: a start is always nearer the base speed than what it started
+    order = sorted(range(len(rows)), key=lambda i: abs(rows[i]["target_speed"] - base_speed))
+    figs = np.array([[rows[i]["achieved_speed"], rows[i]["step_length"], rows[i]["step_duration"]] for i in use])
     rng = np.random.default_rng(seed)
     steps = rng.normal(size=(draws, len(rows)))
     walk = np.zeros((draws, len(rows)))
-    for i in order:  # parents before children (nearer the base)
-        walk[:, i] = steps[:, i] + (walk[:, parent[i]] if parent[i] is not None else 0.0)
+    for i in order:
+        walk[:, i] = (0.0 if rows[i]["base"] else steps[:, i]) + (walk[:, parent[i]] if parent[i] is not None else 0.0)
+    walk = walk[:, use]
     hits = np.zeros(draws, dtype=bool)
     for j in range(3):
         f = figs[:, j]

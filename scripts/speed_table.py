@@ -97,7 +97,10 @@ def main(argv: list[str] | None = None) -> int:
     table3 = list(csv.DictReader((out / "table3.csv").open()))
     # our r for every parameter the paper names, over the same walking solutions table3.csv uses
     ours: dict[str, list[tuple[str, str, tuple, tuple]]] = {}
-    base_params = json.loads((out / "base" / "replay" / "summary.json").read_text())["params"]  # (from the repository root)
+    # the base's path as the sweep was run: from its working folder (the repository root for the bundled sweep)
+    base_params = Path(json.loads((out / "base" / "replay" / "summary.json").read_text())["params"])
+    if not base_params.is_absolute() and not base_params.exists():
+        base_params = ROOT / base_params
     for cond, entries in PAPER_TABLE3.items():
         ok = [r for r in rows if r["condition"] == cond and r["walks"] and r["step_length"] is not None]
         if len(ok) < 3:
@@ -105,7 +108,7 @@ def main(argv: list[str] | None = None) -> int:
         vals = [read_params(base_params if r["base"] else out / cond / f"{r['target_speed']:.2f}" / "best.par").values()
                 for r in ok]
         figs = [[r["achieved_speed"] for r in ok], [r["step_length"] for r in ok], [r["step_duration"] for r in ok]]
-        ours[cond] = [(paper, name, rs, tuple(_pearson([v[name] for v in vals], f) for f in figs))
+        ours[cond] = [(paper, name, rs, tuple(_pearson([v.get(name, math.nan) for v in vals], f) for f in figs))
                       for paper, name, rs in entries]
     spent = compute(out, rows)
     if args.json:

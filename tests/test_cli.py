@@ -457,6 +457,7 @@ def test_a_network_overlay_changes_the_delays():
     circuit changes."""
     from compiler import compile_spec
     from compiler.layout import make_layout
+    from runtime.assembly import overlay_scope
 
     healthy = compile_spec(ROOT / "specs" / "examples" / "dirusso2023_native.yaml")
     slowed = compile_spec(ROOT / "specs" / "pathologies" / "native" / "slowed_conduction.yaml")
@@ -468,8 +469,7 @@ def test_a_network_overlay_changes_the_delays():
     assert {after[n] / before[n] for n in before} == {2.0}
     assert set(before.values()) == {5, 10, 20}  # the paper's Table 1, in 1 ms steps
     assert a.balance_input == b.balance_input and a.reset_input == b.reset_input  # the trunk and load signals as they were
-    from runtime.assembly import overlay_scope  # a delay is a lesion of the circuit, not another circuit: no warning
-
+    # a delay is a lesion of the circuit, not another circuit: no overlay-scope warning
     native = ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml"
     assert overlay_scope(native, ROOT / "specs" / "pathologies" / "native" / "slowed_conduction.yaml") is None
     assert "gait" in overlay_scope(native, ROOT / "specs" / "pathologies" / "no_renshaw.yaml").message

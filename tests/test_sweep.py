@@ -31,6 +31,7 @@ backend: compiled
 base: {BEST}
 base_speed: 1.1
 duration: 0.4
+replay_duration: 0.4
 """) + body)
     return path
 
@@ -65,6 +66,8 @@ def test_the_speed_window_moves_every_gait_measure_and_is_checked():
     moved = with_speed_window(spec, [0.45, 0.55])
     gait = [m for m in moved.measures if m.kind == "gait"]
     assert [(m.min_velocity, m.max_velocity) for m in gait] == [(0.45, 0.55)]
+    # the window binds: the scenario's 0.05 threshold would forgive a speed 5 % below it
+    assert [m.threshold for m in spec.measures if m.kind == "gait"] == [0.05] and [m.threshold for m in gait] == [0.0]
     assert [m.model_dump() for m in moved.measures if m.kind != "gait"] == \
         [m.model_dump() for m in spec.measures if m.kind != "gait"]
     with pytest.raises(SpecError, match="is not a speed window"):
@@ -149,6 +152,7 @@ def test_correlations_find_what_varies_with_speed():
 
 
 @pytest.mark.parametrize("body, words", [
+    (TINY + "replay_backend: pybulet\n", "replay_backend"),
     (TINY.replace("[1.0, 1.3, 0.8]", "[1.0, 1.0]"), "targets[1] 1 is listed twice"),
     (TINY.replace("[1.0, 1.3, 0.8]", "[0.02]"), "reaches below 0 m/s"),
     (TINY.replace("{name: fixed_freq,", "{name: full,"), "conditions[1].name 'full' is used twice"),
@@ -162,6 +166,31 @@ def test_sweep_errors_are_located_with_exit_code_2(tmp_path, capsys, body, words
     err = capsys.readouterr().err
     assert words in err and f"{sweep}:" in err and "Traceback" not in err
     assert not (out / "table2.csv").exists()
+
+
+def test_a_resume_with_another_window_or_freeze_is_refused(tmp_path, capsys):
+    """The finished runs were optimized for the spec the sweep started with: continuing it with
+    another window, duration or a condition that freezes other parameters would tabulate them as
+    the new spec's. More generations and more targets are a continuation."""
+    from runtime.sweep import check_same_sweep
+
+    spec, _ = load_sweep(_sweep(tmp_path, TINY))
+    before = spec.model_dump()
+    check_same_sweep(spec, before, tmp_path)  # the same spec
+    more, _ = load_sweep(_sweep(tmp_path, TINY.replace("generations: 1", "generations: 5").replace("1.3, 0.8]", "1.3, 0.8, 0.6]")))
+    check_same_sweep(more, before, tmp_path)
+    head = _sweep(tmp_path, "").read_text()
+    cases = ((head, TINY + "window: 0.1\n", "window differs from the sweep in"),
+             (head.replace("base_speed: 1.1", "base_speed: 1.2"), TINY, "base_speed differs"),
+             (head, TINY.replace("[phase_oscillator.omega]", "[phase_oscillator.*]"),
+              "conditions[1].freeze of 'fixed_freq' differs"))
+    for text_head, body, words in cases:
+        path = _sweep(tmp_path, body, head=text_head)
+        other, _ = load_sweep(path)
+        with pytest.raises(SpecError) as err:
+            check_same_sweep(other, before, tmp_path)
+        text = str(err.value)
+        assert words in text and f"{path}:" in text, text
 
 
 def test_an_unknown_condition_on_the_command_line_is_refused(tmp_path, capsys):
@@ -185,13 +214,22 @@ def test_the_chance_rate_counts_drift_along_the_continuation():
 
     def rows(start_of):
         out = [{"base": True, "target_speed": 1.1, "start": None, "achieved_speed": 1.1, "step_length": 0.7,
-                "step_duration": 0.68}]
+                "step_duration": 0.68, "walks": True}]
         for i, v in enumerate(speeds[1:], 1):
             out.append({"base": False, "target_speed": v, "start": start_of(i), "achieved_speed": v,
-                        "step_length": 0.5 * v, "step_duration": 0.75 - 0.05 * v})
+                        "step_length": 0.5 * v, "step_duration": 0.75 - 0.05 * v, "walks": True})
         return out
 
-    chain = chance_rate(rows(lambda i: "base" if i == 1 else f"{speeds[i - 1]:.2f}"))
-    star = chance_rate(rows(lambda i: "base"))
+    def along(i):
+        return "base" if i == 1 else f"{speeds[i - 1]:.2f}"
+
+    chain = chance_rate(rows(along), 1.1)
+    star = chance_rate(rows(lambda i: "base"), 1.1)
     assert 0 < star < chain < 1 and chain > 0.3
-    assert chance_rate(rows(lambda i: "base")[:2]) is None
+    assert chance_rate(rows(lambda i: "base")[:2], 1.1) is None
+    # the order of the rows does not matter (the slow side is listed slowest first in the tables)
+    assert chance_rate(rows(along)[::-1], 1.1) == pytest.approx(chain, abs=0.03)
+    # a solution that fell still passed its drift on to the one started from it
+    fell = rows(along)
+    fell[3]["walks"] = False
+    assert chance_rate(fell, 1.1) > star

@@ -8,13 +8,13 @@ kind: sweep
 name: speed_modulation
 description: full control, fixed reflexes, fixed CPGs, fixed balance and fixed CPG frequency, 0.3-2.0 m/s
 scenario: ../scenarios/dirusso2023_native_stability.yaml   # pushes and 1 % sensor noise, as optimized
-replay_scenario: ../scenarios/dirusso2023_native.yaml      # the table's replay: no pushes, no noise
+replay_scenario: ../scenarios/dirusso2023_native_stability_unperturbed.yaml  # the table's replay: the same plant, no pushes, no noise
 backend: compiled
 replay_backend: pybullet    # the co-simulation the design asks for: a compiled-plant solution must walk there too
 base: ../../results/native_stability_117/best.par
 base_speed: 1.17            # the paper's reference solution; this one was optimized for 1.14-1.20 m/s
 targets: [0.3, 0.5, 0.7, 0.9, 1.1, 1.3, 1.5, 1.7, 1.9, 2.0]
-window: 0.05                # each target's gait window: target -/+ 0.05 m/s
+window: 0.05                # each target's gait window: target -/+ 0.05 m/s, binding (the gait threshold set to 0)
 # The conditions, as the paper's own parameter files free their rows (compare spinal.par with
 # spinal_fixed_*_slow.par in its repository: the rows a condition kept are exactly spinal.par's).
 conditions:
