@@ -39,6 +39,7 @@ SIGNAL_LABELS = {"fiber_length_norm": "L", "fiber_velocity_norm": "V", "fiber_ve
 EDGE_STYLE: dict[str, dict[str, Any]] = {
     "excite": {"color": "#1B7F3B", "arrowstyle": "-|>", "linestyle": "-", "label": "excitatory"},
     "inhibit": {"color": "#C0392B", "arrowstyle": "-[", "linestyle": "-", "label": "inhibitory"},
+    "signed": {"color": "#B9770E", "arrowstyle": "-|>", "linestyle": "-", "label": "signed by its weight (either way)"},
     "pattern": {"color": "#5DAE6B", "arrowstyle": "-|>", "linestyle": ":", "label": "CPG pattern weight (signed)"},
     "balance": {"color": "#7D6BA8", "arrowstyle": "-|>", "linestyle": "-.", "label": "balance PD (after MN nonlinearity)"},
     "phase": {"color": "#2E6B3A", "arrowstyle": "-|>", "linestyle": "-", "label": "phase"},
@@ -284,7 +285,7 @@ def render(circuit: Circuit, g: nx.MultiDiGraph, fmt: str, title: str | None = N
             rad = 0.35 if (y1 > y2) else -0.35
         else:
             rad = 0.18 if x1 < x2 else -0.18
-        linestyle = (0, (4, 2)) if d["states"] and d["action"] in ("excite", "inhibit", "reflex") else st["linestyle"]
+        linestyle = (0, (4, 2)) if d["states"] and d["action"] in ("excite", "inhibit", "signed", "reflex") else st["linestyle"]
         alpha = 0.25 if d["action"] == "pattern" else (0.55 if dense else 0.85)
         lw = (0.6 if dense else 1.1) * max(0.3, min(4.0, abs(d["gain"])))
         if d["gain"] != 1.0:
@@ -321,7 +322,7 @@ def render(circuit: Circuit, g: nx.MultiDiGraph, fmt: str, title: str | None = N
         Line2D([], [], color=EDGE_STYLE[a]["color"], linestyle=EDGE_STYLE[a]["linestyle"], linewidth=1.6, marker={"excite": ">", "inhibit": "|"}.get(a, ""), markevery=[1], label=EDGE_STYLE[a]["label"])
         for a in EDGE_STYLE if a in actions
     ]
-    if any(d["states"] and d["action"] in ("excite", "inhibit", "reflex") for _, _, d in g.edges(data=True)):
+    if any(d["states"] and d["action"] in ("excite", "inhibit", "signed", "reflex") for _, _, d in g.edges(data=True)):
         handles.append(Line2D([], [], color="#444444", linestyle=(0, (4, 2)), linewidth=1.6, label="gated by gait state"))
     if any(d["gain"] != 1.0 for _, _, d in g.edges(data=True)):
         handles.append(Line2D([], [], color="#444444", linewidth=3.2, label="line width: gain set by a patch"))
@@ -391,13 +392,13 @@ def to_dot(circuit: Circuit, g: nx.MultiDiGraph) -> str:
         same = [q(n) for n, d in g.nodes(data=True) if d["kind"] == kind]
         if same:
             lines.append(f"  {{ rank=same; {' '.join(same)} }}")
-    heads = {"excite": "normal", "inhibit": "tee", "pattern": "normal", "balance": "normal", "phase": "normal", "coupling": "normal",
+    heads = {"excite": "normal", "inhibit": "tee", "signed": "odiamond", "pattern": "normal", "balance": "normal", "phase": "normal", "coupling": "normal",
              "reflex": "normal", "frequency": "normal"}
     for u, v, d in g.edges(data=True):
         st = EDGE_STYLE[d["action"]]
         style = {"-": "solid", ":": "dotted", "-.": "dashed", "--": "dashed"}[st["linestyle"]]
         parts = [f"x{d['gain']:g}"] if d["gain"] != 1.0 else []
-        if d["states"] and d["action"] in ("excite", "inhibit"):
+        if d["states"] and d["action"] in ("excite", "inhibit", "signed"):
             parts.append("/".join(d["states"]))
             style = "dashed"
         label = f", label={q(' '.join(parts))}" if parts else ""

@@ -58,7 +58,7 @@ from netspec.models import (
 from netspec.priors import Prior
 from netspec.registry import ACTIVATIONS, BALANCE_SIGNALS, RECEPTORS, state_mask
 
-SIGN = {"excite": 1, "inhibit": -1}
+SIGN = {"excite": 1, "inhibit": -1, "signed": 0}  # 0: the parameter carries the sign
 LAYER = {"rhythm": 0, "pattern": 1, "sensory": 2, "inter": 3, "motor": 4, "balance": 1, "reflex": 1, "drive": 0}
 # What a node that is not a muscle's neuron (rhythm, pattern, balance, reflex) carries for the
 # attributes every node has; a neuron sets them all from its population and muscle.
@@ -170,6 +170,15 @@ class _Builder:
         self.pending_frequency: list[tuple[str, str, str]] = []
 
     # -- helpers ---------------------------------------------------------------------
+    def weight_prior(self, action: str, given: Prior | None) -> Prior:
+        """A connection's weight prior: its own, else the default of its action (a signed one has
+        none: the checker refuses a signed rule or edge without its prior before expansion)."""
+        if given is not None:
+            return given
+        if action == "signed":
+            raise AssertionError("a signed connection without a prior passed the checker")
+        return self.spec.defaults.excite if action == "excite" else self.inhibit
+
     def error(self, code: str, msg: str, loc: Location | None, allowed: str | None = None) -> None:
         self.diags.append(Diagnostic(code, msg, loc, allowed))
 
@@ -356,7 +365,7 @@ class _Builder:
         sp, tp = self.spec.populations[src_pop], self.spec.populations[dst_pop]
         if group not in (sp.groups or list(self.spec.groups)):
             return 0
-        prior = rule.prior or (self.spec.defaults.excite if rule.action == "excite" else self.inhibit)
+        prior = self.weight_prior(rule.action, rule.prior)
         contra = rule.target.side == "contralateral"
         template = rule.parameter or (self.spec.naming.commissural if contra else self.spec.naming.weight)
         states = tuple(rule.when.states) if rule.when and rule.when.states else ()
@@ -394,7 +403,7 @@ class _Builder:
 
     def expand_rule_for(self, name: str, rule: Rule, muscle: str) -> int:
         loc_path = self.rule_loc[name]
-        prior = rule.prior or (self.spec.defaults.excite if rule.action == "excite" else self.inhibit)
+        prior = self.weight_prior(rule.action, rule.prior)
         template = rule.parameter or self.spec.naming.weight
         states = tuple(rule.when.states) if rule.when and rule.when.states else ()
         gate = state_mask(states) if states else ""
@@ -753,7 +762,7 @@ class _Builder:
             dst_pop=dv["population"],
             rule=f"patches[{i}]", side=side,
         )
-        prior = e.prior or (self.spec.defaults.excite if e.action == "excite" else self.inhibit)
+        prior = self.weight_prior(e.action, e.prior)
         states = tuple(e.states or ())
         self.add_param(name, (f"patches[{i}].edges", u, v), path, side, prior=prior, group="reflex", kind="weight", origin=f"patches[{i}]")
         self.add_edge(u, v, rule=f"patches[{i}]", action=e.action, sign=SIGN[e.action], parameter=name, states=states)

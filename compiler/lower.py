@@ -160,7 +160,7 @@ class _Lowering:
                 res.direct[dst] = res.direct.get(dst, ca.SX(0)) + term
                 probe = res.cpg if d["reflex_kind"] == "feedforward" else res.bal if d["reflex_kind"] == "dof" else res.ref
                 probe[dst] = probe[dst] + term
-            elif action in ("excite", "inhibit", "pattern"):
+            elif action in ("excite", "inhibit", "signed", "pattern"):
                 term = d["gain"] * self.param(d["parameter"]) * self.gate(g.nodes[dst]["side"], d["states"]) * out[src]
                 u[dst] = u[dst] + term
                 if dst in motors:

@@ -95,7 +95,7 @@ class ReferenceNetwork:
                 self.reflexes.append((motors[v], block, d["gain"], [lay.event_index(side, st) for st in d["states"]],
                                       pidx[d["constant"]] if d["constant"] else None, terms, *d["clamp"]))
                 continue
-            if d["action"] in ("excite", "inhibit", "pattern"):
+            if d["action"] in ("excite", "inhibit", "signed", "pattern"):
                 src.append(out_index[u])
                 dst.append(self.index[v])
                 par.append(pidx[d["parameter"]])

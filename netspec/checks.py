@@ -687,7 +687,8 @@ def patch_rules_are_new(ctx: Context) -> Iterator[Diagnostic]:
 
 def weight_signs_match_actions(ctx: Context) -> Iterator[Diagnostic]:
     """A weight prior (a rule's, an added edge's, or the default one it falls back to) allows
-    only the sign of its action: >= 0 to excite, <= 0 to inhibit (``sign-conflict``).
+    only the sign of its action: >= 0 to excite, <= 0 to inhibit (``sign-conflict``); a signed
+    connection (either sign, the weight's own) gives its own prior (``missing-key``).
 
     Not allowed
     -----------
@@ -708,6 +709,12 @@ def weight_signs_match_actions(ctx: Context) -> Iterator[Diagnostic]:
     entries = [(f"rule {name} ({r.action})", r, path) for name, r, path in ctx.rules()]
     entries += [(f"added edge {e.source}->{e.target}", e, path) for e, path in ctx.added_edges()]
     for label, r, path in entries:
+        if r.action == "signed":  # either sign: the weight's own, so its prior must be the rule's
+            if r.prior is None:
+                yield Diagnostic("missing-key", f"{label}: a signed connection takes its sign from its weight, so it "
+                                 "needs its own prior (no default spans both signs)", ctx.where(*path, "action"),
+                                 "a prior on the rule or edge, e.g. prior: 0~0.5<-1,1>")
+            continue
         if r.prior is None:
             users[r.action] += 1
             if bad_default[r.action]:

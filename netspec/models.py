@@ -127,9 +127,11 @@ class Rule(Strict):
     """A pathway rule, expanded over every muscle that satisfies it (SCONE's ReflexRule)."""
 
     source: Endpoint
-    action: Literal["excite", "inhibit"] = Field(description="the sign of the connection")
+    action: Literal["excite", "inhibit", "signed"] = Field(
+        description="the sign of the connection: excite (its weight >= 0), inhibit (<= 0), or signed (the "
+        "weight's own sign, either way: SCONE's weights signed by their prior; the rule must give its prior)")
     target: Endpoint
-    prior: PriorField | None = Field(None, description="weight prior (default: by action)")
+    prior: PriorField | None = Field(None, description="weight prior (default: by action; required for signed)")
     normalize: bool = Field(False, description="divide each connection's weight by the number of this rule's "
                             "connections into the same neuron (SCONE's 1/n over a group's sources)")
     when: Condition | None = None
@@ -410,7 +412,8 @@ class EdgeSpec(Strict):
 
     source: str = Field(description="source node, e.g. gastroc_r.SN_Ia")
     target: str = Field(description="target node, e.g. soleus_r.MN")
-    action: Literal["excite", "inhibit"]
+    action: Literal["excite", "inhibit", "signed"] = Field(description="as a rule's: excite, inhibit, or signed "
+                                                           "(the weight's own sign; needs prior)")
     prior: PriorField | None = None
     parameter: str | None = Field(None, description="parameter name (default: naming.weight)")
     states: list[str] | None = Field(None, min_length=1, description="gating gait states")

@@ -146,6 +146,42 @@ def test_heel_strike_resets_the_phase(tmp_path):
 # ---------------------------------------------------------------- gates, balance, clamp
 
 
+def test_a_signed_rule_takes_the_sign_of_its_weight(tmp_path, capsys):
+    """action: signed (SCONE's weights signed by their prior): the same connection excites or
+    inhibits as its parameter is positive or negative; without its own prior it is refused."""
+    from runtime.cli import main
+
+    text = ONE.replace("DELAY", "0.0").replace(
+        "to_mn: {source: {role: agonist, population: IN}, action: excite, target: {role: agonist, population: MN}}",
+        'to_mn: {source: {role: agonist, population: IN}, action: signed, target: {role: agonist, population: MN}, '
+        'prior: "0~0.5<-1,1>"}')
+    c = circuit_from(tmp_path, text)
+    (name,) = {d["parameter"] for _, v, d in c.graph.edges(data=True) if d.get("rule") == "to_mn" and v == "a_r.MN"}
+    assert c.parameters[name].prior.lower == -1 and c.parameters[name].prior.upper == 1
+    assert {d["action"] for _, _, d in c.graph.edges(data=True) if d.get("rule") == "to_mn"} == {"signed"}
+    net = compiled(c, tmp_path)
+    lay = net.layout
+    s = np.zeros(len(lay.sensors))
+    s[lay.sensors.index("a_r.fiber_length_norm")] = 1.0
+    reflex = len(lay.motors) + lay.motors.index("a_r.MN")
+    probes = []
+    for w in (0.4, -0.4):
+        p = c.parameters.values().copy()
+        p[c.parameters.index(name)] = w
+        sf = net.stepper()
+        sf.reset(p, s)
+        for _ in range(100):
+            sf.step()
+        probes.append(sf.probes[reflex])
+    assert probes[0] > 0.01 and probes[1] == pytest.approx(-probes[0], rel=1e-12)
+    assert run_both(c, net) < 1e-9  # the numpy reference agrees
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text.replace(', prior: "0~0.5<-1,1>"', ""))
+    assert main(["check", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "a signed connection takes its sign from its weight" in err and f"{bad}:" in err and "Traceback" not in err
+
+
 def test_gated_rule_conducts_only_in_its_state(tmp_path):
     c = circuit_from(tmp_path, ONE.replace("DELAY", "0.0"))
     net = compiled(c, tmp_path)
@@ -316,8 +352,8 @@ def random_spec(seed: int) -> str:
     lines.append("rules:")
     sources, targets = ["SN_Ia", "SN_II", "SN_Ib", "SN_F", "IN_A", "IN_B", "MN"], ["IN_A", "IN_B", "MN", "SN_Ib"]
     for r in range(int(rng.integers(4, 12))):
-        action = rng.choice(["excite", "inhibit"])
-        prior = '"0.5~0.2<0,2>"' if action == "excite" else '"-0.5~0.2<-2,0>"'
+        action = rng.choice(["excite", "inhibit", "signed"])
+        prior = {"excite": '"0.5~0.2<0,2>"', "inhibit": '"-0.5~0.2<-2,0>"', "signed": '"0.1~0.5<-2,2>"'}[action]
         when = ", when: {states: [Swing, Landing]}" if rng.uniform() < 0.3 else ""
         lines.append(f"  r{r}: {{source: {{role: {rng.choice(['agonist', 'antagonist', 'synergist'])}, population: {rng.choice(sources)}}}, "
                      f"action: {action}, target: {{role: {rng.choice(['agonist', 'antagonist', 'extensor', 'flexor'])}, population: {rng.choice(targets)}}}, prior: {prior}{when}, "

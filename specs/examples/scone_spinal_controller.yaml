@@ -6,7 +6,8 @@
 # groups, Renshaw cells (RC) per muscle, and the flexor and extensor CPG neurons the controller had
 # until 2022 (per side, fed by the flexors' and extensors' length inputs, inhibiting each other).
 # Links SCONE normalises by their number of sources say normalize: true. What differs (section 7):
-# SCONE's weights take their sign from their prior, here from the action; its two-way delays
+# SCONE's weights take their sign from their prior, here from the action except for the biases
+# (action: signed: the weight's own sign, either way, as SCONE's); its two-way delays
 # are here one-way afferent delays (the paper's Table 1); its per-neuron biases are one constant
 # drive with a weight per neuron (only the motoneurons' here). Its neurons have no time constant:
 # tau far below the 1 ms step gives its one-synapse-per-step update.
@@ -74,7 +75,7 @@ rules:
   IB_MN:     {source: {role: agonist, population: IB}, action: inhibit, target: {role: agonist, population: MN}, normalize: true}
   MN_RC:     {source: {role: agonist, population: MN}, action: excite, target: {role: agonist, population: RC}}
   RC_MN:     {source: {role: agonist, population: RC}, action: inhibit, target: {role: agonist, population: MN}}
-  bias_MN:   {source: {drive: bias}, action: excite, target: {role: agonist, population: MN}, prior: "0.05~0.05<0,1>"}
+  bias_MN:   {source: {drive: bias}, action: signed, target: {role: agonist, population: MN}, prior: "0.05~0.05<-1,1>"}
   # the CPG neurons of each side: fed by the flexors' and extensors' length, inhibiting each other,
   # onto the side's flexor and extensor motoneurons
   L_CPG_F:   {source: {role: flexor, population: L}, action: excite, target: {role: flexor, population: CPG_F}, normalize: true}
