@@ -69,6 +69,9 @@ class NetworkLayout:
     drives: tuple[str, ...] = ()
     #: the probe blocks: the CPG, reflex and balance inputs, and the drives' when one reaches a motoneuron
     probe_kinds: tuple[str, ...] = ("cpg", "reflex", "balance")
+    #: efferent delays: per muscle with one, a line of its past excitations (``channel`` indexes
+    #: ``motors``; slot 0 the previous step's, slot ``length - 1`` the one the muscle receives)
+    efferent_lines: tuple[DelayLine, ...] = ()
 
     @property
     def has_clock(self) -> bool:
@@ -82,7 +85,8 @@ class NetworkLayout:
 
     @property
     def n_x(self) -> int:
-        return len(self.neurons) + len(self.rhythms) + sum(d.length for d in self.delay_lines) + int(self.has_clock)
+        return (len(self.neurons) + len(self.rhythms) + sum(d.length for d in self.delay_lines)
+                + sum(d.length for d in self.efferent_lines) + int(self.has_clock))
 
     @property
     def probes(self) -> tuple[str, ...]:
@@ -93,6 +97,8 @@ class NetworkLayout:
         names = [f"{n}.y" for n in self.neurons] + [f"{r}.phase" for r in self.rhythms]
         for d in self.delay_lines:
             names += [f"{self.sensors[d.channel]}[t-{k + 1}]" for k in range(d.length)]
+        for d in self.efferent_lines:
+            names += [f"{self.muscles[d.channel]}.excitation[t-{k + 1}]" for k in range(d.length)]
         return tuple(names + (["clock"] if self.has_clock else []))
 
     def neuron_index(self, node: str) -> int:
@@ -123,12 +129,13 @@ def make_layout(circuit: Circuit, dt: float) -> NetworkLayout:
     neurons = tuple(n for n, d in g.nodes(data=True) if d["kind"] in ("sensory", "inter", "motor"))
     rhythms = tuple(n for n, d in g.nodes(data=True) if d["kind"] == "rhythm")
     motor_pop = next(p for p, d in spec.populations.items() if d.kind == "motor")
-    motors, muscles = [], []
+    motors, muscles, efferent = [], [], []
     for s in spec.sides.names.values():
         for m in spec.muscles:
             node = f"{m}{s.suffix}.{motor_pop}"
             motors.append(node)
             muscles.append(f"{m}{s.suffix}")
+            efferent.append(steps_of(spec.muscles[m].efferent_delay, dt))
     sensors: list[str] = []
 
     def channel(name: str) -> int:
@@ -185,6 +192,11 @@ def make_layout(circuit: Circuit, dt: float) -> NetworkLayout:
     for ch, n in lines:
         delay_lines.append(DelayLine(ch, n, start))
         start += n
+    efferent_lines = []
+    for k, n in enumerate(efferent):
+        if n > 0:
+            efferent_lines.append(DelayLine(k, n, start))
+            start += n
     drives = tuple(n for n, d in g.nodes(data=True) if d["kind"] == "drive")
     to_motors = any(g.nodes[u]["kind"] == "drive" for u, v in g.edges() if g.nodes[v]["kind"] == "motor")
     return NetworkLayout(
@@ -203,4 +215,5 @@ def make_layout(circuit: Circuit, dt: float) -> NetworkLayout:
         reset_input=reset_input,
         drives=drives,
         probe_kinds=("cpg", "reflex", "balance", "drive") if to_motors else ("cpg", "reflex", "balance"),
+        efferent_lines=tuple(efferent_lines),
     )

@@ -16,6 +16,8 @@ Integration scheme (one step, inputs held over the step):
   from a delay line rising through its threshold) in the step sets the leg's phase to 0 (eq. 7); with more
   than two sides each oscillator is coupled to every other one;
 - delays: shift registers in the state, one slot per control step, so the function is pure;
+  an efferent delay (a muscle's ``efferent_delay``) is one more register per muscle, of its
+  excitations, which starts at the least excitation (as if its motoneuron had been silent);
 - drives: a clock in the state counts control steps (exact in floating point); a drive's value in
   a step is its schedule at the step's middle, ``t = (clock + 1/2) dt``, so that no rounding
   decides a boundary: a change at ``at`` takes effect in the first step that starts at or after
@@ -251,6 +253,11 @@ class _Lowering:
         if lay.has_clock:
             x_next[lay.clock_index] = self.x[lay.clock_index] + 1.0
         excitation = self.excitation(y_next, inp)
+        for dl in lay.efferent_lines:  # the muscle receives the excitation of dl.length steps ago
+            x_next[dl.start] = excitation[dl.channel]
+            for k in range(1, dl.length):
+                x_next[dl.start + k] = self.x[dl.start + k - 1]
+            excitation[dl.channel] = self.x[dl.start + dl.length - 1]
         blocks = {"cpg": inp.cpg, "reflex": inp.ref, "balance": inp.bal, "drive": inp.drv}
         probes = [blocks[k][m] for k in lay.probe_kinds for m in lay.motors]
         return ca.Function(
@@ -270,6 +277,9 @@ class _Lowering:
         for dl in lay.delay_lines:  # as if each signal had held its initial value
             for k in range(dl.length):
                 x0[dl.start + k] = s[dl.channel]
+        for dl in lay.efferent_lines:  # as if the motoneurons had been silent: the least excitation
+            for k in range(dl.length):
+                x0[dl.start + k] = ca.SX(MIN_EXCITATION)
         return ca.Function("network_init", [self.p, s], [ca.vertcat(*x0)], ["p", "sensors"], ["x0"])
 
 

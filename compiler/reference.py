@@ -141,6 +141,8 @@ class ReferenceNetwork:
             x[r.index] = (r.initial_phase + p[r.phase_offset]) % TWO_PI
         for dl in self.layout.delay_lines:
             x[dl.start:dl.start + dl.length] = sensors[dl.channel]
+        for dl in self.layout.efferent_lines:
+            x[dl.start:dl.start + dl.length] = MIN_EXCITATION
         return x
 
     def step(self, x: np.ndarray, s: np.ndarray, e: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -226,5 +228,9 @@ class ReferenceNetwork:
             if any(r[0] == k for r in self.reflexes):
                 o = o + u_dir[k]
             exc[k] = min(max(o, MIN_EXCITATION), 1.0)
+        for dl in lay.efferent_lines:  # the muscle receives the excitation of dl.length steps ago
+            x_next[dl.start] = exc[dl.channel]
+            x_next[dl.start + 1:dl.start + dl.length] = x[dl.start:dl.start + dl.length - 1]
+            exc[dl.channel] = x[dl.start + dl.length - 1]
         blocks = {"cpg": u_cpg, "reflex": u_ref, "balance": u_bal, "drive": u_drv}
         return x_next, exc, np.concatenate([blocks[k] for k in lay.probe_kinds])

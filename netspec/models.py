@@ -81,6 +81,9 @@ class Muscle(Strict):
     antagonists: list[Name] = Field(default_factory=list, description="muscles it inhibits")
     synergists: list[Name] = Field(default_factory=list, description="muscles sharing its action")
     delay: float = Field(ge=0, description="one-way neural delay of its afferents in s")
+    efferent_delay: float = Field(0.0, ge=0, description="s: its excitation (the motoneuron's output with the "
+                                  "balance and direct-reflex terms) reaches the muscle this much later; 0: in the "
+                                  "same step. SCONE splits its two-way delays half afferent, half efferent")
     segment: Segment | None = Field(None, description="spinal segment (default: defaults.segment)")
     tags: list[str] = Field(default_factory=list, description="free-form tags for rule conditions")
     description: str | None = None

@@ -182,6 +182,36 @@ def test_a_signed_rule_takes_the_sign_of_its_weight(tmp_path, capsys):
     assert "a signed connection takes its sign from its weight" in err and f"{bad}:" in err and "Traceback" not in err
 
 
+def test_an_efferent_delay_holds_the_excitation_back(tmp_path):
+    """A muscle's efferent_delay: its excitation reaches it that many steps later (the first steps
+    at the least excitation, as if the motoneuron had been silent); the other muscle's is
+    unchanged; the numpy reference agrees."""
+    base = ONE.replace("DELAY", "0.0")
+    c0 = circuit_from(tmp_path, base, "none.yaml")
+    c5 = circuit_from(tmp_path, base.replace("delay: 0.0}", "delay: 0.0, efferent_delay: 0.005}", 1), "eff.yaml")
+    assert c5.spec.muscles["a"].efferent_delay == 0.005 and c5.spec.muscles["b"].efferent_delay == 0.0
+    runs = []
+    for c in (c0, c5):
+        net = compiled(c, tmp_path)
+        lay = net.layout
+        s = np.zeros(len(lay.sensors))
+        s[lay.sensors.index("a_r.fiber_length_norm")] = 1.0
+        sf = net.stepper()
+        sf.reset(c.parameters.values(), s)
+        exc = []
+        for _ in range(60):
+            sf.step()
+            exc.append(sf.excitation.copy())
+        runs.append((np.array(exc), lay, net, c))
+    (e0, lay0, _, _), (e5, lay5, net5, _) = runs
+    a, b = lay0.muscles.index("a_r"), lay0.muscles.index("b_r")
+    assert [(d.channel, d.length) for d in lay5.efferent_lines] == [(a, 5)] and lay5.n_x == lay0.n_x + 5
+    assert "a_r.excitation[t-5]" in lay5.state_names
+    assert np.all(e5[:5, a] == 0.01) and np.array_equal(e5[5:, a], e0[:-5, a])
+    assert np.array_equal(e5[:, b], e0[:, b]) and e0[-1, a] > 0.05
+    assert run_both(c5, net5) < 1e-9
+
+
 def test_gated_rule_conducts_only_in_its_state(tmp_path):
     c = circuit_from(tmp_path, ONE.replace("DELAY", "0.0"))
     net = compiled(c, tmp_path)
@@ -348,7 +378,8 @@ def random_spec(seed: int) -> str:
         ants = [x for x in names if x != m and rng.uniform() < 0.5] or [names[(i + 1) % n]]
         syn = names[(i + 2) % n] if n > 2 and names[(i + 2) % n] not in ants else ""  # never both (a contradiction)
         lines.append(f"  {m}: {{role: {rng.choice(['extensor', 'flexor', 'both'])}, antagonists: [{', '.join(ants)}], "
-                     f"synergists: [{syn}], delay: {rng.choice([0.0, 0.005, 0.01, 0.02])}}}".replace("synergists: [], ", ""))
+                     f"synergists: [{syn}], delay: {rng.choice([0.0, 0.005, 0.01, 0.02])}, "
+                     f"efferent_delay: {rng.choice([0.0, 0.0, 0.003])}}}".replace("synergists: [], ", ""))
     lines.append("rules:")
     sources, targets = ["SN_Ia", "SN_II", "SN_Ib", "SN_F", "IN_A", "IN_B", "MN"], ["IN_A", "IN_B", "MN", "SN_Ib"]
     for r in range(int(rng.integers(4, 12))):
