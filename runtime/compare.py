@@ -282,12 +282,15 @@ table{{border-collapse:collapse}} th,td{{border-bottom:1px solid #ddd;padding:3p
     return page, figs
 
 
-def compare(folders: list[str | Path], out: str | Path) -> list[dict[str, float | None]]:
+def compare(folders: list[str | Path], out: str | Path, names: list[str] | None = None) -> list[dict[str, float | None]]:
     """Load the runs, write the page to ``out`` (atomically, after everything loaded), return
-    each run's gait figures."""
+    each run's gait figures. ``names`` label the runs (default: their folders' names)."""
     if len(folders) < 1:
         raise _bad("no run folders given", "<command line>", "one or more `netspec simulate` folders")
     runs = [load_run(f) for f in folders]
+    if names is not None:
+        for r, name in zip(runs, names, strict=True):
+            r.name = name
     names = [r.name for r in runs]
     for i, r in enumerate(runs):  # the same folder name twice: tell the columns apart
         if names.count(r.name) > 1:

@@ -26,7 +26,8 @@ optimized scenario. After every finished optimization the tables are rewritten:
   or step duration over the walking solutions reaches ``|r| > 0.8`` (the paper's threshold);
   ``table3.json`` the same with, per condition, how many parameters vary and how many would pass
   by chance (:func:`chance_rate`: a parameter that only drifts along the continuation);
-- ``speed_modulation.png``: stride length, stride duration and the CPG frequency against speed.
+- ``speed_modulation.png``: stride length, stride duration and the CPG frequency against speed;
+- ``CONDITION/solutions.html``: each condition's replays side by side (``netspec compare``).
 
 A finished optimization is not run again and an unfinished one resumes from its checkpoint, so a
 sweep is continued in pieces with ``--resume`` (and given more generations by raising
@@ -223,8 +224,32 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
                 opt.close()
         record(c, t, folder)
         rows = write_tables(spec, out, solved, base_replay, base_scored, read_params)
+        solution_pages(spec, out, solved, [c.name], say)
     rows = write_tables(spec, out, solved, base_replay, base_scored, read_params)
+    solution_pages(spec, out, solved, names, say)
     return rows
+
+
+def solution_pages(spec: SweepSpec, out: Path, solved: dict, conditions: list[str],
+                   say: Callable[[str], None]) -> None:
+    """``CONDITION/solutions.html`` for each of ``conditions``: its solutions' replays side by side
+    (``netspec compare``: joint angles, pelvis tilt and ground force per % gait cycle on the
+    normative bands, activations, the gait figures), the base first, then by target. The replays'
+    trajectories are not committed (20 MB each): where one is missing the page is left as it is,
+    and said so."""
+    from runtime.compare import compare
+
+    for name in conditions:
+        mine = sorted(t for n, t in solved if n == name)
+        if not mine:
+            continue
+        folders = [out / "base" / "replay"] + [solved[(name, t)]["folder"] / "replay" for t in mine]
+        missing = [f for f in folders if not (f / "trajectories.npz").exists()]
+        if missing:
+            say(f"{name}/solutions.html not rewritten: no trajectories in {missing[0]} (replay it afresh to make them)")
+            continue
+        labels = [f"base {spec.base_speed:g}"] + [f"{target_name(t)} m/s" for t in mine]
+        compare(folders, out / name / "solutions.html", labels)
 
 
 def check_backends(spec: SweepSpec) -> None:

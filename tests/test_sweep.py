@@ -114,6 +114,8 @@ def test_a_sweep_runs_every_condition_and_target_and_resumes(tmp_path, capsys):
     assert ranges[0]["condition"] == "full" and ranges[0]["reference_speed_max"] == "1.9000"
     assert (out / "table3.csv").read_text().startswith("condition,parameter,solutions,r_speed")
     assert (out / "speed_modulation.png").stat().st_size > 1000
+    page = (out / "full" / "solutions.html").read_text()  # the condition's solutions side by side
+    assert all(f"{label}</th>" in page for label in ("base 1.1", "0.80 m/s", "1.00 m/s", "1.30 m/s"))
     # a second time: refused without --resume; with it nothing is run again; more generations continue
     assert main(["sweep", str(sweep), "--out", str(out), "--executor", "serial"]) == 2
     assert "holds a sweep already" in capsys.readouterr().err
