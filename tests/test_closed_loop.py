@@ -109,9 +109,10 @@ def test_report_renders_in_headless_chromium(tmp_path):
 
     from runtime.cli import main
 
-    out = tmp_path / "run"
-    assert main(["simulate", str(SCENARIO), "--params", str(reference_file(INIT / "spinal.par")), "--out", str(out),
-                 "--duration", "0.2"]) == 0
+    out = tmp_path / "run"  # bundled files only (no ../shared), so that a fresh clone runs it where Chromium is
+    assert main(["simulate", str(ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml"), "--params",
+                 str(ROOT / "results" / "native_stability" / "best.par"), "--out", str(out), "--duration", "0.3",
+                 "--backend", "compiled"]) == 0
     seen = render_in_chromium(out / "report.html", tmp_path)
     assert seen["errors"] == [] and seen["images"] == 5 and seen["decoded"] == 5
     assert all(w >= 200 and h >= 200 for w, h in seen["sizes"]), seen["sizes"]
