@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -20,6 +21,34 @@ def reference_file(path: Path) -> Path:
     if not path.exists():
         pytest.skip(f"reference data not available: {path}")
     return path
+
+
+def reference_parity(c, steps: int = 300, seed: int = 0, jitter: float = 0.0) -> tuple[float, float, np.ndarray]:
+    """The lowered network of circuit ``c`` against the numpy reference over ``steps`` random steps
+    (sensors uniform in [0, 1], each gait event with probability 0.2, the parameters' values plus
+    ``jitter`` standard deviations of noise): the largest difference of the initial states, the
+    largest of any step's outputs, and the lowered network's final state."""
+    from compiler.lower import lower
+    from compiler.reference import ReferenceNetwork
+
+    ln, ref = lower(c, 0.001), ReferenceNetwork(c, 0.001)
+    lay = ln.layout
+    rng = np.random.default_rng(seed)
+    p = np.array(c.parameters.values())
+    if jitter:
+        p = p + rng.normal(0, jitter, len(c.parameters))
+    s = rng.uniform(0, 1, len(lay.sensors))
+    x, xr = np.array(ln.init(p, s)).ravel(), ref.init(p, s)
+    at_start = float(np.abs(x - xr).max()) if len(x) else 0.0
+    worst = 0.0
+    for _ in range(steps):
+        s = rng.uniform(0, 1, len(lay.sensors))
+        e = (rng.uniform(size=len(lay.events)) < 0.2).astype(float)
+        a = [np.array(v).ravel() for v in ln.step(x, s, e, p)]
+        b = ref.step(xr, s, e, p)
+        worst = max(worst, *(float(np.abs(u - v).max()) for u, v in zip(a, b, strict=True)))
+        x, xr = a[0], b[0]
+    return at_start, worst, x
 
 
 @pytest.fixture(scope="session")

@@ -7,11 +7,10 @@ import json
 
 import numpy as np
 import pytest
-from conftest import ROOT
+from conftest import ROOT, reference_parity
 
 from compiler.expand import compile_spec
 from compiler.lower import lower
-from compiler.reference import ReferenceNetwork
 from compiler.schedules import schedule_value, step_time
 from netspec.errors import SpecError
 from runtime.cli import main
@@ -79,25 +78,10 @@ def test_drives_expand_to_nodes_parameters_and_connections(tmp_path):
 
 def test_the_lowering_matches_the_reference_with_every_kind_of_drive(tmp_path):
     c = compile_spec(_spec(tmp_path, ALL_KINDS))
-    ln, ref = lower(c, 0.001), ReferenceNetwork(c, 0.001)
-    lay = ln.layout
+    lay = lower(c, 0.001).layout
     assert lay.has_clock and lay.probe_kinds == ("cpg", "reflex", "balance", "drive")
-    rng = np.random.default_rng(1)
-    p = np.array(c.parameters.values()) + rng.normal(0, 0.01, len(c.parameters))
-    s = rng.uniform(0, 1, len(lay.sensors))
-    x, xr = np.array(ln.init(p, s)).ravel(), ref.init(p, s)
-    assert np.array_equal(x, xr)
-    worst = 0.0
-    for _ in range(150):
-        s = rng.uniform(0, 1, len(lay.sensors))
-        e = (rng.uniform(size=len(lay.events)) < 0.2).astype(float)
-        a = [np.array(v).ravel() for v in ln.step(x, s, e, p)]
-        b = ref.step(xr, s, e, p)
-        worst = max(worst, *(float(np.abs(u - v).max()) for u, v in zip(a, b, strict=True)))
-        x, xr = a[0], b[0]
-    assert worst < 1e-12 and x[lay.clock_index] == 150
-    drive_probe = a[2][3 * len(lay.motors):]
-    assert drive_probe.any() or True  # (the tone's pulses may be off at this step; the equality above is the test)
+    at_start, worst, x = reference_parity(c, steps=150, seed=1, jitter=0.01)
+    assert at_start == 0.0 and worst < 1e-12 and x[lay.clock_index] == 150
 
 
 def test_schedules_change_on_whole_steps():

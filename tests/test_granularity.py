@@ -5,32 +5,17 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import ROOT
+from conftest import ROOT, reference_parity
 
 from compiler.expand import compile_spec
 from compiler.lower import lower
-from compiler.reference import ReferenceNetwork
 from runtime.cli import main
 
 EXAMPLES = ROOT / "specs" / "examples"
 
 
-def _parity(c, steps: int = 300, seed: int = 0) -> float:
-    ln, ref = lower(c, 0.001), ReferenceNetwork(c, 0.001)
-    lay = ln.layout
-    rng = np.random.default_rng(seed)
-    p = np.array(c.parameters.values())
-    s = rng.uniform(0, 1, len(lay.sensors))
-    x, xr = np.array(ln.init(p, s)).ravel(), ref.init(p, s)
-    worst = 0.0
-    for _ in range(steps):
-        s = rng.uniform(0, 1, len(lay.sensors))
-        e = (rng.uniform(size=len(lay.events)) < 0.2).astype(float)
-        a = [np.array(v).ravel() for v in ln.step(x, s, e, p)]
-        b = ref.step(xr, s, e, p)
-        worst = max(worst, *(float(np.abs(u - v).max()) for u, v in zip(a, b, strict=True)))
-        x, xr = a[0], b[0]
-    return worst
+def _parity(c) -> float:
+    return reference_parity(c)[1]
 
 
 def test_a_group_neuron_is_shared_by_its_muscles():
