@@ -8,6 +8,7 @@ succeeded (a mistake leaves nothing half-written).
 
 from __future__ import annotations
 
+import hashlib
 import json
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -31,6 +32,39 @@ class Replay:
     report: bool
     #: what the parameter file left to the priors or could not change (printed by the command line)
     warnings: tuple[Diagnostic, ...] = ()
+
+
+def file_digest(path: str | Path) -> str:
+    """The SHA-256 of a file's bytes (what a replay's ``params_sha256`` records)."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def fresh_replay(folder: str | Path, params: str | Path, **expect: object) -> dict | None:
+    """The summary of the replay in ``folder`` if it is a replay of ``params`` as they are now, and
+    its other ``expect``-ed keys (``scenario``, ``backend``, ...) hold those values; else ``None``.
+
+    A summary that records its parameters' ``params_sha256`` is fresh when the file's bytes still
+    give that digest (so a fresh clone, whose files all have the checkout's times, reuses its
+    committed replays); an older summary without the digest is fresh when it is newer than the file.
+    A path in ``expect`` (``scenario``) is compared resolved."""
+    done = Path(folder) / "summary.json"
+    if not done.exists():
+        return None
+    s = json.loads(done.read_text())
+    params = Path(params)
+    if s.get("params") is None or Path(s["params"]).resolve() != params.resolve():
+        return None
+    for key, want in expect.items():
+        have = s.get(key)
+        if isinstance(want, Path):
+            if have is None or Path(have).resolve() != want.resolve():
+                return None
+        elif have != want:
+            return None
+    digest = s.get("params_sha256")
+    if digest is not None:
+        return s if digest == file_digest(params) else None
+    return s if done.stat().st_mtime_ns >= params.stat().st_mtime_ns else None
 
 
 def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = None, duration: float | None = None,
@@ -89,7 +123,8 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
             "scenario": str(scenario), "network": str(network) if network else None,
             "plant": str(plant) if plant else None, "parameter_changes": dict(values or {}),
             "speed_window": None if speed is None else [float(v) for v in speed],
-            "params": None if params is None else str(params), "backend": loop.backend.name,
+            "params": None if params is None else str(params),
+            "params_sha256": None if params is None else file_digest(params), "backend": loop.backend.name,
             "backend_options": dict(backend_options or {}),
             "fell": r.fell, "fall_time": r.fall_time,
             "failed": r.failed, "duration": simulated, "requested_duration": duration, "speed": g.speed,

@@ -65,7 +65,7 @@ def run_study(path: str | Path, out: str | Path, resume: bool = False, executor:
     from runtime.assembly import overlay_scope
     from runtime.compare import FIGURES, compare_html, gait_figures, load_run
     from runtime.optimize import Optimization, Settings
-    from runtime.simulate import simulate
+    from runtime.simulate import fresh_replay, simulate
 
     spec, base = load_study(path)
 
@@ -113,10 +113,7 @@ def run_study(path: str | Path, out: str | Path, resume: bool = False, executor:
                     finally:
                         opt.close()
                     params = opt_dir / "best.par"
-                done = folder / "summary.json"
-                fresh = (done.exists() and json.loads(done.read_text()).get("params") == str(params)
-                         and done.stat().st_mtime_ns >= Path(params).stat().st_mtime_ns)  # not older than its parameters
-                if not fresh:
+                if fresh_replay(folder, params, scenario=Path(scenario), network=network, plant=plant) is None:
                     say(f"{variant.name}/{pname}/{mode}: replaying {params}")
                     simulate(scenario, folder, params, spec.duration, spec.backend, report=False, network=network,
                              plant=plant)

@@ -125,7 +125,7 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
     """
     from compiler.scone_par import read_params
     from runtime.optimize import CHECKPOINT, Optimization, Settings
-    from runtime.simulate import simulate
+    from runtime.simulate import fresh_replay, simulate
 
     spec, base = load_sweep(path)
     names = [c.name for c in spec.conditions]
@@ -158,16 +158,14 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
                duration: float | None) -> dict:
         """The run of ``params`` on ``scen`` (made afresh unless the one in ``folder`` is of the same
         parameters, newer than them, on the same scenario, backend, duration and window)."""
-        done = folder / "summary.json"
-        if done.exists():
-            s = json.loads(done.read_text())
-            same = (Path(s.get("params", "")).resolve() == params.resolve()
-                    and Path(s.get("scenario", "")).resolve() == Path(scen).resolve()
-                    and s.get("backend") == (backend or s.get("backend"))
-                    and (duration is None or s.get("requested_duration") == duration)
-                    and s.get("speed_window") == window(spec, target))
-            if same and done.stat().st_mtime_ns >= params.stat().st_mtime_ns:
-                return s
+        expect: dict = {"scenario": Path(scen), "speed_window": window(spec, target)}
+        if backend is not None:
+            expect["backend"] = backend
+        if duration is not None:
+            expect["requested_duration"] = duration
+        s = fresh_replay(folder, params, **expect)
+        if s is not None:
+            return s
         say(f"replaying {params} on {scen}")
         return simulate(scen, folder, params, duration, backend, report=False, speed=window(spec, target)).summary
 
@@ -372,7 +370,7 @@ def write_tables(spec: SweepSpec, out: Path, solved: dict, base_replay: dict, ba
     summary = {}
     for c in spec.conditions:
         mine = [r for r in rows if r["condition"] == c.name]
-        ok = [r for r in mine if _usable(r)]
+        ok = [r for r in mine if usable(r)]
         vals = [values[(c.name, None if r["base"] else r["target_speed"])] for r in ok]
         tested = sum(1 for n in (vals[0] if vals else {}) if _varies(np.array([v[n] for v in vals])))
         rate = chance_rate(mine, spec.base_speed)
@@ -411,7 +409,7 @@ def correlations(spec: SweepSpec, rows: list[dict], values: dict) -> dict[str, l
     parameters that do not vary (frozen ones) are left out."""
     out = {}
     for c in spec.conditions:
-        ok = [r for r in rows if r["condition"] == c.name and _usable(r)]
+        ok = [r for r in rows if r["condition"] == c.name and usable(r)]
         found = []
         if len(ok) >= 3:
             figs = np.array([[r["achieved_speed"], r["step_length"], r["step_duration"]] for r in ok])
@@ -420,7 +418,7 @@ def correlations(spec: SweepSpec, rows: list[dict], values: dict) -> dict[str, l
                 x = np.array([v[name] for v in vals])
                 if not _varies(x):
                     continue
-                rs = [float(np.corrcoef(x, figs[:, j])[0, 1]) if np.ptp(figs[:, j]) > 0 else math.nan for j in range(3)]
+                rs = [pearson(x, figs[:, j]) for j in range(3)]
                 if any(abs(r) > THRESHOLD for r in rs if math.isfinite(r)):
                     found.append((name, len(ok), rs))
             found.sort(key=lambda e: -max(abs(r) for r in e[2] if math.isfinite(r)))
@@ -428,9 +426,14 @@ def correlations(spec: SweepSpec, rows: list[dict], values: dict) -> dict[str, l
     return out
 
 
-def _usable(r: dict) -> bool:
+def usable(r: dict) -> bool:
     """A solution that enters the correlations: it walks and has its three gait figures."""
     return bool(r["walks"]) and all(r[k] is not None for k in ("achieved_speed", "step_length", "step_duration"))
+
+
+def pearson(x: np.ndarray | list[float], y: np.ndarray | list[float]) -> float:
+    """Pearson's r of ``x`` and ``y``; NaN where either does not vary."""
+    return float(np.corrcoef(x, y)[0, 1]) if np.ptp(x) > 0 and np.ptp(y) > 0 else math.nan
 
 
 def _varies(x: np.ndarray) -> bool:
@@ -446,7 +449,7 @@ def chance_rate(rows: list[dict], base_speed: float, draws: int = 2000, seed: in
     for the base, else ``base`` or the target it started from): the walk runs over every one of
     them, those that fell included (a solution that fell still passed its drift on), and the
     correlation over those that walk; ``None`` below three of those."""
-    use = [i for i, r in enumerate(rows) if _usable(r)]
+    use = [i for i, r in enumerate(rows) if usable(r)]
     if len(use) < 3:
         return None
     key = {("base" if r["base"] else target_name(r["target_speed"])): i for i, r in enumerate(rows)}

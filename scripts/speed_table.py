@@ -59,12 +59,6 @@ def _range(lo: object, hi: object, digits: int = 2) -> str:
     return "-" if lo in (None, "") else f"{_f(lo, digits)}-{_f(hi, digits)}"
 
 
-def _pearson(x: list[float], y: list[float]) -> float:
-    import numpy as np
-
-    return float(np.corrcoef(x, y)[0, 1]) if np.ptp(x) > 0 and np.ptp(y) > 0 else math.nan
-
-
 def compute(out: Path, rows: list[dict]) -> dict[str, dict]:
     """Per condition: the optimizations finished, their evaluations, the optimizer's wall time
     (every evaluation's simulation on the workers, CMA-ES and the checkpoints) and the replays'."""
@@ -90,6 +84,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", action="store_true", help="the figures as JSON instead of Markdown")
     args = ap.parse_args(argv)
     from compiler.scone_par import read_params
+    from runtime.sweep import pearson, usable
 
     out = Path(args.folder)
     rows = json.loads((out / "table2.json").read_text())
@@ -102,13 +97,13 @@ def main(argv: list[str] | None = None) -> int:
     if not base_params.is_absolute() and not base_params.exists():
         base_params = ROOT / base_params
     for cond, entries in PAPER_TABLE3.items():
-        ok = [r for r in rows if r["condition"] == cond and r["walks"] and r["step_length"] is not None]
+        ok = [r for r in rows if r["condition"] == cond and usable(r)]
         if len(ok) < 3:
             continue
         vals = [read_params(base_params if r["base"] else out / cond / f"{r['target_speed']:.2f}" / "best.par").values()
                 for r in ok]
         figs = [[r["achieved_speed"] for r in ok], [r["step_length"] for r in ok], [r["step_duration"] for r in ok]]
-        ours[cond] = [(paper, name, rs, tuple(_pearson([v.get(name, math.nan) for v in vals], f) for f in figs))
+        ours[cond] = [(paper, name, rs, tuple(pearson([v.get(name, math.nan) for v in vals], f) for f in figs))
                       for paper, name, rs in entries]
     spent = compute(out, rows)
     if args.json:

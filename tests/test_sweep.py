@@ -235,3 +235,34 @@ def test_the_chance_rate_counts_drift_along_the_continuation():
     fell = rows(along)
     fell[3]["walks"] = False
     assert chance_rate(fell, 1.1) > star
+
+
+def test_a_replay_is_reused_by_its_parameters_digest_not_their_file_time(tmp_path):
+    """A fresh clone gives every file the checkout's time: a committed replay stays fresh while its
+    parameters' bytes are the same, and is stale once they change or another expectation differs."""
+    import os
+
+    from runtime.simulate import file_digest, fresh_replay
+
+    params, folder = tmp_path / "best.par", tmp_path / "replay"
+    params.write_text("a 1 0 1\n")
+    folder.mkdir()
+    summary = {"params": str(params), "params_sha256": file_digest(params), "scenario": str(SCENARIO),
+               "backend": "pybullet", "speed_window": [1.25, 1.35]}
+    (folder / "summary.json").write_text(json.dumps(summary))
+    later = (folder / "summary.json").stat().st_mtime_ns + 10**9
+    os.utime(params, ns=(later, later))  # the parameters newer than their replay, as after a checkout
+    assert fresh_replay(folder, params, scenario=SCENARIO, backend="pybullet") == summary
+    assert fresh_replay(folder, params, backend="compiled") is None
+    assert fresh_replay(folder, params, scenario=SPECS / "scenarios" / "dirusso2023_native.yaml") is None
+    assert fresh_replay(folder, tmp_path / "other.par") is None
+    params.write_text("a 2 0 1\n")
+    assert fresh_replay(folder, params) is None
+    # a summary from before the digest: fresh only while newer than its parameters
+    del summary["params_sha256"]
+    (folder / "summary.json").write_text(json.dumps(summary))
+    os.utime(params, ns=(later, later))
+    assert fresh_replay(folder, params) is None
+    earlier = later - 10**10
+    os.utime(params, ns=(earlier, earlier))
+    assert fresh_replay(folder, params) == summary
