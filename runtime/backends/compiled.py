@@ -23,7 +23,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from compiler.build import bind
+from compiler.build import bind, merged
 from compiler.plant.geometry import Pin
 from compiler.plant.skeleton import integrate
 from compiler.plant.step import LoweredPlant
@@ -39,8 +39,8 @@ STEP_OUTPUTS = tuple(k for k in OUTPUTS if k not in ("tau", "tau_held", "tau_pus
 
 def compiled_step_function(asm: Assembly) -> tuple[ca.Function, ca.Function, ca.Function]:
     """``(compiled_step, plant_sense, sensor_channels)`` for an assembly: ``compiled_step(INPUTS)
-    -> STEP_OUTPUTS``, an MX function that calls the fused step (its own C function) and then the
-    skeleton's substeps (:func:`compiler.plant.skeleton.integrate`)."""
+    -> STEP_OUTPUTS``, the fused step and then the skeleton's substeps
+    (:func:`compiler.plant.skeleton.integrate`) expanded into one SX function."""
     fused = closed_loop_function(asm)
     spec = asm.spec
     mx_in = [ca.MX.sym(k, fused.step.size_in(i)) for i, k in enumerate(INPUTS)]
@@ -49,7 +49,10 @@ def compiled_step_function(asm: Assembly) -> tuple[ca.Function, ca.Function, ca.
         asm.lowered_plant, spec.dt, spec.plant_substeps, spec.muscle_forces == "substep", mx_in[0], mx_in[1], res["tau"],
         res["muscles_next"], res["plant_excitation"], res["tau_push"], res["tau_held"])
     step = ca.Function("compiled_step", mx_in, [res[k] for k in STEP_OUTPUTS], list(INPUTS), list(STEP_OUTPUTS))
-    return step, fused.sense, fused.channels
+    # one SX function, its common subexpressions merged across the parts (the frames' sines and
+    # cosines and transforms the geometry, the contact and the Lagrangian each computed at the same
+    # state): 1.6-1.9x faster than the MX calls of the parts, bit-identical (docs/plant.md)
+    return merged(step.expand()), fused.sense, fused.channels
 
 
 def open_loop_function(lp: LoweredPlant, dt: float, plant_substeps: int, coupled: bool) -> ca.Function:
@@ -59,8 +62,8 @@ def open_loop_function(lp: LoweredPlant, dt: float, plant_substeps: int, coupled
     q, qd, ms, u = ca.MX.sym("q", n), ca.MX.sym("qdot", n), ca.MX.sym("muscles", 2 * nm), ca.MX.sym("excitation", nm)
     tau, ms_next, _, _, tau_mus = lp.step(q, qd, ms, u)
     out = integrate(lp, dt, plant_substeps, coupled, q, qd, tau, ms_next, u, ca.MX.zeros(n), tau_mus)
-    return ca.Function("plant_open_loop", [q, qd, ms, u], list(out), ["q", "qdot", "muscles", "excitation"],
-                       ["q_next", "qdot_next", "muscles_next"])
+    return merged(ca.Function("plant_open_loop", [q, qd, ms, u], list(out), ["q", "qdot", "muscles", "excitation"],
+                              ["q_next", "qdot_next", "muscles_next"]).expand())
 
 
 class Placement:
