@@ -48,3 +48,12 @@ def test_plant_speed_benchmark_times_both_backends_on_the_same_walking_run():
         assert r[k]["walks"] is True and r[k]["speed_m_s"] > 0
     assert r["both_walk"] is True and r["speedup"] > 1
     assert r["params"] == "spinall_good_ankle_perturbations.par"
+
+
+def test_batched_evaluation_benchmark_times_each_way_on_the_same_candidates():
+    r = run("batched_evaluation.py", "--batch", "2", "--duration", "0.2", "--repeats", "1")
+    assert set(r["ways"]) == {"one_at_a_time", "map_serial", "map_thread", "two_processes"}
+    assert all(w["wall_s"] > 0 and w["realtime_factor"] > 0 for w in r["ways"].values())
+    # the batched calls step each candidate exactly as it steps alone
+    assert r["batched_equal_to_one_at_a_time"] == {"map_serial": True, "map_thread": True}
+    assert r["candidates_walking"] == 2 and r["simulated_s_per_candidate"] == 0.2
