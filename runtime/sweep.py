@@ -333,7 +333,8 @@ def write_tables(spec: SweepSpec, out: Path, solved: dict, base_replay: dict, ba
     for c in spec.conditions:
         row = _row(c.name, spec.base_speed, base_replay, base_objective)
         rows.append({**row, "start": None, "base": True, "fall_time": base_replay["fall_time"],
-                     "replay_objective": (base_replay.get("measures") or {}).get("objective"), "evaluations": 0})
+                     "replay_objective": (base_replay.get("measures") or {}).get("objective"), "evaluations": 0,
+                     "optimization_speed": base_scored.get("speed"), "optimization_fell": base_scored.get("fell")})
         values[(c.name, None)] = read_params(base_replay["params"]).values()
         for t in sorted(t for n, t in solved if n == c.name):
             s = solved[(c.name, t)]
@@ -341,7 +342,8 @@ def write_tables(spec: SweepSpec, out: Path, solved: dict, base_replay: dict, ba
             rows.append({**_row(c.name, t, r, (o.get("best") or {}).get("objective")), "start": s["start"], "base": False,
                          "fall_time": r["fall_time"], "replay_objective": (r.get("measures") or {}).get("objective"),
                          "evaluations": o["evaluations"], "generations": o["generation"],
-                         "optimization_seconds": o["optimizer_seconds"], "optimization_speed": (o.get("final") or {}).get("speed")})
+                         "optimization_seconds": o["optimizer_seconds"], "optimization_speed": (o.get("final") or {}).get("speed"),
+                         "optimization_fell": (o.get("final") or {}).get("fell")})
             values[(c.name, t)] = read_params(s["folder"] / "best.par").values()
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=list(TABLE2), extrasaction="ignore", lineterminator="\n")

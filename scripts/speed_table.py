@@ -129,14 +129,17 @@ def main(argv: list[str] | None = None) -> int:
     print("|---|---|---|---|---|")
     for name, c in spent.items():
         print(f"| {name} | {c['optimizations']} | {c['evaluations']} | {c['optimizer_s'] / 60:.1f} | {c['replay_s']:.0f} |")
-    print("\nEvery solution (target: the gait window's centre; achieved: the fresh replay)\n")
-    print("| condition | target | achieved | walks | step length | step duration | objective | from | evaluations |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("\nEvery solution (target: the gait window's centre; achieved: the fresh replay, no pushes, no noise; "
+          "optimized: the same solution on the scenario it was optimized on, pushes and noise, compiled plant)\n")
+    print("| condition | target | achieved | walks | step length | step duration | objective | optimized | from | "
+          "evaluations |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         walks = "yes" if r["walks"] else f"falls {r['fall_time']:.2f} s" if r["fall_time"] else "no"
         target = f"{r['target_speed']:.2f}" + (" (base)" if r["base"] else "")
+        opt = _f(r.get("optimization_speed"), 3) + (" (falls)" if r.get("optimization_fell") else "")
         print(f"| {r['condition']} | {target} | {_f(r['achieved_speed'], 3)} | {walks} | {_f(r['step_length'])} | "
-              f"{_f(r['step_duration'])} | {_f(r['objective'], 3)} | {r['start'] or '-'} | {r['evaluations']} |")
+              f"{_f(r['step_duration'])} | {_f(r['objective'], 3)} | {opt} | {r['start'] or '-'} | {r['evaluations']} |")
     summary = json.loads((out / "table3.json").read_text())["summary"] if (out / "table3.json").exists() else {}
     print("\nTable 3, how many pass: parameters that vary, those with |r| > 0.8, and how many would by chance "
           "(a parameter that only drifts along the continuation)\n")
