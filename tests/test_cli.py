@@ -297,7 +297,7 @@ def test_a_plant_muscle_the_network_does_not_drive_is_refused_by_check_too(tmp_p
     assert "soleus2_r" in err[0] and not (tmp_path / "out").exists()
 
 
-BUNDLED = sorted(p for d in ("networks", "plants", "scenarios", "examples", "pathologies", "pathologies/native",
+BUNDLED = sorted(p for d in ("networks", "plants", "scenarios", "examples", "studies", "pathologies", "pathologies/native",
                               "pathologies/plants")
                  for p in (ROOT / "specs" / d).glob("*.yaml"))
 
