@@ -1,4 +1,4 @@
-# A pilot of the speed sweep's slow end (0.9 and 0.7 m/s), full control only, optimized without the pelvis pushes
+# A pilot of the speed sweep's slow end (0.9, 0.7 and 0.5 m/s), full control only, optimized without the pelvis pushes
 # (docs/speed_modulation.md, "The pushes switch the slow solutions' gait"): with the pushes the
 # slow targets' solutions reach their speed only after the backward push at 3 s. Everything else
 # is the bundled sweep's (specs/studies/speed_modulation.yaml): base, window, search, replays.
@@ -6,14 +6,14 @@
 netspec: 1
 kind: sweep
 name: speed_modulation_nopush
-description: full control at 0.7 and 0.9 m/s, optimized with sensor noise but without the pelvis pushes
+description: full control at 0.5, 0.7 and 0.9 m/s, optimized with sensor noise but without the pelvis pushes
 scenario: ../scenarios/dirusso2023_native_stability_nopush.yaml
 replay_scenario: ../scenarios/dirusso2023_native_stability_unperturbed.yaml
 backend: compiled
 replay_backend: pybullet
 base: ../../results/native_stability_117/best.par
 base_speed: 1.17
-targets: [0.7, 0.9]     # the pilot: the main sweep's continuation to 0.7 (0.5 and 0.3 continue from it with --resume)
+targets: [0.5, 0.7, 0.9]     # the pilot: the main sweep's continuation to 0.5 (0.3 continues from it: add it and --resume)
 window: 0.05
 conditions:
   - {name: full_control}
