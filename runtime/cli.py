@@ -363,7 +363,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         print(f"\r[{'#' * done}{'.' * (30 - done)}] {t:5.1f}/{duration:g} s", end="", file=sys.stderr, flush=True)
 
     _check_network_option(args)
-    options = {k: v for k, v in (("integrator", args.integrator), ("accuracy", args.accuracy)) if v is not None}
+    options = {k: v for k, v in (("integrator", args.integrator), ("accuracy", args.accuracy),
+                                 ("stepping", args.stepping)) if v is not None}
     rp = simulate(args.scenario, args.out, args.params, args.duration, args.backend, not args.no_report,
                   progress if show else None, strict=args.strict, network=args.network, backend_options=options,
                   plant=args.plant, speed=args.speed)
@@ -550,6 +551,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the OpenSim referee's integrator (--backend opensim; default SemiExplicitEuler2, the paper's)")
     p.add_argument("--accuracy", type=_number(float, above=0),
                    help="the OpenSim referee's integrator accuracy (--backend opensim; default 1e-3, the paper's)")
+    p.add_argument("--stepping", choices=["scone", "fresh"],
+                   help="how the OpenSim 3.3 worker steps (--backend opensim3): scone (default) as SCONE's fixed control "
+                   "step, one time stepper for the run; fresh: re-initialized each control step, as --backend opensim")
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("study", help="variants (overlays, parameter changes) x parameter sets, replayed and/or "

@@ -125,7 +125,7 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
             "speed_window": None if speed is None else [float(v) for v in speed],
             "params": None if params is None else str(params),
             "params_sha256": None if params is None else file_digest(params), "backend": loop.backend.name,
-            "backend_options": dict(backend_options or {}),
+            "backend_options": dict(backend_options or {}), "backend_facts": loop.backend.facts(),
             "fell": r.fell, "fall_time": r.fall_time,
             "failed": r.failed, "duration": simulated, "requested_duration": duration, "speed": g.speed,
             "step_length": g.step_length, "step_duration": g.step_duration, "stride_length": g.stride_length,

@@ -10,6 +10,8 @@ name is a located error listing the registered ones.
   in one compiled step (the fused fast path: three PyBullet calls per control step);
 - ``opensim``: the referee, OpenSim 4.6 in its own process stepping the paper's model, the network
   compiled here (:mod:`runtime.backends.opensim`);
+- ``opensim3``: OpenSim 3.3 as SCONE runs it (the paper's own engine), a C++ worker built by
+  ``scripts/opensim3/build.sh``, stepped as SCONE's fixed control step does;
 - ``compiled``: the skeleton's equations of motion generated into the same C function as the
   network and the muscles, one call per control step (:mod:`runtime.backends.compiled`).
 """
@@ -27,12 +29,14 @@ PLANT_BACKENDS.register("pybullet", "PyBullet integrates the skeleton; network, 
                         "compiled step (the default)")
 PLANT_BACKENDS.register("opensim", "OpenSim 4.6 integrates the paper's model in its own process (the referee: the "
                         "model's knee, muscles and contact, SemiExplicitEuler2 at 0.001); the network compiled here")
+PLANT_BACKENDS.register("opensim3", "OpenSim 3.3 (SCONE's, the paper's engine) integrates the paper's model in its "
+                        "own process, stepped as SCONE steps it; built by scripts/opensim3/build.sh")
 PLANT_BACKENDS.register("compiled", "the whole closed loop, skeleton included (its Lagrangian, semi-implicit Euler at "
                         "the scenario's substeps), in one generated C function per control step: no physics engine")
 
 #: the module that implements each backend (imported on first use)
 _MODULES = {"pybullet": "runtime.backends.pybullet", "opensim": "runtime.backends.opensim",
-            "compiled": "runtime.backends.compiled"}
+            "compiled": "runtime.backends.compiled", "opensim3": "runtime.backends.opensim"}
 
 
 def backend_class(name: str, where: Location | None = None, what: str = "plant backend") -> type:

@@ -94,3 +94,7 @@ class PlantBackend(ABC):
     @abstractmethod
     def close(self) -> None:
         """Release the backend's resources (idempotent)."""
+
+    def facts(self) -> dict[str, object]:
+        """What the backend measured of its own run, for ``summary.json`` (``backend_facts``)."""
+        return {}

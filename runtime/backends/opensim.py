@@ -138,17 +138,21 @@ class OpenSimBackend(PlantBackend):
                # OpenSim 4.6 refuses min_control below the minimum activation (0.01); the network's
                # excitations never go below 0.01, so the file's 0 changes nothing here
                "overrides": {m: {k: getattr(mu, k) for k in MUSCLE_CONSTANTS} for m, mu in plant.muscles.items()}}
+        self.proc = self._spawn(req)
+        line = self.proc.stdout.readline().decode().split()
+        if not line or line[0] != "ready":
+            raise RuntimeError(f"the {self.name} worker did not start")
+        self.width = int(line[1])
+        self._arrays()
+
+    def _spawn(self, req: dict) -> subprocess.Popen:
+        """The worker process serving ``req`` (here ``python -m runtime.opensim_worker --serve``)."""
         self._req = tempfile.NamedTemporaryFile("w", suffix=".json", delete=False)
         json.dump(req, self._req)
         self._req.close()
         env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-        self.proc = subprocess.Popen([sys.executable, "-m", "runtime.opensim_worker", "--serve", self._req.name],
-                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, cwd=str(ROOT), env=env)
-        line = self.proc.stdout.readline().decode().split()
-        if not line or line[0] != "ready":
-            raise RuntimeError("the OpenSim worker did not start")
-        self.width = int(line[1])
-        self._arrays()
+        return subprocess.Popen([sys.executable, "-m", "runtime.opensim_worker", "--serve", self._req.name],
+                                stdin=subprocess.PIPE, stdout=subprocess.PIPE, cwd=str(ROOT), env=env)
 
     def _arrays(self) -> None:
         lay, n, nm, sides = self.assembly.layout, self.n, self.nm, len(self.assembly.sides)
@@ -170,7 +174,7 @@ class OpenSimBackend(PlantBackend):
         self.proc.stdin.flush()
         data = self.proc.stdout.read(8 * self.width)
         if len(data) != 8 * self.width:
-            raise RuntimeError(f"the OpenSim worker stopped (exit code {self.proc.poll()})")
+            raise RuntimeError(f"the {self.name} worker stopped (exit code {self.proc.poll()})")
         self.r[:] = np.frombuffer(data, dtype=np.float64)
 
     def reset(self, p: np.ndarray, q0: np.ndarray, u0: np.ndarray) -> float:
@@ -215,3 +219,86 @@ class OpenSimBackend(PlantBackend):
             os.unlink(self._req.name)
         if getattr(self, "_pinned", None) is not None and self._pinned.exists():
             self._pinned.unlink()
+
+
+#: where ``scripts/opensim3/build.sh`` installs the OpenSim 3.3 worker by default
+OSIM3_PREFIX = Path.home() / ".cache" / "netspec" / "opensim3"
+#: the integrators the OpenSim 3.3 worker builds (Simbody 3.5's, as SCONE's ModelOpenSim3 offers them)
+OSIM3_INTEGRATORS = ("SemiExplicitEuler2", "RungeKuttaMerson", "RungeKutta3", "RungeKutta2", "SemiExplicitEuler")
+
+
+def osim3_worker() -> Path | None:
+    """The OpenSim 3.3 worker's executable: ``NETSPEC_OSIM3_WORKER``, else under
+    ``NETSPEC_OSIM3_PREFIX`` or :data:`OSIM3_PREFIX`; None when it is not built."""
+    env = os.environ.get("NETSPEC_OSIM3_WORKER")
+    if env:
+        return Path(env) if Path(env).is_file() else None
+    prefix = Path(os.environ.get("NETSPEC_OSIM3_PREFIX", OSIM3_PREFIX))
+    exe = prefix / "bin" / "netspec_osim3_worker"
+    return exe if exe.is_file() else None
+
+
+@PLANT_BACKENDS.implement("opensim3")
+class OpenSim3Backend(OpenSimBackend):
+    """OpenSim 3.3 in the loop, stepped as SCONE steps it: the paper's own engine (SCONE's patched
+    OpenSim 3.3, ``tgeijten/opensim3-scone``, on Simbody 3.5.4), built by
+    ``scripts/opensim3/build.sh`` into a worker of its own (``scripts/opensim3/netspec_osim3_worker.cpp``).
+
+    ``stepping="scone"`` (default) is SCONE's fixed-control-step loop: one time stepper for the
+    whole run, each control step a ``stepTo`` from the advanced state's time, continued from the
+    advanced state, the controls injected from held values (so OpenSim's controls cache gives the
+    activation dynamics the previous step's excitation for the step's first half, as in SCONE);
+    ``"fresh"`` re-initializes the stepper at each control step as the OpenSim 4.6 referee does.
+    The worker also reports the state's time: :attr:`time` and, after a run, :attr:`max_time_drift`
+    (how far the control instants moved off the ``dt`` grid)."""
+
+    name = "opensim3"
+
+    def __init__(self, assembly: Assembly, cache: Path | None = None, integrator: str = "SemiExplicitEuler2",
+                 accuracy: float = 1e-3, stepping: str = "scone") -> None:
+        where = Location("<command line>")
+        if integrator not in OSIM3_INTEGRATORS:
+            raise SpecError([Diagnostic("bad-value", f"the opensim3 backend has no integrator {integrator}", where,
+                                        ", ".join(OSIM3_INTEGRATORS))])
+        if stepping not in ("scone", "fresh"):
+            raise SpecError([Diagnostic("bad-value", f"stepping {stepping!r} is not known", where, "scone or fresh")])
+        self.stepping = stepping
+        self.exe = osim3_worker()
+        if self.exe is None:
+            raise SpecError([Diagnostic("io-error", "the opensim3 backend needs the OpenSim 3.3 worker, which is not built",
+                                        where, "scripts/opensim3/build.sh (about an hour on two cores), or "
+                                        "NETSPEC_OSIM3_WORKER=PATH")])
+        self.max_time_drift = 0.0
+        super().__init__(assembly, cache, integrator, accuracy)
+
+    def _spawn(self, req: dict) -> subprocess.Popen:
+        lines = [f"model {req['model']}", f"dt {req['dt']!r}", f"integrator {req['integrator']}",
+                 f"accuracy {req['accuracy']!r}", f"stepping {self.stepping}",
+                 f"coordinates {len(req['coordinates'])} {' '.join(req['coordinates'])}",
+                 f"muscles {len(req['muscles'])} {' '.join(req['muscles'])}"]
+        lines += [f"override {m} {k} {v!r}" for m, props in req["overrides"].items() for k, v in props.items()]
+        lines += [f"push {p['body']} " + ("com" if p["point"] is None else " ".join(repr(float(v)) for v in p["point"]))
+                  for p in req["pushes"]]
+        self._req = tempfile.NamedTemporaryFile("w", suffix=".txt", delete=False)
+        self._req.write("\n".join(lines) + "\n")
+        self._req.close()
+        return subprocess.Popen([str(self.exe), self._req.name], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                cwd=str(ROOT))
+
+    @property
+    def time(self) -> float:
+        """The OpenSim state's time (s) after the last command."""
+        return float(self.r[self.width - 2])
+
+    def reset(self, p: np.ndarray, q0: np.ndarray, u0: np.ndarray) -> float:
+        self._steps, self.max_time_drift = 0, 0.0
+        return super().reset(p, q0, u0)
+
+    def advance(self) -> None:
+        super().advance()
+        self._steps += 1
+        self.max_time_drift = max(self.max_time_drift, abs(self.time - self._steps * self.assembly.spec.dt))
+
+    def facts(self) -> dict[str, object]:
+        return {"stepping": self.stepping, "max_time_drift": self.max_time_drift,
+                "integrator_steps": int(self.r[self.width - 1]) if self.width else 0}

@@ -1,0 +1,25 @@
+# netspec's OpenSim 3.3 worker (scripts/opensim3/build.sh builds OpenSim 3.3 and then this)
+cmake_minimum_required(VERSION 3.10)
+project(netspec_osim3_worker CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(OPENSIM3_HOME "" CACHE PATH "OpenSim 3.3 installation")
+set(SIMBODY_HOME "" CACHE PATH "Simbody 3.5 installation")
+find_library(OSIM_TOOLS osimTools PATHS ${OPENSIM3_HOME}/lib NO_DEFAULT_PATH REQUIRED)
+find_library(OSIM_ANALYSES osimAnalyses PATHS ${OPENSIM3_HOME}/lib NO_DEFAULT_PATH REQUIRED)
+find_library(OSIM_ACTUATORS osimActuators PATHS ${OPENSIM3_HOME}/lib NO_DEFAULT_PATH REQUIRED)
+find_library(OSIM_SIMULATION osimSimulation PATHS ${OPENSIM3_HOME}/lib NO_DEFAULT_PATH REQUIRED)
+find_library(OSIM_COMMON osimCommon PATHS ${OPENSIM3_HOME}/lib NO_DEFAULT_PATH REQUIRED)
+find_library(OSIM_LEPTON osimLepton PATHS ${OPENSIM3_HOME}/lib NO_DEFAULT_PATH REQUIRED)
+find_library(SIMTK_SIMBODY SimTKsimbody PATHS ${SIMBODY_HOME}/lib NO_DEFAULT_PATH REQUIRED)
+find_library(SIMTK_MATH SimTKmath PATHS ${SIMBODY_HOME}/lib NO_DEFAULT_PATH REQUIRED)
+find_library(SIMTK_COMMON SimTKcommon PATHS ${SIMBODY_HOME}/lib NO_DEFAULT_PATH REQUIRED)
+add_executable(netspec_osim3_worker netspec_osim3_worker.cpp)
+# RPATH, not RUNPATH: OpenSim 3.3's own libraries carry none, and RUNPATH does not reach their dependencies
+target_link_options(netspec_osim3_worker PRIVATE -Wl,--disable-new-dtags)
+target_include_directories(netspec_osim3_worker PRIVATE ${OPENSIM3_HOME}/sdk/include ${OPENSIM3_HOME}/sdk/include/SimTK/include
+                           ${SIMBODY_HOME}/include/simbody ${SIMBODY_HOME}/include)
+target_link_libraries(netspec_osim3_worker ${OSIM_TOOLS} ${OSIM_ANALYSES} ${OSIM_ACTUATORS} ${OSIM_SIMULATION}
+                      ${OSIM_COMMON} ${OSIM_LEPTON} ${SIMTK_SIMBODY} ${SIMTK_MATH} ${SIMTK_COMMON})
+set_target_properties(netspec_osim3_worker PROPERTIES INSTALL_RPATH "${OPENSIM3_HOME}/lib;${SIMBODY_HOME}/lib"
+                      BUILD_WITH_INSTALL_RPATH ON)
+install(TARGETS netspec_osim3_worker DESTINATION bin)

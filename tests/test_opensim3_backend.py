@@ -1,0 +1,97 @@
+"""The OpenSim 3.3 backend: SCONE's own engine (its patched OpenSim 3.3 on Simbody 3.5.4) in a
+worker of its own, stepped as SCONE's fixed control step steps it.
+
+The worker is built by ``scripts/opensim3/build.sh`` (about an hour on two cores), so these
+tests skip, saying so, where it is not built; the error a user gets without it is tested always.
+"""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import MODEL
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENARIO = ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml"
+SPINAL = ROOT / "specs" / "params" / "spinal.par"
+
+
+def _worker():
+    from runtime.backends.opensim import osim3_worker
+
+    return osim3_worker()
+
+
+needs_worker = [
+    pytest.mark.skipif(_worker() is None, reason="the OpenSim 3.3 worker is not built (scripts/opensim3/build.sh)"),
+    pytest.mark.skipif(not MODEL.exists(), reason=f"the paper's model {MODEL} is not present (../shared/reference)"),
+]
+
+
+def test_without_the_worker_the_backend_is_a_clear_error(tmp_path, monkeypatch, capsys):
+    from runtime.cli import main
+
+    monkeypatch.setenv("NETSPEC_OSIM3_WORKER", str(tmp_path / "missing"))
+    assert main(["simulate", str(SCENARIO), "--out", str(tmp_path / "run"), "--backend", "opensim3"]) == 2
+    err = capsys.readouterr().err
+    assert "OpenSim 3.3 worker" in err and "scripts/opensim3/build.sh" in err and "Traceback" not in err
+    assert not (tmp_path / "run").exists() or not any((tmp_path / "run").iterdir())
+
+
+def test_a_stepping_the_worker_does_not_know_is_an_error(tmp_path, capsys):
+    from runtime.cli import main
+
+    assert main(["simulate", str(SCENARIO), "--out", str(tmp_path), "--backend", "pybullet", "--stepping", "scone"]) == 2
+    assert "opensim3" in capsys.readouterr().err
+
+
+@pytest.fixture(scope="module")
+def runs():
+    from compiler.scone_par import apply, read_params
+    from runtime.closed_loop import ClosedLoop
+
+    out = {}
+    for backend, options in (("opensim3", {}), ("opensim3-fresh", {"stepping": "fresh"}), ("pybullet", {})):
+        loop = ClosedLoop(SCENARIO, backend=backend.split("-")[0], backend_options=options)
+        try:
+            out[backend] = loop.run(apply(loop.table, read_params(SPINAL), removed=loop.circuit.removed), 0.3)
+            out[backend].facts = loop.backend.facts()
+        finally:
+            loop.close()
+    return out
+
+
+class TestWithTheWorker:
+    pytestmark = needs_worker
+
+    def test_the_loop_closes_through_opensim3(self, runs):
+        r = runs["opensim3"]
+        assert r.info["plant_backend"] == "opensim3" and len(r.time) == 300 and not r.failed
+        assert np.all(r.excitation >= 0.01) and np.all(r.excitation <= 1.0)
+        assert r.grf[0, 1] > 100.0 and r.grf[0, 3] == 0.0  # the right foot carries the initial load
+        assert r.facts["stepping"] == "scone" and r.facts["integrator_steps"] >= 300
+
+    def test_opensim3_and_our_plant_start_alike_and_stay_close(self, runs):
+        """Over the first 0.3 s OpenSim 3.3 at the paper's settings and our plant agree as the
+        OpenSim 4.6 referee and ours do (docs/fidelity.md): 2 mm and 6 deg, the paper's integrator
+        parting from the accurate model by about 5 deg within 0.2 s."""
+        a, b = runs["opensim3"], runs["pybullet"]
+        np.testing.assert_allclose(a.q[0], b.q[0], atol=1e-9)
+        err = np.abs(a.q - b.q).max(axis=0)
+        assert err[2] < 2e-3 and np.degrees(err[[0, 3, 4, 5, 6, 7, 8]]).max() < 6.0
+
+    def test_the_two_steppings_differ_only_in_the_integrators_history(self, runs):
+        a, b = runs["opensim3"], runs["opensim3-fresh"]
+        np.testing.assert_allclose(a.q[0], b.q[0], atol=1e-12)
+        assert b.facts["stepping"] == "fresh" and b.facts["max_time_drift"] < 1e-9
+
+    def test_simulate_records_the_backend_and_its_facts(self, tmp_path):
+        from runtime.cli import main
+
+        assert main(["simulate", str(SCENARIO), "--params", str(SPINAL), "--out", str(tmp_path), "--duration", "0.05",
+                     "--backend", "opensim3", "--no-report"]) == 0
+        s = json.loads((tmp_path / "summary.json").read_text())
+        assert s["backend"] == "opensim3" and s["duration"] == pytest.approx(0.05)
+        assert set(s["backend_facts"]) == {"stepping", "max_time_drift", "integrator_steps"}
+
