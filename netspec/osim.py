@@ -18,18 +18,21 @@ from xml.parsers import expat
 from netspec.errors import Diagnostic, Location, SpecError
 from netspec.plant import PlantSpec
 
-#: OpenSim 3.3's Thelen2003Muscle defaults (constructProperties of its Thelen2003Muscle.cpp).
-#: OpenSim 4.x changed FmaxTendonStrain to 0.04 and Flen to 1.4, and sets min_control to
-#: minimum_activation; the paper's SCONE used OpenSim 3.3.
+#: OpenSim 3.3's Thelen2003Muscle defaults: ``Thelen2003Muscle::constructProperties`` in SCONE's
+#: OpenSim 3.3 (tgeijten/opensim3-scone ffa32e4, OpenSim/Actuators/Thelen2003Muscle.cpp, as in
+#: opensim-core's v3.0.0-v3.2.0 tags). FmaxTendonStrain 0.04 and Flen 1.4 there (their comments:
+#: "was 0.033", "was 1.8", the OpenSim 2.x values), the same as OpenSim 4.6's; what 4.x changed is
+#: min_control, set to minimum_activation. The paper's SCONE used OpenSim 3.3. (Until 2026-12-20
+#: netspec stated Flen 1.8 and FmaxTendonStrain 0.033 here, the 2.x values: docs/fidelity.md.)
 THELEN_DEFAULTS_33: dict[str, float] = {
     "activation_time_constant": 0.015,
     "deactivation_time_constant": 0.050,
-    "FmaxTendonStrain": 0.033,
+    "FmaxTendonStrain": 0.04,
     "FmaxMuscleStrain": 0.6,
     "KshapeActive": 0.45,
     "KshapePassive": 5.0,
     "Af": 0.25,
-    "Flen": 1.8,
+    "Flen": 1.4,
     "fv_linear_extrap_threshold": 0.95,
     "maximum_pennation_angle": math.acos(0.1),
     "minimum_activation": 0.01,
@@ -210,7 +213,7 @@ class _Importer:
             "contact_geometry": geometry, "contact_forces": contacts, "limit_forces": limits,
             "notes": [
                 "Limit forces: stiffness in N m/deg and limits in deg, transition in deg, as OpenSim's CoordinateLimitForce.",
-                "OpenSim 4.x would use FmaxTendonStrain 0.04, Flen 1.4 and min_control = minimum_activation for unset properties.",
+                "OpenSim 4.x has the same Thelen2003Muscle defaults but sets min_control to minimum_activation where the file sets none.",
             ],
         })
 

@@ -56,7 +56,7 @@ def test_explicit_euler_diverges_but_our_step_is_stable(plant):
         an, ln = muscle_step(th, a, lce, lmt, 0.0, u, 0.001)
         step = ca.Function("s", [a, lce, lmt, u], [an, ln])
         length = m.tendon_slack_length * 1.01 + m.optimal_fiber_length * np.cos(m.pennation_angle_at_optimal)
-        explicit = implicit = 0.7 * m.optimal_fiber_length
+        explicit = implicit = 0.5 * m.optimal_fiber_length
         act = 0.01
         blew_up = False
         for _ in range(2000):
@@ -80,19 +80,19 @@ def test_instantaneous_parity_with_opensim(plant):
 
 @needs_opensim
 def test_pulse_train_parity_with_opensim(plant):
-    """Every muscle under full excitation pulses, stepped as the scenarios step it (1 ms, 4
-    trapezoidal substeps): the largest tendon-force error within 0.5 % of Fmax of OpenSim 4.6 at
-    accuracy 1e-10; the schemes converge at their orders (trapezoidal 2, Euler 1)."""
+    """Every muscle under full excitation pulses, stepped as the paper's replay scenario steps it
+    (1 ms control steps, 8 trapezoidal muscle steps): the largest tendon-force error within 0.5 %
+    of Fmax of OpenSim 4.6 at accuracy 1e-10; the schemes converge at their orders (trapezoidal 2,
+    Euler 1). (With Flen 1.4, 4 steps leave glut_max at 0.65 %.)"""
     sys.path.insert(0, str(ROOT / "scripts"))
     from muscle_parity import pulse_parity
 
-    from netspec.scenario import ScenarioSpec
+    from netspec.scenario import load_scenario
 
-    fields = ScenarioSpec.model_fields
-    default = (fields["muscle_scheme"].default, fields["muscle_substeps"].default)
-    assert default == ("trapezoidal", 4)
+    spec, _ = load_scenario(ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml")
+    assert (spec.muscle_scheme, spec.muscle_substeps) == ("trapezoidal", 8)
     for name in (m for m in plant.muscles if m.endswith("_r")):
         out = pulse_parity(plant, name, substeps=(2, 4, 8))
-        assert out["trapezoidal_4"]["max_error_pct_fmax"] <= 0.5, name
+        assert out["trapezoidal_8"]["max_error_pct_fmax"] <= 0.5, name
         assert out["trapezoidal_4"]["max_error_pct_fmax"] < 0.35 * out["trapezoidal_2"]["max_error_pct_fmax"], name
         assert out["euler_8"]["max_error_pct_fmax"] > 0.35 * out["euler_4"]["max_error_pct_fmax"], name

@@ -65,6 +65,30 @@ def runs():
 class TestWithTheWorker:
     pytestmark = needs_worker
 
+    def test_the_plant_states_opensim33s_own_constants(self, tmp_path):
+        """Every Thelen constant the plant spec states is the one OpenSim 3.3 reads from the
+        model file or defaults to: the worker reports each constant it changes, and it changes
+        none (until 2026-12-20 the plant said Flen 1.8, OpenSim 2.x's value; 3.3 has 1.4)."""
+        import subprocess
+
+        from netspec.plant import load_plant
+        from runtime.backends.opensim import MUSCLE_CONSTANTS
+
+        plant = load_plant(ROOT / "specs" / "plants" / "gait9dof18musc.yaml")
+        lines = [f"model {MODEL}", f"coordinates {len(plant.coordinates)} {' '.join(plant.coordinates)}",
+                 f"muscles {len(plant.muscles)} {' '.join(plant.muscles)}"]
+        lines += [f"override {m} {k} {getattr(mu, k)!r}" for m, mu in plant.muscles.items() for k in MUSCLE_CONSTANTS]
+        (tmp_path / "req.txt").write_text("\n".join(lines) + "\n")
+        p = subprocess.run([str(_worker()), str(tmp_path / "req.txt")], input=b"Q", capture_output=True, timeout=60)
+        assert p.returncode == 0 and p.stdout.startswith(b"ready "), p.stderr.decode()
+        assert p.stderr.decode().strip() == ""
+        flen18 = load_plant(ROOT / "specs" / "plants" / "gait9dof18musc_flen18.yaml")
+        lines[-len(plant.muscles) * len(MUSCLE_CONSTANTS):] = [
+            f"override {m} {k} {getattr(mu, k)!r}" for m, mu in flen18.muscles.items() for k in MUSCLE_CONSTANTS]
+        (tmp_path / "req.txt").write_text("\n".join(lines) + "\n")
+        p = subprocess.run([str(_worker()), str(tmp_path / "req.txt")], input=b"Q", capture_output=True, timeout=60)
+        assert p.stderr.decode().count("Flen set to 1.8 (OpenSim 3.3 has 1.4)") == 18
+
     def test_the_loop_closes_through_opensim3(self, runs):
         r = runs["opensim3"]
         assert r.info["plant_backend"] == "opensim3" and len(r.time) == 300 and not r.failed

@@ -23,7 +23,7 @@ def test_the_paper_model():
     assert spec.joints["tibia_r"].type == "custom" and [a.function.kind for a in spec.joints["tibia_r"].transform][3:5] == ["spline", "spline"]
     assert spec.joints["head"].name == spec.joints["torso"].name == "back"  # keyed by child: no clash
     gas = spec.muscles["gastroc_r"]
-    assert gas.FmaxTendonStrain == 0.1 and gas.Flen == 1.8 and "Flen" in gas.defaults_used  # OpenSim 3.3 default
+    assert gas.FmaxTendonStrain == 0.1 and gas.Flen == 1.4 and "Flen" in gas.defaults_used  # OpenSim 3.3 default
     vas = spec.muscles["vasti_r"]
     assert vas.KshapePassive == 9 and [p.kind for p in vas.path] == ["fixed", "fixed", "conditional", "moving"]
     assert spec.contact_forces["foot_r"].geometry == ["platform", "r_heel", "r_toe1", "r_toe2"]
@@ -98,3 +98,23 @@ def test_plant_reference_checks(tmp_path):
         load_plant(p)
     (d,) = exc.value.diagnostics
     assert d.code == "unknown-body" and "tibia_rr" in d.message and d.location.line > 10
+
+
+def test_the_thelen_defaults_are_opensims():
+    """OpenSim 3.3's Thelen2003Muscle defaults, which the import fills in, are OpenSim 4.6's too
+    (Flen 1.4, FmaxTendonStrain 0.04: both changed from OpenSim 2.x's 1.8 and 0.033 in 3.0).
+    tests/test_opensim3_backend.py checks them against OpenSim 3.3 itself where it is built.
+    (OpenSim cannot share this process with casadi: asked in a subprocess.)"""
+    import importlib.util
+    import json
+    import subprocess
+    import sys
+
+    if importlib.util.find_spec("opensim") is None:
+        pytest.skip("OpenSim 4.6 is not installed (pip install opensim)")
+    code = ("import json, opensim; m = opensim.Thelen2003Muscle(); "
+            f"print(json.dumps({{k: getattr(m, 'get_' + k)() for k in {sorted(THELEN_DEFAULTS_33)!r}}}))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True)
+    theirs = json.loads(out.stdout.strip().splitlines()[-1])
+    for k, v in THELEN_DEFAULTS_33.items():
+        assert theirs[k] == pytest.approx(v, rel=1e-12), k

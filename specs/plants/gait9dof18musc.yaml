@@ -359,7 +359,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 5.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -392,7 +392,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 5.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -423,7 +423,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 5.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -457,7 +457,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 5.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -496,7 +496,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 9.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -545,7 +545,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 9.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -597,7 +597,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 5.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -630,7 +630,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 5.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -658,7 +658,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 5.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -689,7 +689,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 5.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -722,7 +722,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 5.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -753,7 +753,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 5.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -787,7 +787,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 5.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -826,7 +826,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 9.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -875,7 +875,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 9.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -927,7 +927,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 5.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -960,7 +960,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 5.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -988,7 +988,7 @@ muscles:
     KshapeActive: 0.45
     KshapePassive: 5.0
     Af: 0.25
-    Flen: 1.8
+    Flen: 1.4
     fv_linear_extrap_threshold: 0.95
     maximum_pennation_angle: 1.4706289056333368
     minimum_activation: 0.01
@@ -1104,4 +1104,5 @@ limit_forces:
     damping: 0.25
     transition: 10.0
 notes: ['Limit forces: stiffness in N m/deg and limits in deg, transition in deg, as OpenSim''s CoordinateLimitForce.',
-  'OpenSim 4.x would use FmaxTendonStrain 0.04, Flen 1.4 and min_control = minimum_activation for unset properties.']
+  OpenSim 4.x has the same Thelen2003Muscle defaults but sets min_control to minimum_activation where the file sets
+    none.]

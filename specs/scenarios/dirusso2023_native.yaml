@@ -1,7 +1,8 @@
 # The paper's scenario as its SCONE fork runs it (specs/examples/dirusso2023_native.yaml: SCONE's
 # gait machine, the 50 ms load-onset phase reset), with SCONE's start (fibers moving with the
-# initial joint speeds, the default) and the paper's objective term by term. On the OpenSim
-# referee spinal.par walks 4.6 s of its 10 (docs/fidelity.md).
+# initial joint speeds, the default) and the paper's objective term by term, on the paper's plant
+# (Thelen's Flen 1.4, OpenSim 3.3's). spinal.par walks its 10 s here, on PyBullet, on the compiled
+# plant and on OpenSim 3.3 and 4.6, at 0.93-0.97 m/s (native: 1.17; docs/fidelity.md).
 netspec: 1
 kind: scenario
 name: dirusso2023_native
@@ -14,8 +15,9 @@ initial_state:
   load: 0.5
 duration: 10
 dt: 0.001
-plant_substeps: 2
-muscle_forces: substep   # the muscles step with the skeleton at 0.5 ms, as OpenSim integrates them (docs/plant.md)
+plant_substeps: 4        # the skeleton at 0.25 ms: at 0.5 ms its integration error alone makes spinal.par fall (docs/fidelity.md)
+muscle_substeps: 8       # 2 trapezoidal muscle steps per skeleton step: every tendon force within 0.5 % of Fmax of OpenSim (docs/plant.md)
+muscle_forces: substep   # the muscles step with the skeleton, as OpenSim integrates them (docs/plant.md)
 fall_height: 0.85
 # The paper's objective (import/measures/measure.scone), term by term
 measures:

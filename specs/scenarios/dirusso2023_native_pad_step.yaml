@@ -6,6 +6,9 @@
 netspec: 1
 kind: scenario
 extends: dirusso2023_native.yaml
+plant: ../plants/gait9dof18musc_flen18.yaml   # its demo replays results/native_stability_117, optimized on this plant (Flen 1.8; the paper's is gait9dof18musc.yaml: docs/fidelity.md)
+plant_substeps: 2   # and at its steps
+muscle_substeps: 4
 name: dirusso2023_native_pad_step
 network: ../examples/descending_presynaptic.yaml
 inputs:

@@ -3,7 +3,7 @@
 netspec: 1
 kind: scenario
 name: dirusso2023_walk
-plant: ../plants/gait9dof18musc.yaml
+plant: ../plants/gait9dof18musc_flen18.yaml   # the plant results/ were optimized on (Flen 1.8; the paper's is gait9dof18musc.yaml, Flen 1.4: docs/fidelity.md)
 network: ../networks/dirusso2023.yaml
 initial_state:
   file: ../initial_states/f0918_init_walk_20170205.sto   # the paper's initial state (docs/sources.md)

@@ -4,7 +4,7 @@
 netspec: 1
 kind: scenario
 name: ong2019_walk
-plant: ../plants/gait9dof18musc.yaml
+plant: ../plants/gait9dof18musc_flen18.yaml   # the plant results/ were optimized on (Flen 1.8; the paper's is gait9dof18musc.yaml, Flen 1.4: docs/fidelity.md)
 network: ../networks/ong2019.yaml
 initial_state:
   file: ../initial_states/f0918_init_walk_20170205.sto   # state_init_file of ong_main.scone
