@@ -139,3 +139,20 @@ def test_a_network_that_misses_plant_muscles_is_a_clean_error(tmp_path, capsys):
     scen.write_text(text)
     assert main(["simulate", str(scen), "--out", str(tmp_path / "out")]) == 2
     assert "error[unknown-muscle]" in capsys.readouterr().err and not (tmp_path / "out").exists()
+
+
+def test_the_papers_solution_walks_on_the_papers_plant():
+    """spinal.par on `dirusso2023_native` (the paper's plant, Flen 1.4, skeleton at 0.25 ms): 10 s
+    at 0.90-1.0 m/s in steps of 0.6-0.75 m, as on OpenSim 3.3 itself (0.926 m/s); on the plant
+    stated with OpenSim 2.x's Flen 1.8 it fell at 1.77 s, and at 3.23 s on OpenSim 3.3
+    (docs/fidelity.md)."""
+    from compiler.scone_par import read_params
+
+    loop = ClosedLoop(ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml")
+    try:
+        r = loop.run(apply(loop.table, read_params(ROOT / "specs" / "params" / "spinal.par"), removed=loop.circuit.removed),
+                     10.0)
+        g = loop.gait(r)
+    finally:
+        loop.close()
+    assert not r.fell and len(r.time) == 10000 and 0.90 < g.speed < 1.0 and 0.6 < g.step_length < 0.75

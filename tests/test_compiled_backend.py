@@ -202,8 +202,8 @@ def test_imitate_closes_the_loop_on_a_backend(tmp_path, capsys):
 
 @pytest.mark.parametrize("scenario, params, duration, stop", [
     ("dirusso2023_native_stability.yaml", "results/native_stability/best.par", 1.25, True),  # pushes, noise, a partial block
-    ("dirusso2023_native.yaml", "specs/params/spinal.par", 3.05, True),  # stops at its fall inside a block
-    ("dirusso2023_native.yaml", "specs/params/spinal.par", 3.05, False),  # runs on after it
+    ("dirusso2023_walk.yaml", "specs/params/spinal.par", 1.55, True),  # stops at its fall inside a block
+    ("dirusso2023_walk.yaml", "specs/params/spinal.par", 1.55, False),  # runs on after it
 ])
 def test_blocks_of_steps_record_what_the_step_by_step_loop_records(scenario, params, duration, stop):
     """The compiled backend runs 100 control steps per call; the run it gives is the
@@ -222,7 +222,9 @@ def test_blocks_of_steps_record_what_the_step_by_step_loop_records(scenario, par
     finally:
         loop.close()
     assert (blocks.fell, blocks.fall_time, blocks.failed) == (steps.fell, steps.fall_time, steps.failed)
-    assert len(blocks.time) == len(steps.time) == (1756 if stop and "spinal.par" in params else int(round(duration * 1000)))
+    assert blocks.fell == ("spinal.par" in params)  # spinal.par falls at 1.4 s on the Flen 1.8 plant
+    fall_rows = int(round(steps.fall_time / loop.spec.dt)) + 1 if blocks.fell else None
+    assert len(blocks.time) == len(steps.time) == (fall_rows if stop and blocks.fell else int(round(duration * 1000)))
     for f in ("q", "qdot", "grf", "com", "com_velocity", "excitation", "probes", "activation", "fiber_length", "neurons",
               "gait_state"):
         assert np.array_equal(getattr(blocks, f), getattr(steps, f)), f
