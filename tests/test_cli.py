@@ -421,7 +421,7 @@ def test_variants_without_copied_files(tmp_path, capsys):
 def test_referee_options_need_the_referee(tmp_path, capsys):
     scenario = ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml"
     assert main(["simulate", str(scenario), "--out", str(tmp_path / "o"), "--accuracy", "1e-6"]) == 2
-    assert "--backend opensim with them" in capsys.readouterr().err and not (tmp_path / "o").exists()
+    assert "--backend opensim or opensim3 with them" in capsys.readouterr().err and not (tmp_path / "o").exists()
     assert main(["simulate", str(scenario), "--out", str(tmp_path / "o"), "--backend", "opensim", "--integrator", "Euler"]) == 2
     assert "argument --integrator" in capsys.readouterr().err
 

@@ -43,13 +43,14 @@ def runs():
 @pytest.mark.parametrize("forces", ["held", "substep"])
 def test_the_compiled_backend_walks_as_pybullet_does(runs, forces):
     """The same walking solution, 10 s on both backends: both walk, at speeds within 1 % and
-    efforts within 2 % of each other, objectives within 10 % (measured: held 34.96 / 35.09,
-    substep 33.71 / 36.45: the knee-limit term, 13.5 / 15.6, is what two trajectories that part
-    after some seconds of walking differ most in)."""
+    efforts within 2 % of each other, objectives within 10 % (measured on the Flen 1.8 plant at
+    0.5 ms: held 34.96 / 35.09, substep 33.71 / 36.45: the knee-limit term, 13.5 / 15.6, is what
+    two trajectories that part after some seconds of walking differ most in; on the paper's plant
+    at 0.25 ms, substep: 15.571 / 15.572, at 1.100 m/s)."""
     (rc, sc, _), (rp, sp, _) = runs["compiled", forces], runs["pybullet", forces]
     assert not rc.fell and not rp.fell and rc.failed is None
     vc, vp = sc.terms[0].details["speed"], sp.terms[0].details["speed"]
-    assert abs(vc - vp) < 0.01 * vp and 1.1 < vc < 1.25
+    assert abs(vc - vp) < 0.01 * vp and 1.05 < vc < 1.25
     ec, ep = (next(t.weighted for t in s.terms if t.name == "Effort") for s in (sc, sp))
     assert abs(ec - ep) < 0.02 * ep
     assert abs(sc.objective - sp.objective) < 0.1 * sp.objective
@@ -59,7 +60,7 @@ def test_the_compiled_backend_walks_as_pybullet_does(runs, forces):
 @pytest.mark.parametrize("forces, mm, deg", [("held", 0.02, 0.05), ("substep", 0.3, 0.2)])
 def test_the_compiled_and_pybullet_backends_agree_over_a_second(runs, forces, mm, deg):
     """The two skeletons integrate the same kinematics by the same scheme (semi-implicit Euler at
-    0.5 ms): they differ by PyBullet's constraint solver on the knee's ties. Measured: held
+    the scenario's skeleton step): they differ by PyBullet's constraint solver on the knee's ties. Measured: held
     0.003 mm / 0.014 deg, substep 0.13 mm / 0.10 deg over the first second."""
     h_mm, h_deg = _largest(runs["compiled", forces][0], runs["pybullet", forces][0], 1.0)
     assert h_mm < mm and h_deg < deg, (h_mm, h_deg)
@@ -83,7 +84,9 @@ def test_simulate_on_the_compiled_backend_writes_it(tmp_path):
 
 
 def test_unequal_muscle_shares_are_a_located_error(tmp_path, capsys):
-    src = NATIVE.read_text().replace("plant_substeps: 2\n", "plant_substeps: 2\nmuscle_substeps: 3\n", 1)
+    import re
+
+    src = re.sub(r"^muscle_substeps: 8.*$", "muscle_substeps: 3", NATIVE.read_text(), count=1, flags=re.M)
     for key in ("plant: ../plants/gait9dof18musc.yaml", "network: ../examples/dirusso2023_native.yaml",
                 "file: ../initial_states/f0918_init_walk_20170205.sto"):
         k, rel = key.split(": ")
@@ -93,7 +96,7 @@ def test_unequal_muscle_shares_are_a_located_error(tmp_path, capsys):
     line = next(i for i, t in enumerate(src.splitlines(), 1) if t.startswith("muscle_substeps: 3"))
     assert main(["check", str(path)]) == 2
     err = capsys.readouterr().err
-    assert f"{path}:{line}:" in err and "error[bad-value]" in err and "a multiple of 2" in err
+    assert f"{path}:{line}:" in err and "error[bad-value]" in err and "a multiple of 4" in err
 
 
 @pytest.mark.skipif(importlib.util.find_spec("opensim") is None, reason="OpenSim is not installed (pip install -e .[test])")
@@ -156,7 +159,7 @@ def test_an_unknown_plant_backend_is_located_at_its_line(tmp_path, capsys, comma
     args = [command, str(variant)] + (["--out", str(tmp_path / "o")] if command == "simulate" else [])
     assert main(args) == 2
     err = capsys.readouterr().err
-    assert f"{variant}:{line}:" in err and "did you mean 'compiled'" in err and "allowed: compiled, opensim, pybullet" in err
+    assert f"{variant}:{line}:" in err and "did you mean 'compiled'" in err and "allowed: compiled, opensim, opensim3, pybullet" in err
     assert not (tmp_path / "o").exists()
 
 

@@ -36,7 +36,7 @@ def test_unknown_name_is_located_and_lists_the_registered_ones():
 def test_unknown_backend_is_refused_before_anything_is_built():
     with pytest.raises(SpecError) as e:
         backend_class("bullet", Location("<command line>"), "--backend")
-    assert "--backend 'bullet' is not registered" in str(e.value) and "allowed: compiled, opensim, pybullet" in str(e.value)
+    assert "--backend 'bullet' is not registered" in str(e.value) and "allowed: compiled, opensim, opensim3, pybullet" in str(e.value)
 
 
 def test_a_registered_name_without_behaviour_is_a_bug_not_a_user_error():
