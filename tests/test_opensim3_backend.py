@@ -87,7 +87,7 @@ class TestWithTheWorker:
             f"override {m} {k} {getattr(mu, k)!r}" for m, mu in flen18.muscles.items() for k in MUSCLE_CONSTANTS]
         (tmp_path / "req.txt").write_text("\n".join(lines) + "\n")
         p = subprocess.run([str(_worker()), str(tmp_path / "req.txt")], input=b"Q", capture_output=True, timeout=60)
-        assert p.stderr.decode().count("Flen set to 1.8 (OpenSim 3.3 has 1.4)") == 18
+        assert "Flen set to 1.8 (OpenSim 3.3 has 1.4) in 18 muscles:" in p.stderr.decode()
 
     def test_the_loop_closes_through_opensim3(self, runs):
         r = runs["opensim3"]

@@ -165,15 +165,26 @@ public:
             if (!m) fail("muscle " + name + " is not a Thelen2003Muscle");
             muscles_.push_back(m);
         }
+        // each constant the request changes is reported, one line per property and pair of values
+        std::vector<std::pair<std::string, std::vector<std::string>>> changed;
         for (const auto& o : req.overrides) {
             auto* m = dynamic_cast<OpenSim::Thelen2003Muscle*>(&all.get(o.muscle));
             double before = get_constant(*m, o.property);
-            if (std::abs(before - o.value) > 1e-12 * std::max(1.0, std::abs(before)))
-                std::cerr << "netspec_osim3_worker: " << o.muscle << "." << o.property << " set to " << o.value
-                          << " (OpenSim 3.3 has " << before << ")" << std::endl;
+            if (std::abs(before - o.value) > 1e-12 * std::max(1.0, std::abs(before))) {
+                std::ostringstream key;
+                key << o.property << " set to " << o.value << " (OpenSim 3.3 has " << before << ")";
+                auto it = std::find_if(changed.begin(), changed.end(), [&](const auto& c) { return c.first == key.str(); });
+                if (it == changed.end()) changed.push_back({key.str(), {o.muscle}});
+                else it->second.push_back(o.muscle);
+            }
             if (!set_constant(*m, o.property, o.value) && std::abs(before - o.value) > 1e-12)
                 fail(o.muscle + "." + o.property + " cannot be set to " + std::to_string(o.value) +
                      " in OpenSim 3.3 (it has " + std::to_string(before) + ")");
+        }
+        for (const auto& [what, names] : changed) {
+            std::cerr << "netspec_osim3_worker: " << what << " in " << names.size() << " muscles:";
+            for (const auto& n : names) std::cerr << " " << n;
+            std::cerr << std::endl;
         }
         const OpenSim::Set<OpenSim::Actuator>& acts = model_->getActuators();
         held_->controls.assign(acts.getSize(), 0.0);
