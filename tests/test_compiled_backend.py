@@ -231,3 +231,24 @@ def test_blocks_of_steps_record_what_the_step_by_step_loop_records(scenario, par
     for f in ("q", "qdot", "grf", "com", "com_velocity", "excitation", "probes", "activation", "fiber_length", "neurons",
               "gait_state"):
         assert np.array_equal(getattr(blocks, f), getattr(steps, f)), f
+
+
+def test_the_split_step_is_the_one_function_to_the_bit():
+    """At more than two substeps the compiled step is a head and calls of the substep's function
+    (1.79x faster at four: the one expanded function outgrows the caches; docs/plant.md); the
+    same arithmetic, so the same outputs to the bit, here at a state of the native scenario."""
+    from runtime.assembly import assemble
+    from runtime.backends.compiled import compiled_step_function
+
+    asm = assemble(NATIVE)
+    assert asm.spec.plant_substeps == 4
+    one, _, _ = compiled_step_function(asm, split=False)
+    split, _, _ = compiled_step_function(asm, split=True)
+    assert split.n_instructions() < 0.5 * one.n_instructions()
+    rng = np.random.default_rng(3)
+    args = {one.name_in(i): rng.uniform(-0.1, 0.1, one.size_in(i)) for i in range(one.n_in())}
+    args["muscles"] = rng.uniform(0.05, 0.1, one.size_in("muscles"))  # activations and fiber lengths (m)
+    outs = [(np.array(a), np.array(b)) for a, b in zip(one(**args).values(), split(**args).values(), strict=True)]
+    assert all(np.isfinite(a).all() for a, _ in outs)
+    for a, b in outs:
+        assert np.array_equal(a, b)

@@ -25,7 +25,7 @@ import numpy as np
 
 from compiler.build import bind, merged
 from compiler.plant.geometry import Pin
-from compiler.plant.skeleton import integrate
+from compiler.plant.skeleton import coupled_substep, integrate, skeleton_substep, skeleton_update
 from compiler.plant.step import LoweredPlant
 from netspec.plant import PlantSpec
 from runtime.assembly import Assembly
@@ -37,14 +37,21 @@ from runtime.backends.fused import INPUTS, OUTPUTS, FusedBackend, closed_loop_fu
 STEP_OUTPUTS = tuple(k for k in OUTPUTS if k not in ("tau", "tau_held", "tau_push", "plant_excitation")) + ("q_next", "qdot_next")
 
 
-def compiled_step_function(asm: Assembly) -> tuple[ca.Function, ca.Function, ca.Function]:
+def compiled_step_function(asm: Assembly, split: bool | None = None) -> tuple[ca.Function, ca.Function, ca.Function]:
     """``(compiled_step, plant_sense, sensor_channels)`` for an assembly: ``compiled_step(INPUTS)
     -> STEP_OUTPUTS``, the fused step and then the skeleton's substeps
-    (:func:`compiler.plant.skeleton.integrate`) expanded into one SX function."""
+    (:func:`compiler.plant.skeleton.integrate`) expanded into one SX function; with ``split``
+    (default: more than two substeps), the fused step and the first skeleton update are one SX
+    function and each later substep a call of one more, so that the generated code of a step at
+    four substeps stays small enough to run from the processor's caches (docs/plant.md)."""
     fused = closed_loop_function(asm)
     spec = asm.spec
     mx_in = [ca.MX.sym(k, fused.step.size_in(i)) for i, k in enumerate(INPUTS)]
     res = dict(zip(OUTPUTS, fused.step(*mx_in), strict=True))
+    if split is None:
+        split = spec.plant_substeps > 2
+    if split and spec.plant_substeps > 1:
+        return _split_step(asm, fused, mx_in, res), fused.sense, fused.channels
     res["q_next"], res["qdot_next"], res["muscles_next"] = integrate(
         asm.lowered_plant, spec.dt, spec.plant_substeps, spec.muscle_forces == "substep", mx_in[0], mx_in[1], res["tau"],
         res["muscles_next"], res["plant_excitation"], res["tau_push"], res["tau_held"])
@@ -53,6 +60,34 @@ def compiled_step_function(asm: Assembly) -> tuple[ca.Function, ca.Function, ca.
     # cosines and transforms the geometry, the contact and the Lagrangian each computed at the same
     # state): 1.6-1.9x faster than the MX calls of the parts, bit-identical (docs/plant.md)
     return merged(step.expand()), fused.sense, fused.channels
+
+
+def _split_step(asm: Assembly, fused: object, mx_in: list[ca.MX], res: dict[str, ca.MX]) -> ca.Function:
+    """``compiled_step`` as a head (the fused step and the first skeleton update, one SX function)
+    and ``plant_substeps - 1`` calls of the substep's SX function (the same arithmetic as the one
+    expanded function: bit-identical)."""
+    spec, lp = asm.spec, asm.lowered_plant
+    coupled = spec.muscle_forces == "substep"
+    h = spec.dt / spec.plant_substeps
+    if coupled and abs(lp.dt - h) > 1e-15:
+        raise ValueError(f"coupled substeps need the plant lowered at the substep ({h} s), not at {lp.dt} s")
+    q1, qd1 = skeleton_update(lp.plant, lp.pins, h)(mx_in[0], mx_in[1], res["tau"])
+    carried = ("plant_excitation", "tau_push", "tau_held", "muscles_next")
+    head_out = [k for k in STEP_OUTPUTS if k not in ("q_next", "qdot_next", "muscles_next")]
+    head = ca.Function("compiled_head", mx_in, [res[k] for k in head_out] + [q1, qd1] + [res[k] for k in carried])
+    head = merged(head.expand())
+    o = head(*mx_in)
+    out = dict(zip(head_out, o[: len(head_out)], strict=True))
+    q, qd = o[len(head_out)], o[len(head_out) + 1]
+    u, push, held, ms = o[len(head_out) + 2:]
+    follow = coupled_substep(lp) if coupled else skeleton_substep(lp.plant, lp.pins, h)
+    for _ in range(spec.plant_substeps - 1):
+        if coupled:
+            q, qd, ms = follow(q, qd, ms, u, push)
+        else:
+            q, qd = follow(q, qd, held)
+    out.update({"q_next": q, "qdot_next": qd, "muscles_next": ms})
+    return ca.Function("compiled_step", mx_in, [out[k] for k in STEP_OUTPUTS], list(INPUTS), list(STEP_OUTPUTS))
 
 
 def open_loop_function(lp: LoweredPlant, dt: float, plant_substeps: int, coupled: bool) -> ca.Function:
