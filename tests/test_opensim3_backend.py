@@ -97,17 +97,21 @@ class TestWithTheWorker:
         assert r.facts["stepping"] == "scone" and r.facts["integrator_steps"] >= 300
 
     def test_opensim3_and_our_plant_start_alike_and_stay_close(self, runs):
-        """Over the first 0.3 s OpenSim 3.3 at the paper's settings and our plant agree as the
-        OpenSim 4.6 referee and ours do (docs/fidelity.md): 2 mm and 6 deg, the paper's integrator
-        parting from the accurate model by about 5 deg within 0.2 s."""
+        """Over the first 0.3 s of spinal.par, OpenSim 3.3 at the paper's settings and our plant at
+        the scenario's 0.25 ms stay within 0.5 mm and 1 deg (measured: 0.11 mm, 0.28 deg)."""
         a, b = runs["opensim3"], runs["pybullet"]
         np.testing.assert_allclose(a.q[0], b.q[0], atol=1e-9)
         err = np.abs(a.q - b.q).max(axis=0)
-        assert err[2] < 2e-3 and np.degrees(err[[0, 3, 4, 5, 6, 7, 8]]).max() < 6.0
+        assert err[2] < 5e-4 and np.degrees(err[[0, 3, 4, 5, 6, 7, 8]]).max() < 1.0
 
     def test_the_two_steppings_differ_only_in_the_integrators_history(self, runs):
+        """SCONE's stepping (one stepper, its step size and its controls cache carried over) and a
+        stepper re-initialized each control step start alike and part by hundredths of a degree
+        (measured: 0.03 mm, 0.06 deg over 0.3 s)."""
         a, b = runs["opensim3"], runs["opensim3-fresh"]
         np.testing.assert_allclose(a.q[0], b.q[0], atol=1e-12)
+        deg = np.degrees(np.abs(a.q - b.q).max(axis=0)[[0, 3, 4, 5, 6, 7, 8]]).max()
+        assert 1e-4 < deg < 0.5
         assert b.facts["stepping"] == "fresh" and b.facts["max_time_drift"] < 1e-9
 
     def test_simulate_records_the_backend_and_its_facts(self, tmp_path):
