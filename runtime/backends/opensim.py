@@ -266,7 +266,7 @@ class OpenSim3Backend(OpenSimBackend):
         self.exe = osim3_worker()
         if self.exe is None:
             raise SpecError([Diagnostic("io-error", "the opensim3 backend needs the OpenSim 3.3 worker, which is not built",
-                                        where, "scripts/opensim3/build.sh (about an hour on two cores), or "
+                                        where, "scripts/opensim3/build.sh (about 25 minutes on two cores), or "
                                         "NETSPEC_OSIM3_WORKER=PATH")])
         self.max_time_drift = 0.0
         super().__init__(assembly, cache, integrator, accuracy)

@@ -5,7 +5,7 @@
 #   scripts/opensim3/build.sh [PREFIX]      (default: ~/.cache/netspec/opensim3)
 #
 # SIMBODY_GIT / OPENSIM3_GIT name the sources (a URL or a local git directory); the commits are
-# pinned below. Needs cmake, g++, LAPACK (Debian: apt-get install liblapack-dev). About an hour
+# pinned below. Needs cmake, g++, LAPACK (Debian: apt-get install liblapack-dev). About 25 minutes
 # on two cores; nothing is installed outside PREFIX. netspec finds the worker at
 # PREFIX/bin/netspec_osim3_worker, or where NETSPEC_OSIM3_WORKER says.
 set -euo pipefail
