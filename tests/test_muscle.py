@@ -82,8 +82,10 @@ def test_instantaneous_parity_with_opensim(plant):
 def test_pulse_train_parity_with_opensim(plant):
     """Every muscle under full excitation pulses, stepped as the paper's replay scenario steps it
     (1 ms control steps, 8 trapezoidal muscle steps): the largest tendon-force error within 0.5 %
-    of Fmax of OpenSim 4.6 at accuracy 1e-10; the schemes converge at their orders (trapezoidal 2,
-    Euler 1). (With Flen 1.4, 4 steps leave glut_max at 0.65 %.)"""
+    of Fmax of OpenSim 4.6 at accuracy 1e-10; the schemes converge at their orders: trapezoidal's
+    error falls below 1/8 from 2 to 8 steps (an order above 1.5 over two halvings; measured
+    0.033-0.100; a single halving varies, 0.12-0.38), Euler's halves from 8 to 16 steps (first
+    order; measured 0.503-0.511; from 4 to 8 glut_max is not yet asymptotic, 0.31). (With Flen 1.4, 4 steps leave glut_max at 0.65 %.)"""
     sys.path.insert(0, str(ROOT / "scripts"))
     from muscle_parity import pulse_parity
 
@@ -92,7 +94,8 @@ def test_pulse_train_parity_with_opensim(plant):
     spec, _ = load_scenario(ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml")
     assert (spec.muscle_scheme, spec.muscle_substeps) == ("trapezoidal", 8)
     for name in (m for m in plant.muscles if m.endswith("_r")):
-        out = pulse_parity(plant, name, substeps=(2, 4, 8))
-        assert out["trapezoidal_8"]["max_error_pct_fmax"] <= 0.5, name
-        assert out["trapezoidal_4"]["max_error_pct_fmax"] < 0.35 * out["trapezoidal_2"]["max_error_pct_fmax"], name
-        assert out["euler_8"]["max_error_pct_fmax"] > 0.35 * out["euler_4"]["max_error_pct_fmax"], name
+        out = pulse_parity(plant, name, substeps=(2, 4, 8, 16))
+        err = {k: v["max_error_pct_fmax"] for k, v in out.items() if isinstance(v, dict) and "max_error_pct_fmax" in v}
+        assert err["trapezoidal_8"] <= 0.5, name
+        assert err["trapezoidal_8"] < err["trapezoidal_2"] / 8, (name, err)
+        assert 0.4 < err["euler_16"] / err["euler_8"] < 0.6, (name, err)
