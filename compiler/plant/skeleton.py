@@ -74,25 +74,37 @@ def coupled_substep(lp: LoweredPlant) -> ca.Function:
                               ["q", "qdot", "muscles", "excitation", "tau_push"], ["q_next", "qdot_next", "muscles_next"]))
 
 
-def integrate(lp: LoweredPlant, dt: float, substeps: int, coupled: bool, q: ca.MX, qd: ca.MX, tau: ca.MX, ms_next: ca.MX,
-              u: ca.MX, tau_push: ca.MX, tau_held: ca.MX) -> tuple[ca.MX, ca.MX, ca.MX]:
-    """The skeleton over one control step ``dt`` in ``substeps``, as MX calls (one C function per
-    substep, not the substep inlined ``substeps`` times): the first substep under ``tau`` (the plant
-    step's total at the start: muscles, contact, limits, pushes), the others with contact and
-    limits recomputed and either the muscle forces ``tau_held`` held (``coupled`` false) or the
-    muscles stepped with the skeleton under the excitation ``u`` (``coupled``: ``lp`` was lowered
-    at the substep). ``ms_next``: the muscles after the plant step. Returns the state after ``dt``."""
+def substep_length(lp: LoweredPlant, dt: float, substeps: int, coupled: bool) -> float:
+    """The skeleton's substep ``dt / substeps``; ``coupled`` substeps (the muscles stepped with the
+    skeleton) need ``lp`` lowered at it (a ``ValueError`` otherwise)."""
     h = dt / substeps
     if coupled and abs(lp.dt - h) > 1e-15:
         raise ValueError(f"coupled substeps need the plant lowered at the substep ({h} s), not at {lp.dt} s")
-    q, qd = skeleton_update(lp.plant, lp.pins, h)(q, qd, tau)
-    ms = ms_next
-    if substeps > 1:
+    return h
+
+
+def later_substeps(lp: LoweredPlant, h: float, count: int, coupled: bool, q: ca.MX, qd: ca.MX, ms: ca.MX,
+                   u: ca.MX, tau_push: ca.MX, tau_held: ca.MX) -> tuple[ca.MX, ca.MX, ca.MX]:
+    """``count`` skeleton substeps of ``h`` after the first, as MX calls of one substep function:
+    contact and limits recomputed each, the muscle forces ``tau_held`` held (``coupled`` false) or
+    the muscles ``ms`` stepped with the skeleton under the excitation ``u`` (``coupled``)."""
+    if count > 0:
         follow = coupled_substep(lp) if coupled else skeleton_substep(lp.plant, lp.pins, h)
-        for _ in range(substeps - 1):
+        for _ in range(count):
             if coupled:
                 q, qd, ms = follow(q, qd, ms, u, tau_push)
             else:
                 q, qd = follow(q, qd, tau_held)
     return q, qd, ms
+
+
+def integrate(lp: LoweredPlant, dt: float, substeps: int, coupled: bool, q: ca.MX, qd: ca.MX, tau: ca.MX, ms_next: ca.MX,
+              u: ca.MX, tau_push: ca.MX, tau_held: ca.MX) -> tuple[ca.MX, ca.MX, ca.MX]:
+    """The skeleton over one control step ``dt`` in ``substeps``, as MX calls (one C function per
+    substep, not the substep inlined ``substeps`` times): the first substep under ``tau`` (the plant
+    step's total at the start: muscles, contact, limits, pushes), then :func:`later_substeps`.
+    ``ms_next``: the muscles after the plant step. Returns the state after ``dt``."""
+    h = substep_length(lp, dt, substeps, coupled)
+    q, qd = skeleton_update(lp.plant, lp.pins, h)(q, qd, tau)
+    return later_substeps(lp, h, substeps - 1, coupled, q, qd, ms_next, u, tau_push, tau_held)
 

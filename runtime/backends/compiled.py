@@ -25,7 +25,7 @@ import numpy as np
 
 from compiler.build import bind, merged
 from compiler.plant.geometry import Pin
-from compiler.plant.skeleton import coupled_substep, integrate, skeleton_substep, skeleton_update
+from compiler.plant.skeleton import integrate, later_substeps, skeleton_update, substep_length
 from compiler.plant.step import LoweredPlant
 from netspec.plant import PlantSpec
 from runtime.assembly import Assembly
@@ -68,9 +68,7 @@ def _split_step(asm: Assembly, fused: object, mx_in: list[ca.MX], res: dict[str,
     expanded function: bit-identical)."""
     spec, lp = asm.spec, asm.lowered_plant
     coupled = spec.muscle_forces == "substep"
-    h = spec.dt / spec.plant_substeps
-    if coupled and abs(lp.dt - h) > 1e-15:
-        raise ValueError(f"coupled substeps need the plant lowered at the substep ({h} s), not at {lp.dt} s")
+    h = substep_length(lp, spec.dt, spec.plant_substeps, coupled)
     q1, qd1 = skeleton_update(lp.plant, lp.pins, h)(mx_in[0], mx_in[1], res["tau"])
     carried = ("plant_excitation", "tau_push", "tau_held", "muscles_next")
     head_out = [k for k in STEP_OUTPUTS if k not in ("q_next", "qdot_next", "muscles_next")]
@@ -80,12 +78,7 @@ def _split_step(asm: Assembly, fused: object, mx_in: list[ca.MX], res: dict[str,
     out = dict(zip(head_out, o[: len(head_out)], strict=True))
     q, qd = o[len(head_out)], o[len(head_out) + 1]
     u, push, held, ms = o[len(head_out) + 2:]
-    follow = coupled_substep(lp) if coupled else skeleton_substep(lp.plant, lp.pins, h)
-    for _ in range(spec.plant_substeps - 1):
-        if coupled:
-            q, qd, ms = follow(q, qd, ms, u, push)
-        else:
-            q, qd = follow(q, qd, held)
+    q, qd, ms = later_substeps(lp, h, spec.plant_substeps - 1, coupled, q, qd, ms, u, push, held)
     out.update({"q_next": q, "qdot_next": qd, "muscles_next": ms})
     return ca.Function("compiled_step", mx_in, [out[k] for k in STEP_OUTPUTS], list(INPUTS), list(STEP_OUTPUTS))
 
