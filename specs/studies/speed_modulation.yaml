@@ -1,18 +1,20 @@
 # The paper's speed-modulation study (Di Russo et al. 2023, section 3.2, Tables 2 and 3), extended
-# to 0.3-2.0 m/s, on the paper's plant with its stability objective (docs/speed_modulation.md):
-# five controller conditions, each re-optimized for every target speed from the nearest speed
-# already solved, starting at the 1.17 m/s solution re-optimized on this plant.
+# to 0.3-2.0 m/s, on the paper's plant (Thelen's Flen 1.4, the skeleton at 0.25 ms with 8 muscle
+# steps per control step) with its stability objective (docs/speed_modulation.md): five controller
+# conditions, each re-optimized for every target speed from the nearest speed already solved,
+# starting at spinal.par re-optimized on this plant (results/paper_stability, docs/fidelity.md).
+# The first run, on the Flen 1.8 plant, is specs/studies/speed_modulation_flen18.yaml.
 #   netspec sweep specs/studies/speed_modulation.yaml --out results/speed_modulation [--resume]
 netspec: 1
 kind: sweep
 name: speed_modulation
-description: full control, fixed reflexes, fixed CPGs, fixed balance and fixed CPG frequency, 0.3-2.0 m/s
-scenario: ../scenarios/dirusso2023_native_stability.yaml   # pushes and 1 % sensor noise, as optimized
-replay_scenario: ../scenarios/dirusso2023_native_stability_unperturbed.yaml  # the table's replay: the same plant, no pushes, no noise
+description: full control, fixed reflexes, fixed CPGs, fixed balance and fixed CPG frequency, 0.3-2.0 m/s, on the paper's plant
+scenario: ../scenarios/dirusso2023_paper_stability.yaml   # pushes and 1 % sensor noise, as optimized
+replay_scenario: ../scenarios/dirusso2023_paper_stability_unperturbed.yaml  # the table's replay: the same plant, no pushes, no noise
 backend: compiled
 replay_backend: pybullet    # the co-simulation the design asks for: a compiled-plant solution must walk there too
-base: ../../results/native_stability_117/best.par
-base_speed: 1.17            # the paper's reference solution; this one was optimized for 1.14-1.20 m/s
+base: ../../results/paper_stability/best.par
+base_speed: 1.17            # the paper's reference solution; this one was optimized for 1.10-1.25 m/s
 targets: [0.3, 0.5, 0.7, 0.9, 1.1, 1.3, 1.5, 1.7, 1.9, 2.0]
 window: 0.05                # each target's gait window: target -/+ 0.05 m/s, binding (the gait threshold set to 0)
 # The conditions, as the paper's own parameter files free their rows (compare spinal.par with

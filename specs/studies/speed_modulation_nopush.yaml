@@ -1,7 +1,7 @@
 # A pilot of the speed sweep's slow end (0.9, 0.7 and 0.5 m/s), full control only, optimized without the pelvis pushes
 # (docs/speed_modulation.md, "The pushes switch the slow solutions' gait"): with the pushes the
 # slow targets' solutions reach their speed only after the backward push at 3 s. Everything else
-# is the bundled sweep's (specs/studies/speed_modulation.yaml): base, window, search, replays.
+# is the first sweep's (specs/studies/speed_modulation_flen18.yaml, the Flen 1.8 plant): base, window, search, replays.
 #   netspec sweep specs/studies/speed_modulation_nopush.yaml --out results/speed_modulation_nopush [--resume]
 netspec: 1
 kind: sweep
