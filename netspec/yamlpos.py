@@ -8,6 +8,8 @@ silently, are reported as ``duplicate-name``.
 
 from __future__ import annotations
 
+import copy
+import functools
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -232,7 +234,14 @@ def _cause(text: str, line: int, what: str) -> tuple[str, int, int] | None:
 
 
 def loads_yaml(text: str, file: str = "<string>") -> tuple[Any, Positions, list[Diagnostic]]:
-    """Like :func:`load_yaml`, from a string."""
+    """Like :func:`load_yaml`, from a string. The same text of the same file is parsed once per
+    process (a sweep or a test session loads the plant's 4,000 lines dozens of times); each call
+    gets its own copy."""
+    return copy.deepcopy(_parsed(text, file))
+
+
+@functools.lru_cache(maxsize=64)
+def _parsed(text: str, file: str) -> tuple[Any, Positions, list[Diagnostic]]:
     try:
         node = yaml.compose(text, Loader=_Loader)
     except yaml.MarkedYAMLError as exc:

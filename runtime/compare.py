@@ -282,9 +282,11 @@ table{{border-collapse:collapse}} th,td{{border-bottom:1px solid #ddd;padding:3p
     return page, figs
 
 
-def compare(folders: list[str | Path], out: str | Path, names: list[str] | None = None) -> list[dict[str, float | None]]:
+def compare(folders: list[str | Path], out: str | Path, names: list[str] | None = None,
+            stamp: str | None = None) -> list[dict[str, float | None]]:
     """Load the runs, write the page to ``out`` (atomically, after everything loaded), return
-    each run's gait figures. ``names`` label the runs (default: their folders' names)."""
+    each run's gait figures. ``names`` label the runs (default: their folders' names); ``stamp``,
+    a caller's fingerprint of the inputs, goes into the page as a comment (:func:`page_stamp`)."""
     if len(folders) < 1:
         raise _bad("no run folders given", "<command line>", "one or more `netspec simulate` folders")
     runs = [load_run(f) for f in folders]
@@ -296,5 +298,20 @@ def compare(folders: list[str | Path], out: str | Path, names: list[str] | None 
         if names.count(r.name) > 1:
             r.name = f"{r.name} ({i + 1})"
     page, figs = compare_html(runs)
+    if stamp is not None:
+        page = page.replace("</body></html>", f"<!-- {STAMP} {stamp} -->\n</body></html>")
     atomic_write_text(Path(out), page)
     return figs
+
+
+STAMP = "netspec-inputs:"
+
+
+def page_stamp(path: str | Path) -> str | None:
+    """The ``stamp`` a page was written with by :func:`compare` (None: none, or no page)."""
+    try:
+        text = Path(path).read_text()
+    except OSError:
+        return None
+    at = text.rfind(f"<!-- {STAMP} ")
+    return text[at + len(STAMP) + 6:].split(" -->", 1)[0] if at >= 0 else None

@@ -60,7 +60,38 @@ class EvalResult:
 
 
 _LOOPS: dict[tuple, object] = {}  # per worker process: problem key -> (ClosedLoop, table)
+_LENT: set[tuple] = set()  # keys of _LOOPS whose loop its owner closes (lent by :func:`lend`)
 _LOCK = threading.Lock()  # one evaluation at a time per process (a closed loop is not thread-safe)
+
+
+def _drop_loops() -> None:
+    for key, (loop, _) in _LOOPS.items():
+        if key not in _LENT:
+            loop.close()
+    _LOOPS.clear()
+    _LENT.clear()
+
+
+def _table_for(loop: object, problem: Problem) -> object:
+    return loop.table.with_values({k: v for k, v in problem.base.items() if not loop.table[k].fixed})
+
+
+def lend(problem: Problem, loop: object) -> None:
+    """Let evaluations of ``problem`` in this process use ``loop``, a closed loop its owner built
+    for the same problem (an :class:`~runtime.optimize.Optimization`'s), instead of building their
+    own: a serial search then sets up its plant and network once, not twice. The owner closes it."""
+    with _LOCK:
+        _drop_loops()
+        _LOOPS[problem.key] = (loop, _table_for(loop, problem))
+        _LENT.add(problem.key)
+
+
+def withdraw(loop: object) -> None:
+    """Stop lending ``loop`` (before its owner closes it)."""
+    with _LOCK:
+        for key in [k for k, (v, _) in _LOOPS.items() if v is loop]:
+            del _LOOPS[key]
+            _LENT.discard(key)
 
 
 def _loop_for(problem: Problem) -> tuple:
@@ -69,13 +100,10 @@ def _loop_for(problem: Problem) -> tuple:
 
     key = problem.key
     if key not in _LOOPS:
-        for old in _LOOPS.values():  # one problem per worker at a time
-            old[0].close()
-        _LOOPS.clear()
+        _drop_loops()  # one problem per worker at a time
         overrides = network_override(problem.network, problem.plant, problem.speed)
         loop = ClosedLoop(problem.scenario, overrides=overrides or None, backend=problem.backend)
-        table = loop.table.with_values({k: v for k, v in problem.base.items() if not loop.table[k].fixed})
-        _LOOPS[key] = (loop, table)
+        _LOOPS[key] = (loop, _table_for(loop, problem))
     return _LOOPS[key]
 
 
@@ -117,9 +145,8 @@ class SerialExecutor:
         return evaluate_batch(problem, xs)
 
     def close(self) -> None:
-        for loop, _ in _LOOPS.values():
-            loop.close()
-        _LOOPS.clear()
+        with _LOCK:
+            _drop_loops()
 
 
 class ProcessExecutor:

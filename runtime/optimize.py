@@ -34,7 +34,7 @@ import numpy as np
 
 from netspec.errors import Diagnostic, Location, SpecError
 from netspec.fileio import atomic_write_bytes, atomic_write_text
-from runtime.executors import EvalResult, Problem, make_executor
+from runtime.executors import EvalResult, Problem, lend, make_executor, withdraw
 
 CHECKPOINT = "checkpoint.pkl"
 VERSION = 1
@@ -127,6 +127,7 @@ class Optimization:
         self.problem = Problem(str(Path(settings.scenario).resolve()), dict(zip(table.names, map(float, table.values()), strict=True)),
                                tuple(self.free), settings.duration, variant.get("network"), settings.backend,
                                variant.get("plant"), None if settings.speed is None else tuple(settings.speed))
+        lend(self.problem, self.loop)  # a serial search evaluates on this loop (workers build their own)
         if resume:
             try:
                 with open(ck, "rb") as fh:
@@ -357,6 +358,7 @@ class Optimization:
         plot_history(self.state["history"], int(self.state["es"].popsize), self.out / "convergence.png")
 
     def close(self) -> None:
+        withdraw(self.loop)
         self.loop.close()
 
 

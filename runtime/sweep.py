@@ -40,6 +40,7 @@ and without it a folder that holds a sweep already is refused.
 from __future__ import annotations
 
 import csv
+import hashlib
 import io
 import json
 import math
@@ -222,7 +223,6 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
                 opt.close()
         record(c, t, folder)
         rows = write_tables(spec, out, solved, base_replay, base_scored, read_params)
-        solution_pages(spec, out, solved, [c.name], say)
     rows = write_tables(spec, out, solved, base_replay, base_scored, read_params)
     solution_pages(spec, out, solved, names, say)
     return rows
@@ -232,10 +232,11 @@ def solution_pages(spec: SweepSpec, out: Path, solved: dict, conditions: list[st
                    say: Callable[[str], None]) -> None:
     """``CONDITION/solutions.html`` for each of ``conditions``: its solutions' replays side by side
     (``netspec compare``: joint angles, pelvis tilt and ground force per % gait cycle on the
-    normative bands, activations, the gait figures), the base first, then by target. The replays'
-    trajectories are not committed (20 MB each): where one is missing the page is left as it is,
-    and said so."""
-    from runtime.compare import compare
+    normative bands, activations, the gait figures), the base first, then by target; written when
+    the sweep has run, and only where its replays changed (a page's stamp is a hash of its labels
+    and its replays' summaries, which each fresh replay rewrites). The replays' trajectories are
+    not committed (20 MB each): where one is missing the page is left as it is, and said so."""
+    from runtime.compare import compare, page_stamp
 
     for name in conditions:
         mine = sorted(t for n, t in solved if n == name)
@@ -247,7 +248,12 @@ def solution_pages(spec: SweepSpec, out: Path, solved: dict, conditions: list[st
             say(f"{name}/solutions.html not rewritten: no trajectories in {missing[0]} (replay it afresh to make them)")
             continue
         labels = [f"base {spec.base_speed:g}"] + [f"{target_name(t)} m/s" for t in mine]
-        compare(folders, out / name / "solutions.html", labels)
+        digest = hashlib.sha256(json.dumps(labels).encode())
+        for f in folders:
+            digest.update((f / "summary.json").read_bytes())
+        page = out / name / "solutions.html"
+        if page_stamp(page) != digest.hexdigest():
+            compare(folders, page, labels, stamp=digest.hexdigest())
 
 
 def check_backends(spec: SweepSpec) -> None:

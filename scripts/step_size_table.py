@@ -149,17 +149,32 @@ def deviations(q: np.ndarray, ref: np.ndarray, plant, names: list[str]) -> dict:
     return {"pelvis_ty_mm": per["pelvis_ty"], "largest_angle_deg": round(worst[0], 3), "at": worst[1], "per_coordinate": per}
 
 
-def table(name: str, case: dict, duration: float) -> dict:
+def table(name: str, case: dict, duration: float, only: set[str] | None = None, jobs: int = 1) -> dict:
+    """Each row's deviation from OpenSim at 1e-10 (``only``: these rows' labels, not all). ``jobs``
+    OpenSim processes at a time (more than 1 puts the rows' OpenSim wall times under contention:
+    the committed tables are made with 1)."""
+    from concurrent.futures import ThreadPoolExecutor
+
     plant = load_plant(PLANT)
     names = list(plant.coordinates)
-    ref, ref_wall = opensim(case, names, plant, duration, "RungeKuttaMerson", 1e-10, None)
-    rows = {}
-    for label, (ps, ms, scheme, pinned, engine, forces) in OURS.items():
-        q, wall = ours(case, plant, duration, ref["fiber_lengths"], ps, ms, scheme, pinned, engine, forces)
-        rows[label] = {**deviations(q, ref["q"], plant, names), "wall_s": round(wall, 3)}
-    for label, (integ, acc, h) in OPENSIM.items():
-        out, wall = opensim(case, names, plant, duration, integ, acc, h)
-        rows[label] = {**deviations(out["q"], ref["q"], plant, names), "wall_s": round(wall, 2)}
+    unknown = (only or set()) - set(OURS) - set(OPENSIM)
+    if unknown:
+        raise ValueError(f"no such rows: {sorted(unknown)}")
+    theirs = {label: v for label, v in OPENSIM.items() if only is None or label in only}
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        ref_job = pool.submit(opensim, case, names, plant, duration, "RungeKuttaMerson", 1e-10, None)
+        jobs_of = {label: pool.submit(opensim, case, names, plant, duration, integ, acc, h)
+                   for label, (integ, acc, h) in theirs.items()}
+        ref, ref_wall = ref_job.result()
+        rows = {}
+        for label, (ps, ms, scheme, pinned, engine, forces) in OURS.items():
+            if only is not None and label not in only:
+                continue
+            q, wall = ours(case, plant, duration, ref["fiber_lengths"], ps, ms, scheme, pinned, engine, forces)
+            rows[label] = {**deviations(q, ref["q"], plant, names), "wall_s": round(wall, 3)}
+        for label, job in jobs_of.items():
+            out, wall = job.result()
+            rows[label] = {**deviations(out["q"], ref["q"], plant, names), "wall_s": round(wall, 2)}
     return {"case": name, "duration_s": duration, "reference": "OpenSim 4.6 RungeKuttaMerson 1e-10",
             "reference_wall_s": round(ref_wall, 2), "rows": rows}
 

@@ -130,11 +130,15 @@ def test_step_size_table_orders_the_integrators():
 
     plant = load_plant(PLANT)
     q0, u0 = read_sto(STO, plant)
-    rows = table("release", {"q0": set_initial_load(plant, q0, u0, 0.5), "u0": u0, "activation": 0.01}, 0.5)["rows"]
-    ours = rows["ours, skeleton 0.5 ms (the scenarios')"]
-    assert ours["pelvis_ty_mm"] < 5.0 and ours["largest_angle_deg"] < 2.0
-    fine, coarse = rows["OpenSim RungeKuttaMerson 1e-6"], rows["OpenSim RungeKuttaMerson 1e-3"]
-    assert fine["largest_angle_deg"] < 0.1 < coarse["largest_angle_deg"]
+    native = "ours, muscles with each substep, 0.25 ms"  # dirusso2023_native's skeleton step (measured 0.57 mm, 0.43 deg)
+    held = "ours, skeleton 0.5 ms (the scenarios')"  # the Flen 1.8 scenarios' (1.29 mm, 0.82 deg)
+    fine, coarse = "OpenSim RungeKuttaMerson 1e-6", "OpenSim RungeKuttaMerson 1e-3"
+    case = {"q0": set_initial_load(plant, q0, u0, 0.5), "u0": u0, "activation": 0.01}
+    rows = table("release", case, 0.5, only={native, held, fine, coarse}, jobs=3)["rows"]
+    for label in (native, held):
+        assert rows[label]["pelvis_ty_mm"] < 5.0 and rows[label]["largest_angle_deg"] < 2.0, (label, rows[label])
+    assert rows[native]["largest_angle_deg"] < rows[held]["largest_angle_deg"]  # the finer step is nearer
+    assert rows[fine]["largest_angle_deg"] < 0.1 < rows[coarse]["largest_angle_deg"]
 
 
 @pytest.mark.skipif(not opensim_available(), reason="opensim (OpenSim 4.6) is not installed: pip install -e .[test]")

@@ -120,9 +120,11 @@ def test_a_sweep_runs_every_condition_and_target_and_resumes(tmp_path, capsys):
     assert main(["sweep", str(sweep), "--out", str(out), "--executor", "serial"]) == 2
     assert "holds a sweep already" in capsys.readouterr().err
     before = (out / "full" / "1.00" / "checkpoint.pkl").stat().st_mtime_ns
+    page_before = (out / "full" / "solutions.html").stat().st_mtime_ns
     assert main(["sweep", str(sweep), "--out", str(out), "--executor", "serial", "--resume"]) == 0
     assert "generation" not in capsys.readouterr().err
     assert (out / "full" / "1.00" / "checkpoint.pkl").stat().st_mtime_ns == before
+    assert (out / "full" / "solutions.html").stat().st_mtime_ns == page_before  # its replays unchanged
     (out / "table3.json").unlink()
     assert main(["sweep", str(sweep), "--out", str(out), "--tables"]) == 0  # the tables alone, nothing run
     assert "generation" not in capsys.readouterr().err
