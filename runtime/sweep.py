@@ -187,6 +187,14 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
         walked[c.name][t] = not r["fell"] and not r["failed"]
         solved[(c.name, t)] = {"optimization": s, "replay": r, "start": start["from"], "folder": folder}
 
+    # every run already finished goes in the tables from their first writing on: a resumed sweep
+    # rewrites them after each optimization, and runs of rings it has not reached yet may be done
+    # (a sweep stopped and resumed with --condition). Recording a run of an outer ring early
+    # changes no start: a start comes from a target nearer to the base than its own.
+    for c, t in plan(spec):
+        folder = out / c.name / target_name(t)
+        if _finished(folder, spec.search.generations):
+            record(c, t, folder)
     for c, t in plan(spec):
         folder = out / c.name / target_name(t)
         finished = _finished(folder, spec.search.generations)

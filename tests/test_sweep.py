@@ -10,11 +10,12 @@ import numpy as np
 import pytest
 from conftest import ROOT
 
+import runtime.sweep as sweep_module
 from netspec.errors import SpecError
 from netspec.study import SweepSpec, load_sweep
 from runtime.assembly import with_speed_window
 from runtime.cli import main
-from runtime.sweep import correlations, plan, start_for
+from runtime.sweep import correlations, plan, start_for, write_tables
 
 SPECS = ROOT / "specs"
 SCENARIO = SPECS / "scenarios" / "dirusso2023_native_stability.yaml"
@@ -90,7 +91,7 @@ def test_simulate_scores_with_the_speed_window(tmp_path):
     assert main([*args, "--out", str(tmp_path / "c"), "--speed", "0.6", "0.5"]) == 2
 
 
-def test_a_sweep_runs_every_condition_and_target_and_resumes(tmp_path, capsys):
+def test_a_sweep_runs_every_condition_and_target_and_resumes(tmp_path, capsys, monkeypatch):
     sweep, out = _sweep(tmp_path, TINY), tmp_path / "out"
     assert main(["sweep", str(sweep), "--out", str(out), "--executor", "serial"]) == 0
     rows = list(csv.DictReader((out / "table2.csv").open()))
@@ -132,8 +133,23 @@ def test_a_sweep_runs_every_condition_and_target_and_resumes(tmp_path, capsys):
     # 0.4 s runs have no gait cycle to measure a step on: no solution enters the correlations
     assert t3["summary"]["full"]["solutions"] == 0 and t3["summary"]["full"]["chance_rate"] is None
     more = _sweep(tmp_path, TINY.replace("generations: 1", "generations: 2"))
+    written = []  # the tables as each optimization leaves them: every finished run in them from the first
+
+    def counted(*args, **kwargs):
+        rows = write_tables(*args, **kwargs)
+        written.append(sorted((r["condition"], r["target_speed"]) for r in rows))
+        return rows
+
+    monkeypatch.setattr(sweep_module, "write_tables", counted)
+    full_runs = ("1.00", "0.80", "1.30")
+    # as a sweep stopped in its first ring and resumed: the outer rings' runs are finished already
+    for d in full_runs[1:]:
+        s = json.loads((out / "full" / d / "summary.json").read_text())
+        (out / "full" / d / "summary.json").write_text(json.dumps({**s, "generation": 2}))
     assert main(["sweep", str(more), "--out", str(out), "--executor", "serial", "--resume", "--condition", "full"]) == 0
-    assert json.loads((out / "full" / "0.80" / "summary.json").read_text())["generation"] == 2
+    every = sorted([("full", 1.1), ("fixed_freq", 1.1)] + [("full", float(d)) for d in full_runs])
+    assert len(written) >= 2 and all(w == every for w in written), written
+    assert json.loads((out / "full" / "1.00" / "summary.json").read_text())["generation"] == 2  # continued
     assert json.loads((out / "fixed_freq" / "0.80" / "summary.json").read_text())["generation"] == 1
     assert json.loads((out / "full" / "0.80" / "start.json").read_text())["from"] == "1.00"  # kept on resume
 
