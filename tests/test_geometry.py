@@ -39,6 +39,21 @@ def test_spline_interpolates_and_is_twice_smooth():
         left, right = f(xi - 1e-9), f(xi + 1e-9)
         assert float(left[1]) == pytest.approx(float(right[1]), abs=1e-6)
         assert float(left[2]) == pytest.approx(float(right[2]), abs=1e-4)
+    # the value is its piece's cubic (the line beyond the knots) to the bit, whichever piece the
+    # masks pick; the derivatives are that cubic's
+    b, c, d = spline_coefficients(x, y)
+    for qq in np.concatenate([np.linspace(-2.6, 2.5, 701), x]):
+        i = min(max(int(np.searchsorted(x, qq, side="right")) - 1, -1), len(x) - 1)
+        if i in (-1, len(x) - 1):
+            k = max(i, 0)
+            h = qq - x[k]
+            want = (y[k] + h * b[k], b[k], 0.0)
+        else:
+            h = qq - x[i]
+            want = (y[i] + h * (b[i] + h * (c[i] + h * d[i])), b[i] + h * (2 * c[i] + 3 * d[i] * h), 2 * c[i] + 6 * d[i] * h)
+        got = [float(v) for v in f(qq)]
+        assert got[0] == want[0], qq
+        assert got[1] == pytest.approx(want[1], rel=1e-12, abs=1e-15) and got[2] == pytest.approx(want[2], rel=1e-12, abs=1e-12)
     b, c, d = spline_coefficients([0, 1], [1, 3])
     assert list(b) == [2, 2] and not c.any() and not d.any()
 

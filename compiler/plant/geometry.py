@@ -73,20 +73,44 @@ def spline_coefficients(x: list[float], y: list[float]) -> tuple[np.ndarray, np.
 
 
 def function_value(fn: Constant | Linear | Spline, q: ca.SX) -> ca.SX:
-    """A plant-spec function of one coordinate, as an expression (linear outside a spline)."""
+    """A plant-spec function of one coordinate, as an expression (linear outside a spline).
+
+    A spline is evaluated as one cubic whose origin and coefficients are those of the piece ``q``
+    falls in, picked by 0/1 masks (SX has no branch): ``sum_i m_i v_i`` with exactly one ``m_i``
+    equal to 1 is that piece's ``v_i`` exactly, so the value is the piece's own, to the bit, and its
+    derivatives are one cubic's, not every masked piece's (docs/plant.md, "Where the compiled
+    backend's time goes"). Splines on the same knots share their masks."""
     if isinstance(fn, Constant):
         return ca.SX(fn.value)
     if isinstance(fn, Linear):
         return fn.slope * q + fn.intercept
     b, c, d = spline_coefficients(fn.x, fn.y)
-    x, y = fn.x, fn.y
-    n = len(x)
-    value = y[-1] + b[-1] * (q - x[-1])  # beyond the last knot
-    for i in range(n - 2, -1, -1):
-        h = q - x[i]
-        piece = y[i] + h * (b[i] + h * (c[i] + h * d[i]))
-        value = ca.if_else(q < x[i + 1], piece, value)
-    return ca.if_else(q < x[0], y[0] + b[0] * (q - x[0]), value)
+    x, y = list(fn.x), list(fn.y)
+    masks = _piece_masks(x, q)
+    # the pieces: the line below the first knot, the cubics between knots, the line beyond the last
+    pieces = [(x[0], y[0], b[0], 0.0, 0.0)] + [(x[i], y[i], b[i], c[i], d[i]) for i in range(len(x) - 1)] + \
+        [(x[-1], y[-1], b[-1], 0.0, 0.0)]
+    x0, y0, b0, c0, d0 = (_picked(masks, [pc[k] for pc in pieces]) for k in range(5))
+    h = q - x0
+    return y0 + h * (b0 + h * (c0 + h * d0))
+
+
+def _piece_masks(x: list[float], q: ca.SX) -> list[ca.SX]:
+    """0/1 expressions, one per piece of a spline on knots ``x`` (below the first knot, between
+    each two, beyond the last), exactly one of them 1: ``q`` in ``[x_i, x_i+1)``."""
+    above = [q >= xi for xi in x]
+    return [1 - above[0]] + [above[i] - above[i + 1] for i in range(len(x) - 1)] + [above[-1]]
+
+
+def _picked(masks: list[ca.SX], values: list[float]) -> ca.SX:
+    """``sum_i masks_i values_i`` (zero values left out; one distinct value needs no mask)."""
+    if len(set(values)) == 1:
+        return ca.SX(values[0])
+    out = ca.SX(0)
+    for m, v in zip(masks, values, strict=True):
+        if v != 0.0:
+            out = out + m * v
+    return out
 
 
 def rotation_xyz(angles: list[float] | ca.SX) -> ca.SX:
