@@ -48,25 +48,33 @@ def main() -> int:
         res["muscles_next"], res["plant_excitation"], res["tau_push"], res["tau_held"])
     parts = ca.Function("compiled_step_parts", mx_in, [res[k] for k in C.STEP_OUTPUTS], list(INPUTS), list(C.STEP_OUTPUTS))
     fp = compile_functions([parts])[0]["compiled_step_parts"]
-    fe = be.step_fn
-    a = be.a
-    ins = (be.q, be.qdot, a["x"], a["muscles"], a["prev"], a["p"], be.perturbation.reshape(-1), be.noise)
-    outs = {k: [np.zeros(f.nnz_out(i)) for i in range(f.n_out())] for k, f in (("parts", fp), ("expanded", fe))}
-    keep = {"parts": bind(fp, ins, outs["parts"]), "expanded": bind(fe, ins, outs["expanded"])}  # buffers kept alive
-    for _, trig in keep.values():
-        trig()
-    equal = all(np.array_equal(x, y) for x, y in zip(outs["parts"], outs["expanded"], strict=True))
-    best = dict.fromkeys(keep, float("inf"))
-    for _ in range(args.repeats):
-        for name, (_, trig) in keep.items():
-            t0 = time.perf_counter()
-            for _ in range(args.calls):
-                trig()
-            best[name] = min(best[name], (time.perf_counter() - t0) / args.calls * 1e6)
+    equal, best = interleaved(be, {"parts": fp, "expanded": be.step_fn}, args.calls, args.repeats)
     print({"walking_at_2s": not run.fell, "outputs_equal": equal, "us_per_call": {k: round(v, 2) for k, v in best.items()},
            "speedup": round(best["parts"] / best["expanded"], 2)})
     loop.close()
     return 0
+
+
+def interleaved(be: object, functions: dict[str, ca.Function], calls: int, repeats: int) -> tuple[bool, dict[str, float]]:
+    """Each of ``functions`` (forms of the compiled backend ``be``'s control step) bound to the
+    backend's current state: whether their outputs are equal to the bit, and each one's fastest
+    time per call in us over ``repeats`` interleaved rounds of ``calls`` calls."""
+    a = be.a
+    ins = (be.q, be.qdot, a["x"], a["muscles"], a["prev"], a["p"], be.perturbation.reshape(-1), be.noise)
+    outs = {k: [np.zeros(f.nnz_out(i)) for i in range(f.n_out())] for k, f in functions.items()}
+    keep = {k: bind(f, ins, outs[k]) for k, f in functions.items()}  # buffers kept alive
+    for _, trig in keep.values():
+        trig()
+    first, *others = outs.values()
+    equal = all(np.array_equal(x, y) for o in others for x, y in zip(first, o, strict=True))
+    best = dict.fromkeys(keep, float("inf"))
+    for _ in range(repeats):
+        for name, (_, trig) in keep.items():
+            t0 = time.perf_counter()
+            for _ in range(calls):
+                trig()
+            best[name] = min(best[name], (time.perf_counter() - t0) / calls * 1e6)
+    return equal, best
 
 
 if __name__ == "__main__":

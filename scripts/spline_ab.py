@@ -17,22 +17,23 @@ earlier form is built on first use (about a minute; cached after).
 import argparse
 import json
 import sys
-import time
 from pathlib import Path
 
 import casadi as ca
-import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 import compiler.plant.geometry as geometry  # noqa: E402
-from compiler.build import bind, compile_functions  # noqa: E402
+from compiler.build import compile_functions  # noqa: E402
 from compiler.scone_par import apply, read_params  # noqa: E402
 from netspec.plant import Constant, Linear, Spline  # noqa: E402
 from runtime.assembly import assemble  # noqa: E402
 from runtime.backends.compiled import compiled_step_function  # noqa: E402
 from runtime.closed_loop import ClosedLoop  # noqa: E402
+
+sys.path.insert(0, str(ROOT / "scripts"))
+from expanded_step_ab import interleaved  # noqa: E402
 
 SCENARIO = ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml"
 PARAMS = ROOT / "specs" / "params" / "spinall_good_ankle_perturbations.par"
@@ -93,21 +94,7 @@ def main() -> int:
     now, _, _ = compiled_step_function(loop.assembly)
     counts = {"every_piece": instructions(earlier), "picked_piece": instructions(now)}
     fe = compile_functions([earlier])[0][earlier.name()]
-    fn = be.step_fn
-    a = be.a
-    ins = (be.q, be.qdot, a["x"], a["muscles"], a["prev"], a["p"], be.perturbation.reshape(-1), be.noise)
-    outs = {k: [np.zeros(f.nnz_out(i)) for i in range(f.n_out())] for k, f in (("every_piece", fe), ("picked_piece", fn))}
-    keep = {"every_piece": bind(fe, ins, outs["every_piece"]), "picked_piece": bind(fn, ins, outs["picked_piece"])}
-    for _, trig in keep.values():  # buffers kept alive in ``keep``
-        trig()
-    equal = all(np.array_equal(x, y) for x, y in zip(outs["every_piece"], outs["picked_piece"], strict=True))
-    best = dict.fromkeys(keep, float("inf"))
-    for _ in range(args.repeats):
-        for name, (_, trig) in keep.items():
-            t0 = time.perf_counter()
-            for _ in range(args.calls):
-                trig()
-            best[name] = min(best[name], (time.perf_counter() - t0) / args.calls * 1e6)
+    equal, best = interleaved(be, {"every_piece": fe, "picked_piece": be.step_fn}, args.calls, args.repeats)
     print(json.dumps({"walking_at_2s": not run.fell, "outputs_equal": equal, "instructions": counts,
                       "us_per_call": {k: round(v, 2) for k, v in best.items()},
                       "speedup": round(best["every_piece"] / best["picked_piece"], 3)}, indent=1))
