@@ -198,10 +198,8 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
     for c, t in plan(spec):
         folder = out / c.name / target_name(t)
         finished = _finished(folder, spec.search.generations)
-        if tables_only or (only and c.name not in only):
-            if finished:
-                record(c, t, folder)
-            continue
+        if finished or tables_only or (only and c.name not in only):
+            continue  # a finished run is recorded above
         if not finished:
             start_file, start_par = folder / "start.json", folder / "start.par"
             if not (start_file.exists() and start_par.exists()):  # else the start chosen at the first generation
