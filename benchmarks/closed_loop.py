@@ -15,10 +15,12 @@ warning on standard error.
 - ``opensim``: the referee (OpenSim 4.6 in its own process; one run, when OpenSim is installed
   and the paper's model is present; ``--no-opensim`` leaves it out).
 
-For the compiled backend the figure is split: one control step's C function alone (timed on a
-walking state) and the rest of each step: the run goes in blocks of 100 steps per compiled call
-(``CompiledBackend.run_block``), so the rest is the block function's own copies and, once per
-block, the Python loop's recording, pushes, noise and checks.
+For the compiled backend the figure is split, in one more walking run (``profile_us_per_step``):
+the run goes in blocks of 100 control steps per compiled call (``CompiledBackend.run_block``),
+timed as they run, and the rest is the Python loop's work once per block (pushes, noise, checks,
+recording); beside them one control step's C function called alone at one state. Until
+2026-12-21 the split was the run's step minus that lone call, which put the machine's noise into
+"the rest" (19.5 us of 74 that day, where the block calls' own timing gives 3-6).
 
     python benchmarks/closed_loop.py [--json] [--duration S] [--repeats N] [--no-opensim]
         [--scenario FILE --params FILE.par]
@@ -61,15 +63,40 @@ def measure(scenario: str, params: str, duration: float, backend: str, repeats: 
                "setup_s (build or cache)": round(setup, 2), "walks": not r.fell, "fall_time": r.fall_time,
                "speed_m_s": round(loop.gait(r).speed, 4), "repeats": repeats}
         if backend == "compiled":
-            be, n = loop.backend, 20000
-            t1 = time.perf_counter()
-            for _ in range(n):
-                be._trigger()  # the state at the end of the walking run
-            call = (time.perf_counter() - t1) / n * 1e6
-            out["profile_us_per_step"] = {"compiled_call": round(call, 2), "rest": round(out["step_us"] - call, 2)}
+            out["profile_us_per_step"] = profile_compiled(loop, table, duration)
         return out
     finally:
         loop.close()
+
+
+def profile_compiled(loop: ClosedLoop, table: object, duration: float) -> dict:
+    """Where the compiled backend's step goes, measured inside one more walking run: the compiled
+    block calls (``CompiledBackend.run_block``, 100 control steps each) timed as they run, and the
+    rest of the run (the Python loop's pushes, noise, checks and recording, once per block); then
+    one control step's C function alone, called repeatedly at the run's last state (hot caches,
+    one state: a lower bound, not the run's figure)."""
+    be = loop.backend
+    inner = be.run_block
+    spent = [0.0]
+
+    def timed() -> dict:
+        t0 = time.perf_counter()
+        rows = inner()
+        spent[0] += time.perf_counter() - t0
+        return rows
+
+    be.run_block = timed
+    try:
+        r = loop.run(table, duration, stop_on_fall=False)
+    finally:
+        del be.run_block  # the class's method again
+    steps, n = len(r.time), 20000
+    t1 = time.perf_counter()
+    for _ in range(n):
+        be._trigger()
+    call = (time.perf_counter() - t1) / n * 1e6
+    return {"run": round(r.wall_time / steps * 1e6, 2), "compiled_blocks": round(spent[0] / steps * 1e6, 2),
+            "python_loop": round((r.wall_time - spent[0]) / steps * 1e6, 2), "one_step_call_at_one_state": round(call, 2)}
 
 
 def main() -> int:

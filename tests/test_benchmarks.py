@@ -25,9 +25,10 @@ def test_closed_loop_benchmark_times_every_backend_on_the_same_walking_run():
         assert r[k]["backend"] == k and r[k]["simulated_s"] == 0.3 and r[k]["wall_s"] > 0 and r[k]["realtime_factor"] > 0
         assert r[k]["walks"] is True and r[k]["goal_realtime_factor"] in (20.0, 100.0)
     prof = r["compiled"]["profile_us_per_step"]
-    # the profile times the C call on its own, apart from the run: on a busy machine it can come
-    # out a little above the whole step of another moment, so only its presence is checked
-    assert prof["compiled_call"] > 0 and r["compiled"]["step_us"] > 0
+    # measured inside one run: its blocks' compiled calls and the Python loop around them make up
+    # that run's step (to the rounding); the lone call at one state is timed apart from any run
+    assert prof["compiled_blocks"] > 0 and prof["python_loop"] > 0 and prof["one_step_call_at_one_state"] > 0
+    assert abs(prof["compiled_blocks"] + prof["python_loop"] - prof["run"]) <= 0.02
     assert r["compiled_over_pybullet"] > 0 and r["params"] == "spinall_good_ankle_perturbations.par"
 
 
