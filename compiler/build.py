@@ -1,11 +1,11 @@
 """Building: C code generation, gcc, a cache, and a low-overhead call wrapper.
 
 ``build(lowered)`` writes ``network_step`` and ``network_init`` as C, compiles them with gcc
-(``-O2`` by default) into a shared library and loads it with ``casadi.external``. Libraries are
-cached under ``$NETSPEC_CACHE`` (default ``~/.cache/netspec``) by a hash of the functions'
-serialized expression graphs, the CasADi version, the compiler and its flags, so an unchanged
-circuit is built once. Without a C compiler the functions run in CasADi's virtual machine,
-with one warning.
+(:data:`DEFAULT_FLAGS`) into a shared library and loads it with ``casadi.external``. Libraries
+are cached under ``$NETSPEC_CACHE`` (default ``~/.cache/netspec``) by a hash of the functions'
+serialized expression graphs, the CasADi version, the compiler and its flags (and, for a build
+for the machine's own instruction set, the processor), so an unchanged circuit is built once.
+Without a C compiler the functions run in CasADi's virtual machine, with one warning.
 
 :class:`StepFunction` calls ``network_step`` through ``Function.buffer()`` with preallocated
 numpy arrays: a normal CasADi call from Python costs 100-200 us in conversions, the buffer call
@@ -14,9 +14,11 @@ a few us. The arrays are owned by the wrapper and must stay alive as long as it 
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 import platform
+import shlex
 import shutil
 import subprocess
 import tempfile
@@ -32,7 +34,24 @@ import numpy as np
 from compiler.layout import NetworkLayout
 from compiler.lower import LoweredNetwork
 
-DEFAULT_FLAGS = ("-O2",)
+#: ``-O2`` for the machine's own instruction set (``-march=native``: on this project's AMD EPYC the
+#: compiled plant's control step runs 1.13-1.16x faster than at plain ``-O2``, its VEX
+#: three-operand forms saving register moves), with ``a * b + c`` kept as two roundings
+#: (``-ffp-contract=off``: no fused multiply-add, which would change results in the last bit) and
+#: ``sqrt`` one instruction (``-fno-math-errno``: the code never reads ``errno``). No flag here
+#: reorders or approximates a floating-point operation, so every output is the bit of ``-O2``'s
+#: (``tests/test_lower.py``, ``python scripts/flags_ab.py``). A compiler that refuses them gets
+#: :data:`PORTABLE_FLAGS`, with a warning.
+DEFAULT_FLAGS = ("-O2", "-march=native", "-ffp-contract=off", "-fno-math-errno")
+#: what a build falls back to when the compiler refuses a flag of :data:`DEFAULT_FLAGS`
+PORTABLE_FLAGS = ("-O2",)
+
+
+def configured_flags() -> tuple[str, ...]:
+    """The flags a build uses when none are given: ``$NETSPEC_CFLAGS`` (split as a shell would)
+    when it is set, else :data:`DEFAULT_FLAGS`."""
+    env = os.environ.get("NETSPEC_CFLAGS")
+    return tuple(shlex.split(env)) if env is not None else DEFAULT_FLAGS
 
 
 def cache_dir() -> Path:
@@ -53,11 +72,32 @@ def _compiler_id(compiler: str) -> str:
         return "unknown"
 
 
+def processor_id() -> str:
+    """The processor's model and instruction-set extensions (Linux: ``/proc/cpuinfo``'s first
+    ``model name`` and ``flags``), else what ``platform`` says: a library built for the
+    machine's own instruction set is another library on another processor (a cache shared
+    between machines never hands one an instruction it lacks)."""
+    try:
+        info = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return platform.processor() or platform.machine()
+    first = {}
+    for line in info.splitlines():
+        key, _, value = line.partition(":")
+        first.setdefault(key.strip(), value.strip())
+    return " ".join(first.get(k, "") for k in ("vendor_id", "model name", "flags", "Features", "CPU part"))
+
+
+def native(flags: tuple[str, ...]) -> bool:
+    """Whether ``flags`` build for the machine's own processor."""
+    return any(f.startswith(("-march=native", "-mcpu=native", "-mtune=native")) for f in flags)
+
+
 def build_key(functions: list[ca.Function], compiler: str, flags: tuple[str, ...]) -> str:
     """Hash of everything that determines the library."""
     h = hashlib.sha256()
     parts = (*(f.serialize() for f in functions), ca.__version__, compiler, _compiler_id(compiler),
-             platform.machine(), platform.system(), " ".join(flags))
+             platform.machine(), platform.system(), " ".join(flags), processor_id() if native(flags) else "")
     for part in parts:
         h.update(part.encode())
         h.update(b"\0")
@@ -77,6 +117,7 @@ class BuildInfo:
 
 
 _warned_no_compiler = False
+_warned_portable = False
 
 
 def merged(f: ca.Function) -> ca.Function:
@@ -92,15 +133,18 @@ def merged(f: ca.Function) -> ca.Function:
 def compile_functions(
     functions: list[ca.Function],
     compiler: str = "gcc",
-    flags: tuple[str, ...] = DEFAULT_FLAGS,
+    flags: tuple[str, ...] | None = None,
     cache: Path | None = None,
 ) -> tuple[dict[str, ca.Function], BuildInfo]:
     """Generate C for ``functions``, compile them into one cached library, load them by name.
 
     Without the compiler the functions are returned as they are (CasADi's virtual machine),
-    with one warning per process.
+    with one warning per process. ``flags`` default to :func:`configured_flags`; a compiler that
+    refuses :data:`DEFAULT_FLAGS` builds with :data:`PORTABLE_FLAGS` (the same results), with one
+    warning per process.
     """
-    global _warned_no_compiler
+    global _warned_no_compiler, _warned_portable
+    flags = configured_flags() if flags is None else tuple(flags)
     t0 = time.perf_counter()
     key = build_key(functions, compiler, flags)
     if shutil.which(compiler) is None:
@@ -115,6 +159,7 @@ def compile_functions(
     cached = lib.exists()
     if not cached:
         folder.mkdir(parents=True, exist_ok=True)
+        refused = None
         with tempfile.TemporaryDirectory(dir=folder) as tmp:
             gen = ca.CodeGenerator("network.c", {"with_header": False})
             for f in functions:
@@ -123,10 +168,22 @@ def compile_functions(
             out = Path(tmp) / "libnetwork.so"
             cmd = [compiler, *flags, "-shared", "-fPIC", "-o", str(out), str(Path(tmp) / "network.c"), "-lm"]
             res = subprocess.run(cmd, capture_output=True, text=True)
-            if res.returncode != 0:
+            if res.returncode != 0 and flags == DEFAULT_FLAGS:
+                refused = res.stderr.strip()[-300:]
+            elif res.returncode != 0:
                 raise RuntimeError(f"building the network failed: {' '.join(cmd)}\n{res.stderr[-2000:]}")
-            os.replace(Path(tmp) / "network.c", folder / "network.c")
-            os.replace(out, lib)  # atomic: a concurrent build never sees half a file
+            else:
+                os.replace(Path(tmp) / "network.c", folder / "network.c")
+                os.replace(out, lib)  # atomic: a concurrent build never sees half a file
+        if refused is not None:
+            with contextlib.suppress(OSError):
+                folder.rmdir()  # nothing was built under this key
+            if not _warned_portable:
+                warnings.warn(f"'{compiler}' refused {' '.join(flags)} ({refused}): building with "
+                              f"{' '.join(PORTABLE_FLAGS)} (the same results, about 1.15x slower)", RuntimeWarning,
+                              stacklevel=2)
+                _warned_portable = True
+            return compile_functions(functions, compiler, PORTABLE_FLAGS, cache)
     loaded = {f.name(): ca.external(f.name(), str(lib)) for f in functions}
     return loaded, BuildInfo("c", key, lib, cached, time.perf_counter() - t0, flags)
 
@@ -151,7 +208,7 @@ class CompiledNetwork:
 def build(
     lowered: LoweredNetwork,
     compiler: str = "gcc",
-    flags: tuple[str, ...] = DEFAULT_FLAGS,
+    flags: tuple[str, ...] | None = None,
     cache: Path | None = None,
 ) -> CompiledNetwork:
     """Compile ``network_step`` and ``network_init`` (or reuse the cached library) and load them."""

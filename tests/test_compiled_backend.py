@@ -252,3 +252,76 @@ def test_the_split_step_is_the_one_function_to_the_bit():
     assert all(np.isfinite(a).all() for a, _ in outs)
     for a, b in outs:
         assert np.array_equal(a, b)
+
+
+def test_the_default_build_flags_give_plain_O2s_results_to_the_bit(tmp_path):
+    """DEFAULT_FLAGS build for the machine's own instruction set without fused multiply-adds (1.13-1.16x
+    faster, docs/plant.md): no operation is reordered or approximated, so a substep of the native
+    scenario's plant (geometry, the muscles, contact, limits and the skeleton's update) gives
+    plain -O2's outputs to the bit at random states."""
+    from compiler.build import DEFAULT_FLAGS, PORTABLE_FLAGS, compile_functions
+    from compiler.plant.skeleton import coupled_substep
+    from runtime.assembly import assemble
+
+    asm = assemble(NATIVE)
+    f = coupled_substep(asm.lowered_plant)
+    built = {fl: compile_functions([f], flags=fl, cache=tmp_path)[0]["coupled_substep"] for fl in (DEFAULT_FLAGS, PORTABLE_FLAGS)}
+    assert DEFAULT_FLAGS != PORTABLE_FLAGS and "-ffp-contract=off" in DEFAULT_FLAGS
+    rng = np.random.default_rng(5)
+    q0 = np.array([c.default for c in asm.plant.coordinates.values()])
+    nm = len(asm.lowered_plant.muscles)
+    for _ in range(20):
+        ms = np.empty(2 * nm)
+        ms[0::2], ms[1::2] = rng.uniform(0.01, 1.0, nm), rng.uniform(0.05, 0.12, nm)
+        args = {"q": q0 + rng.uniform(-0.3, 0.3, q0.size), "qdot": rng.uniform(-2, 2, q0.size), "muscles": ms,
+                "excitation": rng.uniform(0, 1, nm), "tau_push": rng.uniform(-5, 5, q0.size)}
+        a, b = (built[fl](**args) for fl in (DEFAULT_FLAGS, PORTABLE_FLAGS))
+        for k in a:
+            assert np.isfinite(np.array(a[k])).all() and np.array_equal(np.array(a[k]), np.array(b[k])), k
+
+
+def test_a_build_for_the_machines_processor_is_keyed_by_it(monkeypatch):
+    import casadi as ca
+
+    import compiler.build as build
+
+    x = ca.SX.sym("x")
+    f = ca.Function("f", [x], [ca.sqrt(x)])
+    keys = {}
+    for cpu in ("one", "another"):
+        monkeypatch.setattr(build, "processor_id", lambda cpu=cpu: cpu)
+        keys[cpu] = (build.build_key([f], "gcc", build.DEFAULT_FLAGS), build.build_key([f], "gcc", build.PORTABLE_FLAGS))
+    assert keys["one"][0] != keys["another"][0]  # -march=native: another processor, another library
+    assert keys["one"][1] == keys["another"][1]  # plain -O2 runs on any processor of the machine type
+
+
+def test_a_compiler_that_refuses_the_default_flags_builds_portably_with_a_warning(tmp_path, monkeypatch):
+    import shutil
+
+    import casadi as ca
+
+    import compiler.build as build
+
+    gcc = shutil.which("gcc")
+    fake = tmp_path / "cc"  # a compiler without -march=native
+    fake.write_text(f'#!/bin/sh\nfor a in "$@"; do [ "$a" = -march=native ] && {{ echo "unknown option $a" >&2; exit 1; }}; done\n'
+                    f'exec {gcc} "$@"\n')
+    fake.chmod(0o755)
+    monkeypatch.setattr(build, "_warned_portable", False)
+    x = ca.SX.sym("x")
+    f = ca.Function("g", [x], [ca.exp(x) * 2])
+    with pytest.warns(RuntimeWarning, match="refused .*-march=native.*building with -O2"):
+        funcs, info = build.compile_functions([f], compiler=str(fake), cache=tmp_path / "cache")
+    assert info.flags == build.PORTABLE_FLAGS and info.backend == "c" and float(funcs["g"](0.5)) == float(f(0.5))
+    assert sorted(p.name for p in (tmp_path / "cache").iterdir()) == [info.key]  # nothing left of the refused build
+
+
+def test_netspec_cflags_sets_the_flags_of_a_build(tmp_path, monkeypatch):
+    import casadi as ca
+
+    import compiler.build as build
+
+    monkeypatch.setenv("NETSPEC_CFLAGS", "-O1 -fno-math-errno")
+    x = ca.SX.sym("x")
+    _, info = build.compile_functions([ca.Function("h", [x], [x * x])], cache=tmp_path)
+    assert info.flags == ("-O1", "-fno-math-errno")
