@@ -30,6 +30,10 @@ class InitialState(Strict):
                             description="what carries the load: SCONE sums contact-force magnitudes")
     activation: float = Field(0.05, gt=0, le=1, description="muscle activation while the fibers are first equilibrated "
                               "(SCONE: 0.05; then activations are set to the controller's first output)")
+    speeds: dict[str, float] = Field(
+        default_factory=dict, description="coordinate speeds (m/s or rad/s) set in place of the state file's, before "
+        "the optimized offsets are added, e.g. {pelvis_tx: 1.9}: the paper's speed-scaled starts "
+        "(f0918_init_walk_20170205_XXXtxu.sto) are its state file with pelvis_tx_u changed, and nothing else")
     fibers: Literal["moving", "rest"] = Field(
         "moving", description="moving: each fiber's velocity consistent with its MTU's lengthening speed at the initial "
         "joint speeds, as OpenSim's equilibrateMuscles (SCONE's start); rest: every fiber at rest (qdot = 0)")

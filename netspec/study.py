@@ -152,6 +152,12 @@ class SweepSpec(Strict):
     targets: list[float] = Field(min_length=1, description="target speeds in m/s")
     window: float = Field(0.05, gt=0, description="m/s: each target's gait window is [target - window, target + window]")
     duration: float | None = Field(None, gt=0, description="s per evaluation (default: the scenario's)")
+    start_speed: Literal["scenario", "target"] = Field(
+        "scenario", description="scenario: every optimization and replay starts as the scenario does; target: each "
+        "target's optimization and replays start with start_coordinate's speed at the target (initial_state.speeds), "
+        "as the paper's repository's speed-scaled state files (f0918_init_walk_20170205_050txu.sto ... _200txu.sto) "
+        "start; the base's rows keep the scenario's start")
+    start_coordinate: str = Field("pelvis_tx", description="the coordinate whose speed start_speed: target sets")
     replay_duration: float | None = Field(None, gt=0, description="s per table replay (default: the replay scenario's "
                                           "own, 10 s for the paper's)")
     conditions: list[SweepCondition] = Field(min_length=1)

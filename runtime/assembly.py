@@ -98,6 +98,9 @@ class Assembly:
         table = table or self.table
         values = dict(zip(table.names, table.values(), strict=True))
         q, u = read_sto(self.state_file, self.plant)
+        names = list(self.plant.coordinates)
+        for name, value in self.spec.initial_state.speeds.items():  # checked by check_initial_speeds
+            u[names.index(name)] = value
         offsets = {k: v for k, v in values.items() if k.endswith(".offset") and k in self.table
                    and self.table[k].group == "scenario"}
         q, u = apply_offsets(self.plant, q, u, offsets)
@@ -143,20 +146,50 @@ def _parameter_table(spec: ScenarioSpec, plant: PlantSpec, circuit: Circuit) -> 
 
 #: the pseudo-override that sets the gait measures' speed window (see :func:`assemble`)
 SPEED_WINDOW = "speed_window"
+#: the pseudo-override that sets coordinate speeds of the start (see :func:`assemble`)
+START_SPEEDS = "start_speeds"
 
 
 def network_override(network: str | Path | None, plant: str | Path | None = None,
-                     speed: Sequence[float] | None = None) -> dict:
+                     speed: Sequence[float] | None = None, start_speeds: Mapping[str, float] | None = None) -> dict:
     """The scenario overrides that swap its network for ``network`` and its plant for ``plant``
     (paths from the current folder, made absolute: the scenario reads its paths from its own
-    folder) and set its gait measures' window to ``speed`` (min, max in m/s: a target speed);
-    empty without any."""
+    folder), set its gait measures' window to ``speed`` (min, max in m/s: a target speed) and
+    its start's coordinate speeds to ``start_speeds`` (:func:`with_start_speeds`); empty
+    without any."""
     out = {"network": str(Path(network).resolve())} if network else {}
     if plant:
         out["plant"] = str(Path(plant).resolve())
     if speed is not None:
         out[SPEED_WINDOW] = [float(v) for v in speed]
+    if start_speeds:
+        out[START_SPEEDS] = {str(k): float(v) for k, v in dict(start_speeds).items()}
     return out
+
+
+def with_start_speeds(spec: ScenarioSpec, speeds: Mapping[str, float]) -> ScenarioSpec:
+    """``spec`` starting with these coordinate speeds in place of its state file's (added to
+    ``initial_state.speeds``; e.g. ``{"pelvis_tx": 1.9}``, how a sweep starts each target at its
+    speed as the paper's speed-scaled state files do). The names are checked against the plant
+    with the scenario's own (:func:`check_initial_speeds`)."""
+    init = spec.initial_state.model_dump()
+    init["speeds"] = {**init.get("speeds", {}), **{str(k): float(v) for k, v in speeds.items()}}
+    return spec.replace({"initial_state": init})
+
+
+def check_initial_speeds(spec: ScenarioSpec, plant: PlantSpec) -> list[Diagnostic]:
+    """Every coordinate ``initial_state.speeds`` names is a free coordinate of the plant, its speed finite."""
+    free = [n for n, c in plant.coordinates.items() if not c.locked]
+    bad = []
+    for name, value in spec.initial_state.speeds.items():
+        where = spec.where("initial_state", "speeds", name)
+        if name not in plant.coordinates or plant.coordinates[name].locked:
+            what = "a locked coordinate" if name in plant.coordinates else "not a coordinate of the plant"
+            bad.append(Diagnostic("unknown-coordinate", f"initial_state.speeds: {name!r} is {what}", where,
+                                  ", ".join(free)))
+        elif not math.isfinite(value):
+            bad.append(Diagnostic("bad-value", f"initial_state.speeds.{name} is {value}", where, "a finite speed"))
+    return bad
 
 
 def with_speed_window(spec: ScenarioSpec, window: Sequence[float], where: str = "--speed") -> ScenarioSpec:
@@ -226,7 +259,8 @@ def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None
     """Load and lower a scenario. ``overrides`` replace top-level fields of the spec (e.g.
     ``{"plant_substeps": 1}`` for a benchmark), validated as the spec is; ``speed_window``
     (:data:`SPEED_WINDOW`, ``[min, max]``) sets the gait measures' window instead
-    (:func:`with_speed_window`).
+    (:func:`with_speed_window`) and ``start_speeds`` (:data:`START_SPEEDS`) the start's
+    coordinate speeds (:func:`with_start_speeds`).
 
     Raises
     ------
@@ -237,13 +271,16 @@ def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None
     spec, base = load_scenario(scenario)
     overrides = dict(overrides or {})
     window = overrides.pop(SPEED_WINDOW, None)
+    start_speeds = overrides.pop(START_SPEEDS, None)
     if overrides:
         spec = spec.replace(overrides)
     if window is not None:
         spec = with_speed_window(spec, window)
+    if start_speeds:
+        spec = with_start_speeds(spec, start_speeds)
     with named_by(spec, "plant"):
         plant = load_plant(scenario_file(spec, base, "plant"))
-    bad = check_perturbations(spec, plant) + check_step_settings(spec)
+    bad = check_perturbations(spec, plant) + check_step_settings(spec) + check_initial_speeds(spec, plant)
     if bad:
         raise SpecError(bad)
     scenario_file(spec, base, "initial_state", "file")

@@ -40,11 +40,12 @@ class Problem:
     backend: str | None = None  # the plant backend (default: the scenario's plant_backend)
     plant: str | None = None  # the scenario's plant swapped for this one (an absolute path: a plant overlay)
     speed: tuple[float, float] | None = None  # the gait measures' window (a target speed)
+    start_speeds: tuple[tuple[str, float], ...] | None = None  # coordinate speeds of the start (name, value)
 
     @property
     def key(self) -> tuple:
-        return (self.scenario, self.network, self.plant, self.speed, self.backend, self.duration, self.free,
-                tuple(sorted(self.base.items())))
+        return (self.scenario, self.network, self.plant, self.speed, self.start_speeds, self.backend, self.duration,
+                self.free, tuple(sorted(self.base.items())))
 
 
 @dataclass
@@ -101,7 +102,8 @@ def _loop_for(problem: Problem) -> tuple:
     key = problem.key
     if key not in _LOOPS:
         _drop_loops()  # one problem per worker at a time
-        overrides = network_override(problem.network, problem.plant, problem.speed)
+        overrides = network_override(problem.network, problem.plant, problem.speed,
+                                     dict(problem.start_speeds) if problem.start_speeds else None)
         loop = ClosedLoop(problem.scenario, overrides=overrides or None, backend=problem.backend)
         _LOOPS[key] = (loop, _table_for(loop, problem))
     return _LOOPS[key]

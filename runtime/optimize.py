@@ -58,6 +58,7 @@ class Settings:
     backend: str | None = None  # the plant backend the evaluations run on (default: the scenario's)
     replay_backend: str | None = None  # the best replayed on this backend too at the end, reported beside
     speed: list[float] | None = None  # the gait measures' window [min, max] m/s (a target speed; default: the scenario's)
+    start_speeds: dict[str, float] | None = None  # coordinate speeds of the start (default: the scenario's)
 
 
     def shape(self) -> dict:
@@ -103,7 +104,7 @@ class Optimization:
             raise SpecError([Diagnostic("io-error", f"no checkpoint to resume in {self.out}", Location(str(ck)),
                                         "the --out folder of an earlier run")])
         self.settings_scenario = settings.scenario
-        variant = network_override(settings.network, settings.plant, settings.speed)
+        variant = network_override(settings.network, settings.plant, settings.speed, settings.start_speeds)
         self.loop = ClosedLoop(settings.scenario, overrides=variant, backend=settings.backend)
         if settings.replay_backend is not None:  # an unknown name is refused before any generation runs
             backend_class(settings.replay_backend, Location("<command line>"), "--replay-backend")
@@ -126,7 +127,8 @@ class Optimization:
             raise SpecError([Diagnostic("bad-value", "every parameter is fixed or frozen: nothing to optimize", Location("<command line>"))])
         self.problem = Problem(str(Path(settings.scenario).resolve()), dict(zip(table.names, map(float, table.values()), strict=True)),
                                tuple(self.free), settings.duration, variant.get("network"), settings.backend,
-                               variant.get("plant"), None if settings.speed is None else tuple(settings.speed))
+                               variant.get("plant"), None if settings.speed is None else tuple(settings.speed),
+                               tuple(sorted(settings.start_speeds.items())) if settings.start_speeds else None)
         lend(self.problem, self.loop)  # a serial search evaluates on this loop (workers build their own)
         if resume:
             try:
@@ -337,7 +339,8 @@ class Optimization:
             from runtime.closed_loop import ClosedLoop
 
             other = ClosedLoop(self.settings_scenario, backend=self.settings.replay_backend,
-                               overrides=network_override(self.settings.network, self.settings.plant, self.settings.speed))
+                               overrides=network_override(self.settings.network, self.settings.plant, self.settings.speed,
+                                                          self.settings.start_speeds))
             try:
                 self.state["replay"] = self._replay(other)
             finally:

@@ -71,10 +71,12 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
              backend: str | None = None, report: bool = True, progress: Callable[[float, float], None] | None = None,
              strict: bool = False, network: str | Path | None = None,
              backend_options: dict | None = None, plant: str | Path | None = None,
-             values: dict[str, float] | None = None, speed: tuple[float, float] | None = None) -> Replay:
+             values: dict[str, float] | None = None, speed: tuple[float, float] | None = None,
+             start_speeds: dict[str, float] | None = None) -> Replay:
     """Replay ``scenario`` with ``params`` (default: the priors' means) for ``duration`` s (default:
     the scenario's) on ``backend`` (default: the scenario's ``plant_backend``); write the run folder ``out``.
-    ``speed`` (min, max m/s) sets the gait measures' window the run is scored with.
+    ``speed`` (min, max m/s) sets the gait measures' window the run is scored with, and
+    ``start_speeds`` coordinate speeds of the start in place of the state file's (``{"pelvis_tx": 1.9}``).
 
     Parameters the file lacks take their prior means: each is a warning (:attr:`Replay.warnings`)
     and ``summary.json`` lists them (``filled_from_priors``); with ``strict`` they are an error.
@@ -84,7 +86,7 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
     SpecError
         For any mistake in the scenario, its specs or the parameter file (nothing is written).
     """
-    loop = ClosedLoop(scenario, backend=backend, overrides=network_override(network, plant, speed),
+    loop = ClosedLoop(scenario, backend=backend, overrides=network_override(network, plant, speed, start_speeds),
                       backend_options=backend_options)
     scope = overlay_scope(scenario, network)
     warnings: list[Diagnostic] = []
@@ -123,6 +125,7 @@ def simulate(scenario: str | Path, out: str | Path, params: str | Path | None = 
             "scenario": str(scenario), "network": str(network) if network else None,
             "plant": str(plant) if plant else None, "parameter_changes": dict(values or {}),
             "speed_window": None if speed is None else [float(v) for v in speed],
+            **({"start_speeds": {k: float(v) for k, v in start_speeds.items()}} if start_speeds else {}),
             "params": None if params is None else str(params),
             "params_sha256": None if params is None else file_digest(params), "backend": loop.backend.name,
             "backend_options": dict(backend_options or {}), "backend_facts": loop.backend.facts(),

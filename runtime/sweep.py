@@ -80,13 +80,19 @@ def start_for(spec: SweepSpec, target: float, walked: dict[float, bool]) -> floa
     return min(inner, key=lambda t: abs(t - target)) if inner else None
 
 
+def start_speeds(spec: SweepSpec, target: float) -> dict[str, float] | None:
+    """The start's coordinate speeds for a target's optimization and replays (``start_speed:
+    target``: ``start_coordinate`` at the target), else ``None`` (the scenario's start)."""
+    return {spec.start_coordinate: float(target)} if spec.start_speed == "target" else None
+
+
 def window(spec: SweepSpec, target: float) -> list[float]:
     return [round(target - spec.window, 9), round(target + spec.window, 9)]
 
 
 def _frozen_names(spec: SweepSpec, scenario: str, base_par: Path) -> tuple[dict[str, set[str]], dict[str, float]]:
     """Each condition's frozen names (an empty selection is an error at its line) and the base
-    solution's values."""
+    solution's values; a ``start_coordinate`` the plant does not move is an error at its line."""
     from compiler.scone_par import apply, read_params
     from runtime.assembly import assemble
     from runtime.optimize import select_frozen
@@ -96,6 +102,12 @@ def _frozen_names(spec: SweepSpec, scenario: str, base_par: Path) -> tuple[dict[
     free = [p.name for p in table if not p.fixed]
     groups = {p.name: p.group for p in table}
     out, diags = {}, []
+    if spec.start_speed == "target":
+        movable = [n for n, c in asm.plant.coordinates.items() if not c.locked]
+        if spec.start_coordinate not in movable:
+            diags.append(Diagnostic("unknown-coordinate", f"start_coordinate {spec.start_coordinate!r} is not a free "
+                                    "coordinate of the scenario's plant", spec.where("start_coordinate"),
+                                    ", ".join(movable)))
     for i, c in enumerate(spec.conditions):
         names, empty = select_frozen(free, groups, c.freeze)
         diags += [Diagnostic("patch-selects-nothing", f"conditions[{i}].freeze {p!r} selects no free parameter",
@@ -156,10 +168,11 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
     replay_backend = spec.replay_backend or spec.backend
 
     def replay(params: Path, folder: Path, target: float, scen: str, backend: str | None,
-               duration: float | None) -> dict:
-        """The run of ``params`` on ``scen`` (made afresh unless the one in ``folder`` is of the same
-        parameters, newer than them, on the same scenario, backend, duration and window)."""
-        expect: dict = {"scenario": Path(scen), "speed_window": window(spec, target)}
+               duration: float | None, start: dict[str, float] | None) -> dict:
+        """The run of ``params`` on ``scen`` from ``start`` (coordinate speeds; ``None``: the
+        scenario's), made afresh unless the one in ``folder`` is of the same parameters, newer
+        than them, on the same scenario, backend, duration, window and start."""
+        expect: dict = {"scenario": Path(scen), "speed_window": window(spec, target), "start_speeds": start}
         if backend is not None:
             expect["backend"] = backend
         if duration is not None:
@@ -168,12 +181,13 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
         if s is not None:
             return s
         say(f"replaying {params} on {scen}")
-        return simulate(scen, folder, params, duration, backend, report=False, speed=window(spec, target)).summary
+        return simulate(scen, folder, params, duration, backend, report=False, speed=window(spec, target),
+                        start_speeds=start).summary
 
     out.mkdir(parents=True, exist_ok=True)
     base_replay = replay(base_par, out / "base" / "replay", spec.base_speed, replay_scenario, replay_backend,
-                         spec.replay_duration)
-    base_scored = replay(base_par, out / "base" / "scored", spec.base_speed, scenario, spec.backend, spec.duration)
+                         spec.replay_duration, None)
+    base_scored = replay(base_par, out / "base" / "scored", spec.base_speed, scenario, spec.backend, spec.duration, None)
     # written once the sweep has started: a mistake found before this leaves no folder to refuse
     atomic_write_text(manifest, json.dumps({"sweep": str(path), "spec": spec.model_dump()}, indent=2) + "\n")
     walked: dict[str, dict[float, bool]] = {n: {} for n in names}
@@ -182,7 +196,8 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
     def record(c: SweepCondition, t: float, folder: Path) -> None:
         """A finished optimization's row (its replay made if it is missing or stale)."""
         s = json.loads((folder / "summary.json").read_text())
-        r = replay(folder / "best.par", folder / "replay", t, replay_scenario, replay_backend, spec.replay_duration)
+        r = replay(folder / "best.par", folder / "replay", t, replay_scenario, replay_backend, spec.replay_duration,
+                   start_speeds(spec, t))
         start = json.loads((folder / "start.json").read_text())
         walked[c.name][t] = not r["fell"] and not r["failed"]
         solved[(c.name, t)] = {"optimization": s, "replay": r, "start": start["from"], "folder": folder}
@@ -215,7 +230,7 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
             settings = Settings(scenario=scenario, init=str(start_par), generations=spec.search.generations,
                                 popsize=spec.search.popsize, sigma=spec.search.sigma, seed=spec.search.seed,
                                 freeze=list(c.freeze), duration=spec.duration, backend=spec.backend,
-                                speed=window(spec, t))
+                                speed=window(spec, t), start_speeds=start_speeds(spec, t))
             opt = Optimization(settings, folder, resume=(folder / CHECKPOINT).exists())
             try:
                 say(f"{c.name} {target_name(t)} m/s (window {window(spec, t)}, from {start['from']}): generation "
@@ -275,7 +290,7 @@ def check_backends(spec: SweepSpec) -> None:
 #: what a sweep's finished runs depend on: a --resume with any of these changed is refused
 #: (more targets, more conditions, more generations, descriptions and the reference may change)
 SAME_ON_RESUME = ("scenario", "replay_scenario", "backend", "replay_backend", "base", "base_speed", "window",
-                  "duration", "replay_duration")
+                  "duration", "replay_duration", "start_speed", "start_coordinate")
 
 
 def check_same_sweep(spec: SweepSpec, before: dict, out: Path) -> None:

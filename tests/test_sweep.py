@@ -179,6 +179,9 @@ def test_correlations_find_what_varies_with_speed():
     (TINY.replace("  full: {speed", "  fast: {speed"), "reference.fast: no condition of that name"),
     (TINY.replace("[phase_oscillator.omega]", "[nope.*]"), "conditions[1].freeze 'nope.*' selects no free parameter"),
     (TINY + "window: -1\n", "window"),
+    (TINY + "start_speed: target\nstart_coordinate: lumbar_extension\n",
+     "start_coordinate 'lumbar_extension' is not a free coordinate"),
+    (TINY + "start_speed: fast\n", "start_speed"),
 ])
 def test_sweep_errors_are_located_with_exit_code_2(tmp_path, capsys, body, words):
     sweep, out = _sweep(tmp_path, body), tmp_path / "out"
@@ -203,7 +206,8 @@ def test_a_resume_with_another_window_or_freeze_is_refused(tmp_path, capsys):
     cases = ((head, TINY + "window: 0.1\n", "window differs from the sweep in"),
              (head.replace("base_speed: 1.1", "base_speed: 1.2"), TINY, "base_speed differs"),
              (head, TINY.replace("[phase_oscillator.omega]", "[phase_oscillator.*]"),
-              "conditions[1].freeze of 'fixed_freq' differs"))
+              "conditions[1].freeze of 'fixed_freq' differs"),
+             (head, TINY + "start_speed: target\n", "start_speed differs"))
     for text_head, body, words in cases:
         path = _sweep(tmp_path, body, head=text_head)
         other, _ = load_sweep(path)
@@ -284,3 +288,47 @@ def test_a_replay_is_reused_by_its_parameters_digest_not_their_file_time(tmp_pat
     earlier = later - 10**10
     os.utime(params, ns=(earlier, earlier))
     assert fresh_replay(folder, params) == summary
+
+
+def test_start_speeds_replace_the_state_files_and_are_checked(tmp_path):
+    """``initial_state.speeds`` (and the sweep's per-target start) set a coordinate's speed in place
+    of the state file's and leave every other value; the paper's speed-scaled state files are its
+    state file with ``pelvis_tx_u`` changed, so the start they give is this one."""
+    from runtime.assembly import START_SPEEDS, assemble
+    from runtime.initial_state import read_sto
+
+    plain, fast = assemble(SCENARIO), assemble(SCENARIO, {START_SPEEDS: {"pelvis_tx": 1.9}})
+    (_, u0), (_, u1) = plain.initial_state(), fast.initial_state()  # (the load's pelvis height depends on the speeds)
+    j = plain.coordinates.index("pelvis_tx")
+    assert u1[j] == 1.9 and u0[j] != 1.9 and np.array_equal(np.delete(u0, j), np.delete(u1, j))
+    assert fast.spec.initial_state.speeds == {"pelvis_tx": 1.9}
+    scaled = ROOT.parent / "shared" / "reference" / "dirusso2023" / "import" / "initializations" / \
+        "f0918_init_walk_20170205_050txu.sto"
+    if scaled.exists():  # the paper's 0.5 m/s start
+        q, u = read_sto(scaled, plain.plant)
+        qs, us = read_sto(plain.state_file, plain.plant)
+        us[j] = 0.5
+        assert np.array_equal(q, qs) and np.array_equal(u, us)
+    for bad, words in (({"knee_angle": 1.0}, "'knee_angle' is not a coordinate of the plant"),
+                       ({"lumbar_extension": 1.0}, "'lumbar_extension' is a locked coordinate")):
+        with pytest.raises(SpecError, match=words):
+            assemble(SCENARIO, {START_SPEEDS: bad})
+    own = tmp_path / "scenario.yaml"
+    own.write_text(f"netspec: 1\nkind: scenario\nextends: {SCENARIO}\nname: own\n"
+                   "initial_state:\n  file: " + str(plain.state_file) + "\n  speeds: {pelvis_tx: 2.5, knee: 1}\n")
+    with pytest.raises(SpecError) as err:
+        assemble(own)
+    assert "'knee' is not a coordinate" in str(err.value) and f"{own}:" in str(err.value)
+
+
+def test_a_sweep_can_start_each_target_at_its_speed(tmp_path):
+    body = TINY.replace("[1.0, 1.3, 0.8]", "[0.8]").replace("  - {name: fixed_freq, freeze: [phase_oscillator.omega]}\n", "")
+    out = tmp_path / "out"
+    assert main(["sweep", str(_sweep(tmp_path, body + "start_speed: target\n")), "--out", str(out),
+                 "--executor", "serial"]) == 0
+    s = json.loads((out / "full" / "0.80" / "summary.json").read_text())
+    assert s["settings"]["start_speeds"] == {"pelvis_tx": 0.8}
+    replay = json.loads((out / "full" / "0.80" / "replay" / "summary.json").read_text())
+    assert replay["start_speeds"] == {"pelvis_tx": 0.8} and replay["speed_window"] == [0.75, 0.85]
+    base = json.loads((out / "base" / "replay" / "summary.json").read_text())
+    assert "start_speeds" not in base  # the base solution as it was found
