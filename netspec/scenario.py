@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
@@ -293,6 +294,21 @@ def load_scenario(path: str | Path) -> tuple[ScenarioSpec, Path]:
         raise SpecError(_sorted(pydantic_diagnostics(exc, pos, ScenarioSpec, files[0]))) from None
     spec._positions, spec._source, spec._files = pos, str(path), tuple(files)
     return spec, top
+
+
+def check_initial_speeds(spec: ScenarioSpec, plant: PlantSpec) -> list[Diagnostic]:
+    """Every coordinate ``initial_state.speeds`` names is a free coordinate of the plant, its speed finite."""
+    free = [n for n, c in plant.coordinates.items() if not c.locked]
+    bad = []
+    for name, value in spec.initial_state.speeds.items():
+        where = spec.where("initial_state", "speeds", name)
+        if name not in plant.coordinates or plant.coordinates[name].locked:
+            what = "a locked coordinate" if name in plant.coordinates else "not a coordinate of the plant"
+            bad.append(Diagnostic("unknown-coordinate", f"initial_state.speeds: {name!r} is {what}", where,
+                                  ", ".join(free)))
+        elif not math.isfinite(value):
+            bad.append(Diagnostic("bad-value", f"initial_state.speeds.{name} is {value}", where, "a finite speed"))
+    return bad
 
 
 def check_perturbations(spec: ScenarioSpec, plant: PlantSpec) -> list[Diagnostic]:

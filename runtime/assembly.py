@@ -31,6 +31,7 @@ from netspec.priors import Prior
 from netspec.scenario import (
     ScenarioSpec,
     check_driven_muscles,
+    check_initial_speeds,
     check_perturbations,
     check_step_settings,
     load_scenario,
@@ -99,7 +100,7 @@ class Assembly:
         values = dict(zip(table.names, table.values(), strict=True))
         q, u = read_sto(self.state_file, self.plant)
         names = list(self.plant.coordinates)
-        for name, value in self.spec.initial_state.speeds.items():  # checked by check_initial_speeds
+        for name, value in self.spec.initial_state.speeds.items():  # netspec.scenario.check_initial_speeds
             u[names.index(name)] = value
         offsets = {k: v for k, v in values.items() if k.endswith(".offset") and k in self.table
                    and self.table[k].group == "scenario"}
@@ -171,25 +172,10 @@ def with_start_speeds(spec: ScenarioSpec, speeds: Mapping[str, float]) -> Scenar
     """``spec`` starting with these coordinate speeds in place of its state file's (added to
     ``initial_state.speeds``; e.g. ``{"pelvis_tx": 1.9}``, how a sweep starts each target at its
     speed as the paper's speed-scaled state files do). The names are checked against the plant
-    with the scenario's own (:func:`check_initial_speeds`)."""
+    with the scenario's own (:func:`netspec.scenario.check_initial_speeds`)."""
     init = spec.initial_state.model_dump()
     init["speeds"] = {**init.get("speeds", {}), **{str(k): float(v) for k, v in speeds.items()}}
     return spec.replace({"initial_state": init})
-
-
-def check_initial_speeds(spec: ScenarioSpec, plant: PlantSpec) -> list[Diagnostic]:
-    """Every coordinate ``initial_state.speeds`` names is a free coordinate of the plant, its speed finite."""
-    free = [n for n, c in plant.coordinates.items() if not c.locked]
-    bad = []
-    for name, value in spec.initial_state.speeds.items():
-        where = spec.where("initial_state", "speeds", name)
-        if name not in plant.coordinates or plant.coordinates[name].locked:
-            what = "a locked coordinate" if name in plant.coordinates else "not a coordinate of the plant"
-            bad.append(Diagnostic("unknown-coordinate", f"initial_state.speeds: {name!r} is {what}", where,
-                                  ", ".join(free)))
-        elif not math.isfinite(value):
-            bad.append(Diagnostic("bad-value", f"initial_state.speeds.{name} is {value}", where, "a finite speed"))
-    return bad
 
 
 def with_speed_window(spec: ScenarioSpec, window: Sequence[float], where: str = "--speed") -> ScenarioSpec:

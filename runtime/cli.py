@@ -142,14 +142,18 @@ def cmd_check(args: argparse.Namespace) -> int:
                 from runtime.initial_state import read_sto
 
                 read_sto(scenario_file(scenario, base, "initial_state", "file"), plant)
-                from netspec.scenario import check_perturbations, check_step_settings
+                from netspec.scenario import (
+                    check_initial_speeds,
+                    check_perturbations,
+                    check_step_settings,
+                )
                 from runtime.backends import PLANT_BACKENDS
                 from runtime.measures import check_measures
 
                 if scenario.plant_backend not in PLANT_BACKENDS:  # a located error listing the registered ones
                     PLANT_BACKENDS.get(scenario.plant_backend, scenario.where("plant_backend"), "plant_backend")
                 bad = (check_driven_muscles(scenario, plant, driven) + check_perturbations(scenario, plant)
-                       + check_step_settings(scenario)
+                       + check_step_settings(scenario) + check_initial_speeds(scenario, plant)
                        + check_measures(scenario.measures, plant, base, scenario.where))
                 if bad:
                     raise SpecError(bad)

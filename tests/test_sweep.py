@@ -319,6 +319,7 @@ def test_start_speeds_replace_the_state_files_and_are_checked(tmp_path):
     with pytest.raises(SpecError) as err:
         assemble(own)
     assert "'knee' is not a coordinate" in str(err.value) and f"{own}:" in str(err.value)
+    assert main(["check", str(own)]) == 2  # netspec check finds it too, before any run
 
 
 def test_a_sweep_can_start_each_target_at_its_speed(tmp_path):
