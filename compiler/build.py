@@ -15,6 +15,7 @@ a few us. The arrays are owned by the wrapper and must stay alive as long as it 
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
 import os
 import platform
@@ -40,7 +41,7 @@ from compiler.lower import LoweredNetwork
 #: (``-ffp-contract=off``: no fused multiply-add, which would change results in the last bit) and
 #: ``sqrt`` one instruction (``-fno-math-errno``: the code never reads ``errno``). No flag here
 #: reorders or approximates a floating-point operation, so every output is the bit of ``-O2``'s
-#: (``tests/test_lower.py``, ``python scripts/flags_ab.py``). A compiler that refuses them gets
+#: (``tests/test_compiled_backend.py``, ``python scripts/flags_ab.py``). A compiler that refuses them gets
 #: :data:`PORTABLE_FLAGS`, with a warning.
 DEFAULT_FLAGS = ("-O2", "-march=native", "-ffp-contract=off", "-fno-math-errno")
 #: what a build falls back to when the compiler refuses a flag of :data:`DEFAULT_FLAGS`
@@ -72,6 +73,7 @@ def _compiler_id(compiler: str) -> str:
         return "unknown"
 
 
+@functools.cache
 def processor_id() -> str:
     """The processor's model and instruction-set extensions (Linux: ``/proc/cpuinfo``'s first
     ``model name`` and ``flags``), else what ``platform`` says: a library built for the

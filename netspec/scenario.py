@@ -296,9 +296,14 @@ def load_scenario(path: str | Path) -> tuple[ScenarioSpec, Path]:
     return spec, top
 
 
+def free_coordinates(plant: PlantSpec) -> list[str]:
+    """The plant's coordinates that are not locked, in its order."""
+    return [n for n, c in plant.coordinates.items() if not c.locked]
+
+
 def check_initial_speeds(spec: ScenarioSpec, plant: PlantSpec) -> list[Diagnostic]:
     """Every coordinate ``initial_state.speeds`` names is a free coordinate of the plant, its speed finite."""
-    free = [n for n, c in plant.coordinates.items() if not c.locked]
+    free = free_coordinates(plant)
     bad = []
     for name, value in spec.initial_state.speeds.items():
         where = spec.where("initial_state", "speeds", name)

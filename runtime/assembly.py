@@ -34,6 +34,7 @@ from netspec.scenario import (
     check_initial_speeds,
     check_perturbations,
     check_step_settings,
+    free_coordinates,
     load_scenario,
     named_by,
     scenario_file,
@@ -134,7 +135,7 @@ def _parameter_table(spec: ScenarioSpec, plant: PlantSpec, circuit: Circuit) -> 
     rows = list(circuit.parameters)
     if init.offsets is not None:
         prior: Prior = init.offsets
-        free = [name for name, c in plant.coordinates.items() if not c.locked]
+        free = free_coordinates(plant)
         for name in free:
             if name not in init.exclude:
                 rows.append(Parameter(f"{name}.offset", "scenario", "state_offset", prior, prior.mean, prior.is_constant, (),

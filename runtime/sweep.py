@@ -52,6 +52,7 @@ import numpy as np
 
 from netspec.errors import Diagnostic, Location, SpecError
 from netspec.fileio import atomic_write_bytes, atomic_write_text
+from netspec.scenario import free_coordinates
 from netspec.study import SweepCondition, SweepSpec, load_sweep, target_name
 
 MANIFEST = "sweep.json"
@@ -103,7 +104,7 @@ def _frozen_names(spec: SweepSpec, scenario: str, base_par: Path) -> tuple[dict[
     groups = {p.name: p.group for p in table}
     out, diags = {}, []
     if spec.start_speed == "target":
-        movable = [n for n, c in asm.plant.coordinates.items() if not c.locked]
+        movable = free_coordinates(asm.plant)
         if spec.start_coordinate not in movable:
             diags.append(Diagnostic("unknown-coordinate", f"start_coordinate {spec.start_coordinate!r} is not a free "
                                     "coordinate of the scenario's plant", spec.where("start_coordinate"),
@@ -212,36 +213,34 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
             record(c, t, folder)
     for c, t in plan(spec):
         folder = out / c.name / target_name(t)
-        finished = _finished(folder, spec.search.generations)
-        if finished or tables_only or (only and c.name not in only):
+        if _finished(folder, spec.search.generations) or tables_only or (only and c.name not in only):
             continue  # a finished run is recorded above
-        if not finished:
-            start_file, start_par = folder / "start.json", folder / "start.par"
-            if not (start_file.exists() and start_par.exists()):  # else the start chosen at the first generation
-                at = start_for(spec, t, walked[c.name])
-                src = base_par if at is None else out / c.name / target_name(at) / "best.par"
-                _check_frozen(src, frozen[c.name], base_values)
-                # a copy: the solution it came from may be improved later (more generations) and
-                # the checkpoint's problem must stay the one it was started on
-                atomic_write_bytes(start_par, src.read_bytes())
-                atomic_write_text(start_file, json.dumps({"from": "base" if at is None else target_name(at),
-                                                          "params": os.path.relpath(src, folder)}, indent=2) + "\n")
-            start = json.loads(start_file.read_text())
-            settings = Settings(scenario=scenario, init=str(start_par), generations=spec.search.generations,
-                                popsize=spec.search.popsize, sigma=spec.search.sigma, seed=spec.search.seed,
-                                freeze=list(c.freeze), duration=spec.duration, backend=spec.backend,
-                                speed=window(spec, t), start_speeds=start_speeds(spec, t))
-            opt = Optimization(settings, folder, resume=(folder / CHECKPOINT).exists())
-            try:
-                say(f"{c.name} {target_name(t)} m/s (window {window(spec, t)}, from {start['from']}): generation "
-                    f"{opt.state['generation']} of {spec.search.generations}")
-                if opt.state["generation"] < spec.search.generations:
-                    opt.run(lambda line, c=c, t=t: say(f"{c.name} {target_name(t)}: {line}"), executor=executor,
-                            workers=workers)
-                else:
-                    opt.finish()
-            finally:
-                opt.close()
+        start_file, start_par = folder / "start.json", folder / "start.par"
+        if not (start_file.exists() and start_par.exists()):  # else the start chosen at the first generation
+            at = start_for(spec, t, walked[c.name])
+            src = base_par if at is None else out / c.name / target_name(at) / "best.par"
+            _check_frozen(src, frozen[c.name], base_values)
+            # a copy: the solution it came from may be improved later (more generations) and
+            # the checkpoint's problem must stay the one it was started on
+            atomic_write_bytes(start_par, src.read_bytes())
+            atomic_write_text(start_file, json.dumps({"from": "base" if at is None else target_name(at),
+                                                      "params": os.path.relpath(src, folder)}, indent=2) + "\n")
+        start = json.loads(start_file.read_text())
+        settings = Settings(scenario=scenario, init=str(start_par), generations=spec.search.generations,
+                            popsize=spec.search.popsize, sigma=spec.search.sigma, seed=spec.search.seed,
+                            freeze=list(c.freeze), duration=spec.duration, backend=spec.backend,
+                            speed=window(spec, t), start_speeds=start_speeds(spec, t))
+        opt = Optimization(settings, folder, resume=(folder / CHECKPOINT).exists())
+        try:
+            say(f"{c.name} {target_name(t)} m/s (window {window(spec, t)}, from {start['from']}): generation "
+                f"{opt.state['generation']} of {spec.search.generations}")
+            if opt.state["generation"] < spec.search.generations:
+                opt.run(lambda line, c=c, t=t: say(f"{c.name} {target_name(t)}: {line}"), executor=executor,
+                        workers=workers)
+            else:
+                opt.finish()
+        finally:
+            opt.close()
         record(c, t, folder)
         rows = write_tables(spec, out, solved, base_replay, base_scored, read_params)
     rows = write_tables(spec, out, solved, base_replay, base_scored, read_params)
