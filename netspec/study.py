@@ -160,6 +160,10 @@ class SweepSpec(Strict):
     start_coordinate: str = Field("pelvis_tx", description="the coordinate whose speed start_speed: target sets")
     replay_duration: float | None = Field(None, gt=0, description="s per table replay (default: the replay scenario's "
                                           "own, 10 s for the paper's)")
+    also_score: list[str] = Field(default_factory=list, description="more scenarios every candidate is run on (relative "
+                                  "to this file; the scenario's network and plant, e.g. without the pushes or with "
+                                  "another noise seed): the optimizations minimize the mean objective over the scenario "
+                                  "and these, so that a solution must walk in each")
     conditions: list[SweepCondition] = Field(min_length=1)
     search: Search = Field(default_factory=Search)
     reference: dict[str, Range] = Field(default_factory=dict, description="published ranges per condition name, shown "
@@ -193,6 +197,14 @@ def load_sweep(path: str | Path) -> tuple[SweepSpec, Path]:
         if value is not None and not (base / value).is_file():
             diags.append(Diagnostic("io-error", f"{key}: '{value}' does not exist (relative to the sweep's folder)",
                                     spec.where(key), "an existing file"))
+    for i, value in enumerate(spec.also_score):
+        if not (base / value).is_file():
+            diags.append(Diagnostic("io-error", f"also_score[{i}]: '{value}' does not exist (relative to the sweep's folder)",
+                                    spec.where("also_score", i), "an existing scenario file"))
+        elif (base / value).resolve() in {(base / spec.scenario).resolve(),
+                                          *((base / v).resolve() for v in spec.also_score[:i])}:
+            diags.append(Diagnostic("bad-value", f"also_score[{i}]: '{value}' is scored already",
+                                    spec.where("also_score", i), "other scenarios than `scenario`, each once"))
     seen: set[str] = set()
     for i, c in enumerate(spec.conditions):
         if c.name in seen:

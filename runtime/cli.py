@@ -405,7 +405,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     settings = Settings(scenario=args.scenario, init=args.init, generations=args.generations, popsize=args.popsize,
                         sigma=args.sigma, seed=args.seed, freeze=list(args.freeze or []), duration=args.duration,
                         init_std=args.init_std, network=args.network, plant=args.plant, backend=args.backend,
-                        replay_backend=args.replay_backend, speed=args.speed)
+                        replay_backend=args.replay_backend, speed=args.speed, also_score=tuple(args.also_score or ()))
     from runtime.assembly import overlay_scope
 
     opt = Optimization(settings, args.out, resume=args.resume)
@@ -617,6 +617,9 @@ def build_parser() -> argparse.ArgumentParser:
                    + "; default: the scenario's plant_backend)")
     p.add_argument("--replay-backend", metavar="BACKEND",
                    help="at the end, replay the best on this backend too and report both (e.g. pybullet after --backend compiled)")
+    p.add_argument("--also-score", action="append", metavar="SCENARIO",
+                   help="run every candidate on this scenario too (same network and plant: another seed, no pushes) "
+                   "and minimize the mean objective; repeatable")
     p.set_defaults(func=cmd_optimize)
 
     p = sub.add_parser("imitate", help="fit the network to a recorded run's excitations without the plant (eq. 12)")

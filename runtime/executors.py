@@ -41,11 +41,17 @@ class Problem:
     plant: str | None = None  # the scenario's plant swapped for this one (an absolute path: a plant overlay)
     speed: tuple[float, float] | None = None  # the gait measures' window (a target speed)
     start_speeds: tuple[tuple[str, float], ...] | None = None  # coordinate speeds of the start (name, value)
+    also_score: tuple[str, ...] = ()  # more scenarios (absolute paths) every candidate is run on: the objective is the mean
 
     @property
     def key(self) -> tuple:
-        return (self.scenario, self.network, self.plant, self.speed, self.start_speeds, self.backend, self.duration,
-                self.free, tuple(sorted(self.base.items())))
+        return (self.scenario, self.also_score, self.network, self.plant, self.speed, self.start_speeds, self.backend,
+                self.duration, self.free, tuple(sorted(self.base.items())))
+
+    @property
+    def scenarios(self) -> tuple[str, ...]:
+        """Every scenario a candidate is run on: the scenario, then ``also_score``."""
+        return (self.scenario, *self.also_score)
 
 
 @dataclass
@@ -60,15 +66,16 @@ class EvalResult:
     speed: float | None = None
 
 
-_LOOPS: dict[tuple, object] = {}  # per worker process: problem key -> (ClosedLoop, table)
+_LOOPS: dict[tuple, list] = {}  # per worker process: problem key -> [(ClosedLoop, table)], one per scenario
 _LENT: set[tuple] = set()  # keys of _LOOPS whose loop its owner closes (lent by :func:`lend`)
 _LOCK = threading.Lock()  # one evaluation at a time per process (a closed loop is not thread-safe)
 
 
 def _drop_loops() -> None:
-    for key, (loop, _) in _LOOPS.items():
+    for key, pairs in _LOOPS.items():
         if key not in _LENT:
-            loop.close()
+            for loop, _ in pairs:
+                loop.close()
     _LOOPS.clear()
     _LENT.clear()
 
@@ -77,25 +84,28 @@ def _table_for(loop: object, problem: Problem) -> object:
     return loop.table.with_values({k: v for k, v in problem.base.items() if not loop.table[k].fixed})
 
 
-def lend(problem: Problem, loop: object) -> None:
-    """Let evaluations of ``problem`` in this process use ``loop``, a closed loop its owner built
-    for the same problem (an :class:`~runtime.optimize.Optimization`'s), instead of building their
-    own: a serial search then sets up its plant and network once, not twice. The owner closes it."""
+def lend(problem: Problem, *loops: object) -> None:
+    """Let evaluations of ``problem`` in this process use ``loops``, closed loops its owner built
+    for the same problem (an :class:`~runtime.optimize.Optimization`'s: one per scenario of
+    :attr:`Problem.scenarios`, in order), instead of building their own: a serial search then
+    sets up its plants and networks once, not twice. The owner closes them."""
+    if len(loops) != len(problem.scenarios):
+        raise ValueError(f"{len(loops)} closed loops lent for {len(problem.scenarios)} scenarios")
     with _LOCK:
         _drop_loops()
-        _LOOPS[problem.key] = (loop, _table_for(loop, problem))
+        _LOOPS[problem.key] = [(loop, _table_for(loop, problem)) for loop in loops]
         _LENT.add(problem.key)
 
 
 def withdraw(loop: object) -> None:
-    """Stop lending ``loop`` (before its owner closes it)."""
+    """Stop lending ``loop`` and the loops lent with it (before their owner closes them)."""
     with _LOCK:
-        for key in [k for k, (v, _) in _LOOPS.items() if v is loop]:
+        for key in [k for k, pairs in _LOOPS.items() if any(v is loop for v, _ in pairs)]:
             del _LOOPS[key]
             _LENT.discard(key)
 
 
-def _loop_for(problem: Problem) -> tuple:
+def _loops_for(problem: Problem) -> list:
     from runtime.assembly import network_override
     from runtime.closed_loop import ClosedLoop
 
@@ -104,8 +114,16 @@ def _loop_for(problem: Problem) -> tuple:
         _drop_loops()  # one problem per worker at a time
         overrides = network_override(problem.network, problem.plant, problem.speed,
                                      dict(problem.start_speeds) if problem.start_speeds else None)
-        loop = ClosedLoop(problem.scenario, overrides=overrides or None, backend=problem.backend)
-        _LOOPS[key] = (loop, _table_for(loop, problem))
+        pairs = []
+        try:
+            for scenario in problem.scenarios:
+                loop = ClosedLoop(scenario, overrides=dict(overrides) or None, backend=problem.backend)
+                pairs.append((loop, _table_for(loop, problem)))
+        except Exception:
+            for loop, _ in pairs:
+                loop.close()
+            raise
+        _LOOPS[key] = pairs
     return _LOOPS[key]
 
 
@@ -115,18 +133,41 @@ def evaluate_one(problem: Problem, x: Sequence[float]) -> EvalResult:
         return _evaluate_one(problem, x)
 
 
+def _score_on(loop: object, table: object, problem: Problem, x: Sequence[float]) -> EvalResult:
+    """One candidate run and scored on one scenario's closed loop (its wall time left at 0)."""
+    run = loop.run(table.with_values(dict(zip(problem.free, map(float, x), strict=True))), problem.duration)
+    ev = loop.score(run, problem.duration)
+    objective = ev.objective if math.isfinite(ev.objective) else FAILED_OBJECTIVE
+    failed = run.failed if math.isfinite(ev.objective) else (run.failed or "non-finite objective")
+    simulated = float(run.time[-1] + loop.spec.dt) if len(run.time) else 0.0
+    speed = next((t.details.get("speed") for t in ev.terms if t.kind == "gait"), None)
+    return EvalResult(objective, run.fell, run.fall_time, failed, simulated, 0.0, {t.name: t.weighted for t in ev.terms},
+                      speed)
+
+
+def combined(results: list[EvalResult], names: list[str]) -> EvalResult:
+    """The result of one candidate run on several scenarios (``names``: theirs, in order): the
+    mean objective; a fall if it fell in any (at the earliest fall), the first failure; the
+    first scenario's terms and speed, with each scenario's objective as a term ``objective
+    (NAME)``; the simulated seconds summed."""
+    if len(results) == 1:
+        return results[0]
+    first = results[0]
+    falls = [r.fall_time for r in results if r.fell and r.fall_time is not None]
+    terms = {**first.terms, **{f"objective ({n})": r.objective for n, r in zip(names, results, strict=True)}}
+    return EvalResult(float(np.mean([r.objective for r in results])), any(r.fell for r in results),
+                      min(falls) if falls else None, next((r.failed for r in results if r.failed), None),
+                      sum(r.simulated for r in results), 0.0, terms, first.speed)
+
+
 def _evaluate_one(problem: Problem, x: Sequence[float]) -> EvalResult:
     t0 = time.perf_counter()
     try:
-        loop, table = _loop_for(problem)
-        run = loop.run(table.with_values(dict(zip(problem.free, map(float, x), strict=True))), problem.duration)
-        ev = loop.score(run, problem.duration)
-        objective = ev.objective if math.isfinite(ev.objective) else FAILED_OBJECTIVE
-        failed = run.failed if math.isfinite(ev.objective) else (run.failed or "non-finite objective")
-        simulated = float(run.time[-1] + loop.spec.dt) if len(run.time) else 0.0
-        speed = next((t.details.get("speed") for t in ev.terms if t.kind == "gait"), None)
-        return EvalResult(objective, run.fell, run.fall_time, failed, simulated, time.perf_counter() - t0,
-                          {t.name: t.weighted for t in ev.terms}, speed)
+        pairs = _loops_for(problem)
+        result = combined([_score_on(loop, table, problem, x) for loop, table in pairs],
+                          [loop.spec.name for loop, _ in pairs])
+        result.wall_time = time.perf_counter() - t0
+        return result
     except Exception as exc:  # an evaluation must not take the optimization down
         last = traceback.extract_tb(exc.__traceback__)[-1]
         return EvalResult(FAILED_OBJECTIVE, failed=f"{type(exc).__name__} at {os.path.basename(last.filename)}:{last.lineno}: {exc}",

@@ -59,13 +59,20 @@ class Settings:
     replay_backend: str | None = None  # the best replayed on this backend too at the end, reported beside
     speed: list[float] | None = None  # the gait measures' window [min, max] m/s (a target speed; default: the scenario's)
     start_speeds: dict[str, float] | None = None  # coordinate speeds of the start (default: the scenario's)
-
+    # more scenarios every candidate runs on (the objective: the mean); a class-level default, so
+    # that a checkpoint pickled before the field existed resumes
+    also_score: tuple[str, ...] = ()
 
     def shape(self) -> dict:
-        """The settings a resumed run must share. The scenario and --init paths are not among
-        them (a path may be spelled differently from another folder or clone): what they hold is
-        checked instead, through the problem's identity (file hashes, base values)."""
-        return {k: v for k, v in asdict(self).items() if k not in ("generations", "scenario", "init", "replay_backend")}
+        """The settings a resumed run must share. The scenario, --init and --also-score paths are
+        not among them (a path may be spelled differently from another folder or clone): what
+        they hold is checked instead, through the problem's identity (file hashes, base values),
+        and of ``also_score`` its files' names."""
+        out = {k: v for k, v in asdict(self).items()
+               if k not in ("generations", "scenario", "init", "replay_backend", "also_score")}
+        if self.also_score:  # (absent without: a checkpoint from before the option resumes)
+            out["also_score"] = [Path(p).name for p in self.also_score]
+        return out
 
 
 def reason_of(failed: str) -> str:
@@ -128,8 +135,10 @@ class Optimization:
         self.problem = Problem(str(Path(settings.scenario).resolve()), dict(zip(table.names, map(float, table.values()), strict=True)),
                                tuple(self.free), settings.duration, variant.get("network"), settings.backend,
                                variant.get("plant"), None if settings.speed is None else tuple(settings.speed),
-                               tuple(sorted(settings.start_speeds.items())) if settings.start_speeds else None)
-        lend(self.problem, self.loop)  # a serial search evaluates on this loop (workers build their own)
+                               tuple(sorted(settings.start_speeds.items())) if settings.start_speeds else None,
+                               tuple(str(Path(p).resolve()) for p in settings.also_score))
+        self.also = self._also_loops(settings, variant)
+        lend(self.problem, self.loop, *self.also)  # a serial search evaluates on these loops (workers build their own)
         if resume:
             try:
                 with open(ck, "rb") as fh:
@@ -139,7 +148,7 @@ class Optimization:
                                             Location(str(ck)), "a checkpoint.pkl written by this version of netspec")]) from None
             old = self.state["settings"].shape()
             new = settings.shape()
-            diff = {k: (old[k], new[k]) for k in old if old[k] != new[k]}
+            diff = {k: (old.get(k), new.get(k)) for k in {**old, **new} if old.get(k) != new.get(k)}
             if diff:
                 raise SpecError([Diagnostic("bad-value", "the checkpoint was made with other settings: "
                                             + ", ".join(f"{k} {a!r} (now {b!r})" for k, (a, b) in diff.items()),
@@ -164,6 +173,45 @@ class Optimization:
         self.settings: Settings = self.state["settings"]
 
     # ---------------------------------------------------------------- set-up
+    def _also_loops(self, settings: Settings, variant: dict) -> list:
+        """The closed loops of ``settings.also_score``, with the scenario's overrides (network,
+        plant, window, start). Each must have the scenario's parameters (a candidate sets the
+        same names in all); one that does not is refused, as is a scenario listed twice."""
+        from runtime.closed_loop import ClosedLoop
+
+        loops, diags = [], []
+        names = set(self.loop.table.names)
+        seen = {Path(settings.scenario).resolve()}
+        try:
+            for path in settings.also_score:
+                where = Location("<command line>")
+                if Path(path).resolve() in seen:
+                    diags.append(Diagnostic("bad-value", f"--also-score {path}: this scenario is scored already", where,
+                                            "other scenarios than the optimized one, each once"))
+                    continue
+                seen.add(Path(path).resolve())
+                loop = ClosedLoop(path, overrides=dict(variant) or None, backend=settings.backend)
+                loops.append(loop)
+                other = set(loop.table.names)
+                if other != names:
+                    odd = sorted(other ^ names)
+                    diags.append(Diagnostic("bad-value", f"--also-score {path} has other parameters than {settings.scenario} "
+                                            f"({len(odd)} differ: {', '.join(odd[:5])}{', ...' if len(odd) > 5 else ''})",
+                                            where, "scenarios of the same network and plant (e.g. another seed, "
+                                            "or without the pushes), so that a candidate means the same in each"))
+                elif self.free and any(loop.table[n].fixed for n in self.free):
+                    diags.append(Diagnostic("bad-value", f"--also-score {path} fixes parameters {settings.scenario} frees",
+                                            where, "scenarios of the same network and plant"))
+        except Exception:
+            for loop in loops:
+                loop.close()
+            raise
+        if diags:
+            for loop in loops:
+                loop.close()
+            raise SpecError(diags)
+        return loops
+
     def _fresh(self, settings: Settings, init_std: dict[str, float]) -> dict:
         import cma
 
@@ -196,10 +244,11 @@ class Optimization:
         import hashlib
 
         files = {}
-        base = self.loop.base
-        paths = [*self.loop.spec.files, base / self.loop.spec.plant, base / self.loop.spec.network,
-                 base / self.loop.spec.initial_state.file]
-        paths += [base / m.file for m in self.loop.spec.measures if getattr(m, "file", None)]  # mimic references
+        paths = []
+        for loop in (self.loop, *self.also):
+            base = loop.base
+            paths += [*loop.spec.files, base / loop.spec.plant, base / loop.spec.network, base / loop.spec.initial_state.file]
+            paths += [base / m.file for m in loop.spec.measures if getattr(m, "file", None)]  # mimic references
         for rel in paths:
             path = Path(rel)
             files[path.name] = hashlib.sha256(path.read_bytes()).hexdigest()[:16]
@@ -325,6 +374,7 @@ class Optimization:
             "evaluations_per_second": ev / gen_time if gen_time > 0 else None,
             "optimizer_overhead": overhead, "sigma": float(st["es"].sigma), "cma_version": cma.__version__,
             "backend": self.loop.backend.name, "final": st.get("final"), "replay": st.get("replay"),
+            **({"final_also": st.get("final_also")} if self.also else {}),
         }
 
     def finish(self) -> None:
@@ -334,6 +384,8 @@ class Optimization:
         if self.state["best"] is None:
             return
         self.state["final"] = self._replay(self.loop)
+        if self.also:  # the best on each --also-score scenario, on the search's backend
+            self.state["final_also"] = {loop.spec.name: self._replay(loop) for loop in self.also}
         if self.settings.replay_backend is not None:
             from runtime.assembly import network_override
             from runtime.closed_loop import ClosedLoop
@@ -362,7 +414,8 @@ class Optimization:
 
     def close(self) -> None:
         withdraw(self.loop)
-        self.loop.close()
+        for loop in (self.loop, *self.also):
+            loop.close()
 
 
 def plot_history(hist: list[dict], popsize: int, path: Path) -> None:

@@ -15,7 +15,9 @@ The output folder holds, per condition and target, ``CONDITION/TARGET/``: the op
 that was) and ``replay/summary.json``, the best replayed afresh on ``replay_scenario`` for its own
 duration (or ``replay_duration``): the table's figures. A replay is made again when its
 parameters are newer or its scenario, backend, duration or window is not the spec's. ``base/replay`` and ``base/scored`` are the base solution's replay and its score on the
-optimized scenario. After every finished optimization the tables are rewritten:
+optimized scenario (with ``also_score``, every candidate is also run on those scenarios and the
+objective is the mean: ``base/scored_NAME`` are the base's runs on them, and its objective in the
+tables is that mean too). After every finished optimization the tables are rewritten:
 
 - ``table2.csv``: ``condition,target_speed,achieved_speed,walks,step_length,step_duration,objective``
   (the base solution is a row of every condition, at ``base_speed``); ``table2.json`` the same
@@ -32,8 +34,8 @@ optimized scenario. After every finished optimization the tables are rewritten:
 A finished optimization is not run again and an unfinished one resumes from its checkpoint, so a
 sweep is continued in pieces with ``--resume`` (and given more generations by raising
 ``search.generations``, more targets or more conditions); a ``--resume`` whose spec would give
-the finished runs another meaning (another scenario, base, window, duration, backend, search, or
-a condition of the same name freezing other parameters) is refused (:func:`check_same_sweep`),
+the finished runs another meaning (another scenario, base, window, duration, backend, search,
+``also_score``, or a condition of the same name freezing other parameters) is refused (:func:`check_same_sweep`),
 and without it a folder that holds a sweep already is refused.
 """
 
@@ -91,9 +93,11 @@ def window(spec: SweepSpec, target: float) -> list[float]:
     return [round(target - spec.window, 9), round(target + spec.window, 9)]
 
 
-def _frozen_names(spec: SweepSpec, scenario: str, base_par: Path) -> tuple[dict[str, set[str]], dict[str, float]]:
+def _frozen_names(spec: SweepSpec, scenario: str, base_par: Path,
+                  also_score: tuple[str, ...] = ()) -> tuple[dict[str, set[str]], dict[str, float]]:
     """Each condition's frozen names (an empty selection is an error at its line) and the base
-    solution's values; a ``start_coordinate`` the plant does not move is an error at its line."""
+    solution's values; a ``start_coordinate`` the plant does not move, or an ``also_score``
+    scenario whose parameters are not the scenario's, is an error at its line."""
     from compiler.scone_par import apply, read_params
     from runtime.assembly import assemble
     from runtime.optimize import select_frozen
@@ -103,6 +107,12 @@ def _frozen_names(spec: SweepSpec, scenario: str, base_par: Path) -> tuple[dict[
     free = [p.name for p in table if not p.fixed]
     groups = {p.name: p.group for p in table}
     out, diags = {}, []
+    for i, other in enumerate(also_score):
+        theirs = assemble(other).table
+        if set(theirs.names) != set(table.names) or any(theirs[n].fixed for n in free):
+            diags.append(Diagnostic("bad-value", f"also_score[{i}] {spec.also_score[i]!r} has other (or other free) "
+                                    "parameters than the scenario", spec.where("also_score", i),
+                                    "a scenario of the same network and plant (e.g. another seed, or without the pushes)"))
     if spec.start_speed == "target":
         movable = free_coordinates(asm.plant)
         if spec.start_coordinate not in movable:
@@ -163,8 +173,9 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
     if manifest.exists():
         check_same_sweep(spec, json.loads(manifest.read_text()).get("spec") or {}, out)
     scenario, replay_scenario = rel(spec.scenario), rel(spec.replay_scenario or spec.scenario)
+    also_score = tuple(rel(a) for a in spec.also_score)
     base_par = Path(rel(spec.base))
-    frozen, base_values = _frozen_names(spec, scenario, base_par)
+    frozen, base_values = _frozen_names(spec, scenario, base_par, also_score)
     say = display or (lambda _line: None)
     replay_backend = spec.replay_backend or spec.backend
 
@@ -189,6 +200,13 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
     base_replay = replay(base_par, out / "base" / "replay", spec.base_speed, replay_scenario, replay_backend,
                          spec.replay_duration, None)
     base_scored = replay(base_par, out / "base" / "scored", spec.base_speed, scenario, spec.backend, spec.duration, None)
+    if also_score:  # the base scored as its optimizations are: the mean over the scenarios, a fall in any
+        scored = [base_scored] + [replay(base_par, out / "base" / f"scored_{Path(a).stem}", spec.base_speed, a,
+                                         spec.backend, spec.duration, None) for a in also_score]
+        objectives = [(s.get("measures") or {}).get("objective") for s in scored]
+        base_scored = {**base_scored, "fell": any(s["fell"] for s in scored),
+                       "measures": {**(base_scored.get("measures") or {}),
+                                    "objective": None if None in objectives else float(np.mean(objectives))}}
     # written once the sweep has started: a mistake found before this leaves no folder to refuse
     atomic_write_text(manifest, json.dumps({"sweep": str(path), "spec": spec.model_dump()}, indent=2) + "\n")
     walked: dict[str, dict[float, bool]] = {n: {} for n in names}
@@ -229,7 +247,7 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
         settings = Settings(scenario=scenario, init=str(start_par), generations=spec.search.generations,
                             popsize=spec.search.popsize, sigma=spec.search.sigma, seed=spec.search.seed,
                             freeze=list(c.freeze), duration=spec.duration, backend=spec.backend,
-                            speed=window(spec, t), start_speeds=start_speeds(spec, t))
+                            speed=window(spec, t), start_speeds=start_speeds(spec, t), also_score=also_score)
         opt = Optimization(settings, folder, resume=(folder / CHECKPOINT).exists())
         try:
             say(f"{c.name} {target_name(t)} m/s (window {window(spec, t)}, from {start['from']}): generation "
@@ -289,7 +307,7 @@ def check_backends(spec: SweepSpec) -> None:
 #: what a sweep's finished runs depend on: a --resume with any of these changed is refused
 #: (more targets, more conditions, more generations, descriptions and the reference may change)
 SAME_ON_RESUME = ("scenario", "replay_scenario", "backend", "replay_backend", "base", "base_speed", "window",
-                  "duration", "replay_duration", "start_speed", "start_coordinate")
+                  "duration", "replay_duration", "start_speed", "start_coordinate", "also_score")
 
 
 def check_same_sweep(spec: SweepSpec, before: dict, out: Path) -> None:
