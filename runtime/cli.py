@@ -44,6 +44,29 @@ def _number(kind: type, least: float | None = None, above: float | None = None) 
     parse.__name__ = kind.__name__  # argparse names the type in its messages
     return parse
 
+def _coordinate_speed(text: str) -> tuple[str, float]:
+    """An argparse ``type`` for ``COORDINATE=SPEED`` (a finite number): a start speed."""
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip():
+        raise argparse.ArgumentTypeError(f"{text!r} is not COORDINATE=SPEED (e.g. pelvis_tx=0.5)")
+    return name.strip(), _number(float)(value)
+
+
+_coordinate_speed.__name__ = "COORDINATE=SPEED"
+
+
+def _start_speeds(pairs: Sequence[tuple[str, float]] | None) -> dict[str, float] | None:
+    """``--start-speed`` pairs as a mapping (a coordinate given twice is a located error)."""
+    if not pairs:
+        return None
+    names = [n for n, _ in pairs]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise SpecError([Diagnostic("bad-value", f"--start-speed {n} is given twice", Location("<command line>"),
+                                    "each coordinate once") for n in twice])
+    return dict(pairs)
+
+
 def _print_diags(diags: Sequence[Diagnostic], stream: object = None) -> None:
     out = stream or sys.stderr
     for d in diags:
@@ -371,7 +394,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
                                  ("stepping", args.stepping)) if v is not None}
     rp = simulate(args.scenario, args.out, args.params, args.duration, args.backend, not args.no_report,
                   progress if show else None, strict=args.strict, network=args.network, backend_options=options,
-                  plant=args.plant, speed=args.speed)
+                  plant=args.plant, speed=args.speed, start_speeds=_start_speeds(args.start_speed))
     if show:
         print("\r" + " " * 60 + "\r", end="", file=sys.stderr)
     _print_diags(rp.warnings)
@@ -405,7 +428,8 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     settings = Settings(scenario=args.scenario, init=args.init, generations=args.generations, popsize=args.popsize,
                         sigma=args.sigma, seed=args.seed, freeze=list(args.freeze or []), duration=args.duration,
                         init_std=args.init_std, network=args.network, plant=args.plant, backend=args.backend,
-                        replay_backend=args.replay_backend, speed=args.speed, also_score=tuple(args.also_score or ()))
+                        replay_backend=args.replay_backend, speed=args.speed, also_score=tuple(args.also_score or ()),
+                        start_speeds=_start_speeds(args.start_speed))
     from runtime.assembly import overlay_scope
 
     opt = Optimization(settings, args.out, resume=args.resume)
@@ -551,6 +575,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--speed", type=_number(float, least=0), nargs=2, metavar=("MIN", "MAX"),
                    help="score the run with the gait measures' window set to MIN-MAX m/s (a target speed; the window binds: "
                    "their threshold is set to 0)")
+    p.add_argument("--start-speed", type=_coordinate_speed, action="append", metavar="COORDINATE=SPEED",
+                   help="start with this coordinate's speed in place of the state file's (initial_state.speeds, e.g. "
+                   "pelvis_tx=0.5, as a sweep's start_speed: target starts); repeatable")
     p.add_argument("--integrator", choices=OPENSIM_INTEGRATORS,
                    help="the OpenSim referee's integrator (--backend opensim; default SemiExplicitEuler2, the paper's)")
     p.add_argument("--accuracy", type=_number(float, above=0),
@@ -617,6 +644,9 @@ def build_parser() -> argparse.ArgumentParser:
                    + "; default: the scenario's plant_backend)")
     p.add_argument("--replay-backend", metavar="BACKEND",
                    help="at the end, replay the best on this backend too and report both (e.g. pybullet after --backend compiled)")
+    p.add_argument("--start-speed", type=_coordinate_speed, action="append", metavar="COORDINATE=SPEED",
+                   help="start every evaluation with this coordinate's speed in place of the state file's (e.g. "
+                   "pelvis_tx=0.5); repeatable")
     p.add_argument("--also-score", action="append", metavar="SCENARIO",
                    help="run every candidate on this scenario too (same network and plant: another seed, no pushes) "
                    "and minimize the mean objective; repeatable")

@@ -333,3 +333,31 @@ def test_a_sweep_can_start_each_target_at_its_speed(tmp_path):
     assert replay["start_speeds"] == {"pelvis_tx": 0.8} and replay["speed_window"] == [0.75, 0.85]
     base = json.loads((out / "base" / "replay" / "summary.json").read_text())
     assert "start_speeds" not in base  # the base solution as it was found
+
+
+def test_simulate_and_optimize_take_start_speeds_on_the_command_line(tmp_path, capsys):
+    """``--start-speed COORDINATE=SPEED`` replays a ``start_speed: target`` row by hand: the run
+    starts at that speed and records it; a malformed pair, an unknown coordinate or one given
+    twice exit 2 before anything is written."""
+    out = tmp_path / "run"
+    assert main(["simulate", str(SCENARIO), "--out", str(out), "--duration", "0.05", "--no-report",
+                 "--backend", "compiled", "--start-speed", "pelvis_tx=0.8"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["start_speeds"] == {"pelvis_tx": 0.8}
+    run = np.load(out / "trajectories.npz")
+    assert run["qdot"][0][list(run["coordinates"]).index("pelvis_tx")] == pytest.approx(0.8, abs=0.1)
+    for bad, words in ((["pelvis_tx"], "is not COORDINATE=SPEED"), (["pelvis_tx=fast"], "'fast' is not a number"),
+                       (["knee=1"], "'knee' is not a coordinate"),
+                       (["pelvis_tx=1", "pelvis_tx=2"], "--start-speed pelvis_tx is given twice")):
+        other = tmp_path / "bad"
+        flags = [f for b in bad for f in ("--start-speed", b)]
+        assert main(["simulate", str(SCENARIO), "--out", str(other), "--duration", "0.05", "--no-report", *flags]) == 2
+        err = capsys.readouterr().err
+        assert words in err and "Traceback" not in err, err
+        assert not other.exists()
+    opt = tmp_path / "opt"
+    assert main(["optimize", str(SCENARIO), "--out", str(opt), "--generations", "1", "--popsize", "2", "--duration",
+                 "0.05", "--executor", "serial", "--backend", "compiled", "--init", str(BEST),
+                 "--start-speed", "pelvis_tx=0.8"]) == 0
+    assert json.loads((opt / "summary.json").read_text())["settings"]["start_speeds"] == {"pelvis_tx": 0.8}
+
