@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Literal
@@ -303,16 +303,23 @@ def free_coordinates(plant: PlantSpec) -> list[str]:
 
 def check_initial_speeds(spec: ScenarioSpec, plant: PlantSpec) -> list[Diagnostic]:
     """Every coordinate ``initial_state.speeds`` names is a free coordinate of the plant, its speed finite."""
+    return check_speeds(spec.initial_state.speeds, plant, lambda name: spec.where("initial_state", "speeds", name),
+                        "initial_state.speeds")
+
+
+def check_speeds(speeds: Mapping[str, float], plant: PlantSpec, where: Callable[[str], Location],
+                 what: str) -> list[Diagnostic]:
+    """Every coordinate of ``speeds`` (named ``what`` in the messages, each located by ``where``)
+    is a free coordinate of the plant, its speed finite: a scenario's ``initial_state.speeds``, or
+    start speeds a run is given (``--start-speed``)."""
     free = free_coordinates(plant)
     bad = []
-    for name, value in spec.initial_state.speeds.items():
-        where = spec.where("initial_state", "speeds", name)
+    for name, value in speeds.items():
         if name not in plant.coordinates or plant.coordinates[name].locked:
-            what = "a locked coordinate" if name in plant.coordinates else "not a coordinate of the plant"
-            bad.append(Diagnostic("unknown-coordinate", f"initial_state.speeds: {name!r} is {what}", where,
-                                  ", ".join(free)))
+            kind = "a locked coordinate" if name in plant.coordinates else "not a coordinate of the plant"
+            bad.append(Diagnostic("unknown-coordinate", f"{what}: {name!r} is {kind}", where(name), ", ".join(free)))
         elif not math.isfinite(value):
-            bad.append(Diagnostic("bad-value", f"initial_state.speeds.{name} is {value}", where, "a finite speed"))
+            bad.append(Diagnostic("bad-value", f"{what}.{name} is {value}", where(name), "a finite speed"))
     return bad
 
 

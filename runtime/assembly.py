@@ -33,6 +33,7 @@ from netspec.scenario import (
     check_driven_muscles,
     check_initial_speeds,
     check_perturbations,
+    check_speeds,
     check_step_settings,
     free_coordinates,
     load_scenario,
@@ -172,8 +173,9 @@ def network_override(network: str | Path | None, plant: str | Path | None = None
 def with_start_speeds(spec: ScenarioSpec, speeds: Mapping[str, float]) -> ScenarioSpec:
     """``spec`` starting with these coordinate speeds in place of its state file's (added to
     ``initial_state.speeds``; e.g. ``{"pelvis_tx": 1.9}``, how a sweep starts each target at its
-    speed as the paper's speed-scaled state files do). The names are checked against the plant
-    with the scenario's own (:func:`netspec.scenario.check_initial_speeds`)."""
+    speed as the paper's speed-scaled state files do). :func:`assemble` checks the names given
+    to a run against the plant first, located at the command line, then the scenario's own
+    (:func:`netspec.scenario.check_speeds`)."""
     init = spec.initial_state.model_dump()
     init["speeds"] = {**init.get("speeds", {}), **{str(k): float(v) for k, v in speeds.items()}}
     return spec.replace({"initial_state": init})
@@ -263,10 +265,13 @@ def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None
         spec = spec.replace(overrides)
     if window is not None:
         spec = with_speed_window(spec, window)
-    if start_speeds:
-        spec = with_start_speeds(spec, start_speeds)
     with named_by(spec, "plant"):
         plant = load_plant(scenario_file(spec, base, "plant"))
+    if start_speeds:  # given to the run (--start-speed, a sweep's start), not written in the scenario
+        given = check_speeds(start_speeds, plant, lambda _name: Location("<command line>"), "start speed")
+        if given:
+            raise SpecError(given)
+        spec = with_start_speeds(spec, start_speeds)
     bad = check_perturbations(spec, plant) + check_step_settings(spec) + check_initial_speeds(spec, plant)
     if bad:
         raise SpecError(bad)

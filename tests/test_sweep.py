@@ -347,7 +347,7 @@ def test_simulate_and_optimize_take_start_speeds_on_the_command_line(tmp_path, c
     run = np.load(out / "trajectories.npz")
     assert run["qdot"][0][list(run["coordinates"]).index("pelvis_tx")] == pytest.approx(0.8, abs=0.1)
     for bad, words in ((["pelvis_tx"], "is not COORDINATE=SPEED"), (["pelvis_tx=fast"], "'fast' is not a number"),
-                       (["knee=1"], "'knee' is not a coordinate"),
+                       (["knee=1"], "<command line>: error[unknown-coordinate]: start speed: 'knee' is not a coordinate"),
                        (["pelvis_tx=1", "pelvis_tx=2"], "--start-speed pelvis_tx is given twice")):
         other = tmp_path / "bad"
         flags = [f for b in bad for f in ("--start-speed", b)]
