@@ -81,6 +81,14 @@ def reason_of(failed: str) -> str:
     return re.sub(r"-?\d+(\.\d+)?(e-?\d+)?", "#", failed)
 
 
+def parameter_mismatch(table: object, theirs: object, free: list[str]) -> tuple[list[str], list[str]]:
+    """How another scenario's parameter table ``theirs`` differs from ``table`` for scoring the
+    same candidates on both: the names only one of them has, and the names of ``free`` (the
+    search's) that ``theirs`` fixes. Both empty: a candidate means the same in each."""
+    names, other = set(table.names), set(theirs.names)
+    return sorted(names ^ other), [n for n in free if n in other and theirs[n].fixed]
+
+
 def select_frozen(names: list[str], groups: dict[str, str], patterns: list[str]) -> tuple[set[str], list[str]]:
     """The names matched by ``patterns`` (globs; ``@group`` selects a parameter group), and the
     patterns that matched nothing."""
@@ -180,7 +188,6 @@ class Optimization:
         from runtime.closed_loop import ClosedLoop
 
         loops, diags = [], []
-        names = set(self.loop.table.names)
         seen = {Path(settings.scenario).resolve()}
         try:
             for path in settings.also_score:
@@ -192,14 +199,13 @@ class Optimization:
                 seen.add(Path(path).resolve())
                 loop = ClosedLoop(path, overrides=dict(variant) or None, backend=settings.backend)
                 loops.append(loop)
-                other = set(loop.table.names)
-                if other != names:
-                    odd = sorted(other ^ names)
+                odd, fixed = parameter_mismatch(self.loop.table, loop.table, self.free)
+                if odd:
                     diags.append(Diagnostic("bad-value", f"--also-score {path} has other parameters than {settings.scenario} "
                                             f"({len(odd)} differ: {', '.join(odd[:5])}{', ...' if len(odd) > 5 else ''})",
                                             where, "scenarios of the same network and plant (e.g. another seed, "
                                             "or without the pushes), so that a candidate means the same in each"))
-                elif self.free and any(loop.table[n].fixed for n in self.free):
+                elif fixed:
                     diags.append(Diagnostic("bad-value", f"--also-score {path} fixes parameters {settings.scenario} frees",
                                             where, "scenarios of the same network and plant"))
         except Exception:

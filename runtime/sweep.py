@@ -100,7 +100,7 @@ def _frozen_names(spec: SweepSpec, scenario: str, base_par: Path,
     scenario whose parameters are not the scenario's, is an error at its line."""
     from compiler.scone_par import apply, read_params
     from runtime.assembly import assemble
-    from runtime.optimize import select_frozen
+    from runtime.optimize import parameter_mismatch, select_frozen
 
     asm = assemble(scenario)
     table = apply(asm.table, read_params(base_par), strict=True, removed=asm.circuit.removed)
@@ -108,8 +108,7 @@ def _frozen_names(spec: SweepSpec, scenario: str, base_par: Path,
     groups = {p.name: p.group for p in table}
     out, diags = {}, []
     for i, other in enumerate(also_score):
-        theirs = assemble(other).table
-        if set(theirs.names) != set(table.names) or any(theirs[n].fixed for n in free):
+        if any(parameter_mismatch(table, assemble(other).table, free)):
             diags.append(Diagnostic("bad-value", f"also_score[{i}] {spec.also_score[i]!r} has other (or other free) "
                                     "parameters than the scenario", spec.where("also_score", i),
                                     "a scenario of the same network and plant (e.g. another seed, or without the pushes)"))
