@@ -2,12 +2,14 @@
 # the main sweep's 1.61 to 1.72 m/s with 2,000 evaluations (about 0.1 m/s per 4,000 across its
 # two targets). Full control at 2.0 m/s again from that solution, 7,000 more evaluations (350
 # generations of 20), the main sweep's scenario, window, replays and search otherwise
-# (docs/speed_modulation.md, "The start and the budget at the ends").
+# (docs/speed_modulation.md, "The start and the budget at the ends"). Its best came in its last
+# generation, so on 2026-12-21 it was resumed to 800 generations (9,000 more evaluations, 16,000
+# in all); the generations are the one search setting a --resume may change.
 #   netspec sweep specs/studies/speed_modulation_fast_long.yaml --out results/speed_modulation_fast_long [--resume]
 netspec: 1
 kind: sweep
 name: speed_modulation_fast_long
-description: full control at 2.0 m/s on the paper's plant, 7,000 more evaluations from the fast-budget 2.0 m/s solution
+description: full control at 2.0 m/s on the paper's plant, 16,000 more evaluations from the fast-budget 2.0 m/s solution
 scenario: ../scenarios/dirusso2023_paper_stability.yaml
 replay_scenario: ../scenarios/dirusso2023_paper_stability_unperturbed.yaml
 backend: compiled
@@ -18,6 +20,6 @@ targets: [2.0]
 window: 0.05
 conditions:
   - {name: full_control}
-search: {generations: 350, popsize: 20, sigma: 0.3, seed: 1}
+search: {generations: 800, popsize: 20, sigma: 0.3, seed: 1}
 reference:
   full_control: {speed: [0.30, 1.91], step_length: [0.23, 1.08], step_duration: [0.53, 0.84]}
