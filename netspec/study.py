@@ -122,6 +122,9 @@ class Search(Strict):
     popsize: int | None = Field(20, ge=2)
     sigma: float = Field(0.3, gt=0, description="initial step in prior standard deviations")
     seed: int = Field(1, ge=0)
+    step_scale: dict[str, float] = Field(default_factory=dict, description="PATTERN: FACTOR pairs: the initial step of "
+                                         "the free parameters a pattern (a glob or @group, as freeze) selects is "
+                                         "multiplied by FACTOR (> 0), e.g. phase_oscillator.omega: 10")
 
 
 class Range(Strict):

@@ -55,6 +55,17 @@ def _coordinate_speed(text: str) -> tuple[str, float]:
 _coordinate_speed.__name__ = "COORDINATE=SPEED"
 
 
+def _step_scale(text: str) -> tuple[str, float]:
+    """An argparse ``type`` for ``PATTERN=FACTOR`` (a number above 0): a step factor."""
+    name, sep, value = text.rpartition("=")
+    if not sep or not name.strip():
+        raise argparse.ArgumentTypeError(f"{text!r} is not PATTERN=FACTOR (e.g. phase_oscillator.omega=10)")
+    return name.strip(), _number(float, above=0)(value)
+
+
+_step_scale.__name__ = "PATTERN=FACTOR"
+
+
 def _start_speeds(pairs: Sequence[tuple[str, float]] | None) -> dict[str, float] | None:
     """``--start-speed`` pairs as a mapping (a coordinate given twice is a located error)."""
     if not pairs:
@@ -429,7 +440,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
                         sigma=args.sigma, seed=args.seed, freeze=list(args.freeze or []), duration=args.duration,
                         init_std=args.init_std, network=args.network, plant=args.plant, backend=args.backend,
                         replay_backend=args.replay_backend, speed=args.speed, also_score=tuple(args.also_score or ()),
-                        start_speeds=_start_speeds(args.start_speed))
+                        start_speeds=_start_speeds(args.start_speed), step_scale=tuple(args.step_scale or ()))
     from runtime.assembly import overlay_scope
 
     opt = Optimization(settings, args.out, resume=args.resume)
@@ -650,6 +661,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--also-score", action="append", metavar="SCENARIO",
                    help="run every candidate on this scenario too (same network and plant: another seed, no pushes) "
                    "and minimize the mean objective; repeatable")
+    p.add_argument("--step-scale", type=_step_scale, action="append", metavar="PATTERN=FACTOR",
+                   help="multiply the initial step of the free parameters PATTERN selects (a glob or @group, as "
+                   "--freeze) by FACTOR, e.g. phase_oscillator.omega=10; repeatable")
     p.set_defaults(func=cmd_optimize)
 
     p = sub.add_parser("imitate", help="fit the network to a recorded run's excitations without the plant (eq. 12)")

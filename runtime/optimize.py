@@ -3,7 +3,8 @@
 The search runs on the free parameters (those neither fixed by the spec nor frozen with
 ``freeze`` patterns) with the ``cma`` package: the initial mean is the parameter file's values
 (``init``) or the priors' means, the initial standard deviation of each parameter its prior's
-std times ``sigma``, within the priors' bounds.
+std times ``sigma`` (times a ``step_scale`` factor where one selects it), within the priors'
+bounds.
 
 After every generation the whole state (the CMA-ES object with its own random generator, the
 best candidate, the history, the failure counts, and what defines the problem: the free names,
@@ -62,6 +63,10 @@ class Settings:
     # more scenarios every candidate runs on (the objective: the mean); a class-level default, so
     # that a checkpoint pickled before the field existed resumes
     also_score: tuple[str, ...] = ()
+    # (PATTERN, FACTOR) pairs: the initial step of the free parameters a pattern selects is
+    # multiplied by FACTOR (e.g. the CPG frequency, which a small sigma keeps near its start);
+    # a class-level default, as also_score
+    step_scale: tuple[tuple[str, float], ...] = ()
 
     def shape(self) -> dict:
         """The settings a resumed run must share. The scenario, --init and --also-score paths are
@@ -79,6 +84,24 @@ def reason_of(failed: str) -> str:
     """A failure's category: its text without numbers (``non-finite state at t = 1.2 s`` ->
     ``non-finite state at t = # s``)."""
     return re.sub(r"-?\d+(\.\d+)?(e-?\d+)?", "#", failed)
+
+
+def select_scaled(free: list[str], groups: dict[str, str],
+                  pairs: tuple[tuple[str, float], ...]) -> tuple[dict[str, float], list[str], list[str], list[str]]:
+    """Each free name's step factor under ``step_scale`` pairs (globs or ``@group``, as
+    ``freeze``), with the patterns that select no free name, the names two patterns select, and
+    the factors that are not finite and positive (as text)."""
+    factor: dict[str, float] = {}
+    empty, twice, bad = [], [], []
+    for pat, f in pairs:
+        if not (math.isfinite(f) and f > 0):
+            bad.append(f"{pat}={f!r}")
+        hit, _ = select_frozen(free, groups, [pat])
+        if not hit:
+            empty.append(pat)
+        twice += sorted(n for n in hit if n in factor)
+        factor.update({n: f for n in hit if n not in factor})
+    return factor, empty, twice, bad
 
 
 def parameter_mismatch(table: object, theirs: object, free: list[str]) -> tuple[list[str], list[str]]:
@@ -140,6 +163,7 @@ class Optimization:
         self.free = [n for n in candidates if n not in frozen]
         if not self.free:
             raise SpecError([Diagnostic("bad-value", "every parameter is fixed or frozen: nothing to optimize", Location("<command line>"))])
+        self.step_factor = self._step_factors(settings, groups)
         self.problem = Problem(str(Path(settings.scenario).resolve()), dict(zip(table.names, map(float, table.values()), strict=True)),
                                tuple(self.free), settings.duration, variant.get("network"), settings.backend,
                                variant.get("plant"), None if settings.speed is None else tuple(settings.speed),
@@ -181,6 +205,23 @@ class Optimization:
         self.settings: Settings = self.state["settings"]
 
     # ---------------------------------------------------------------- set-up
+    def _step_factors(self, settings: Settings, groups: dict[str, str]) -> dict[str, float]:
+        """``settings.step_scale`` as a factor per free name; a pattern that selects no free
+        parameter (a frozen or fixed one included), a name two patterns select, or a factor that
+        is not finite and positive is an error."""
+        factor, empty, twice, bad = select_scaled(self.free, groups, settings.step_scale)
+        where = Location("<command line>")
+        diags = [Diagnostic("patch-selects-nothing", f"--step-scale {p!r} selects no free parameter", where,
+                            "glob patterns over the free parameters' names, or @reflex, @cpg, @balance, @gait, "
+                            "@scenario, @drive") for p in empty]
+        diags += [Diagnostic("bad-value", f"--step-scale: {n} is selected by two patterns", where,
+                             "patterns that select each parameter once") for n in sorted(set(twice))]
+        diags += [Diagnostic("bad-value", f"--step-scale {b}: the factor must be finite and above 0", where,
+                             "PATTERN=FACTOR with FACTOR > 0, e.g. phase_oscillator.omega=10") for b in bad]
+        if diags:
+            raise SpecError(diags)
+        return factor
+
     def _also_loops(self, settings: Settings, variant: dict) -> list:
         """The closed loops of ``settings.also_score``, with the scenario's overrides (network,
         plant, window, start). Each must have the scenario's parameters (a candidate sets the
@@ -224,6 +265,7 @@ class Optimization:
         x0 = np.array([self.table[n].value for n in self.free])
         stds = np.array([init_std.get(n, 0.0) if settings.init_std else self.table[n].prior.std for n in self.free])
         stds = np.where(stds > 0, stds, np.maximum(1e-3, 0.01 * np.abs(x0)))
+        stds = stds * np.array([self.step_factor.get(n, 1.0) for n in self.free])
         lo = [self.table[n].prior.lower for n in self.free]
         hi = [self.table[n].prior.upper for n in self.free]
         lo = [None if not math.isfinite(v) else v for v in lo]

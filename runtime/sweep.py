@@ -93,14 +93,17 @@ def window(spec: SweepSpec, target: float) -> list[float]:
     return [round(target - spec.window, 9), round(target + spec.window, 9)]
 
 
-def _frozen_names(spec: SweepSpec, scenario: str, base_par: Path,
-                  also_score: tuple[str, ...] = ()) -> tuple[dict[str, set[str]], dict[str, float]]:
-    """Each condition's frozen names (an empty selection is an error at its line) and the base
-    solution's values; a ``start_coordinate`` the plant does not move, or an ``also_score``
-    scenario whose parameters are not the scenario's, is an error at its line."""
+def _frozen_names(spec: SweepSpec, scenario: str, base_par: Path, also_score: tuple[str, ...] = ()
+                  ) -> tuple[dict[str, set[str]], dict[str, float], dict[str, tuple[tuple[str, float], ...]]]:
+    """Each condition's frozen names (an empty selection is an error at its line), the base
+    solution's values, and each condition's ``search.step_scale`` pairs (those that select a
+    parameter it leaves free); a ``start_coordinate`` the plant does not move, an ``also_score``
+    scenario whose parameters are not the scenario's, or a ``step_scale`` pattern that selects
+    nothing free in any condition, a name twice or has a factor not above 0, is an error at its
+    line."""
     from compiler.scone_par import apply, read_params
     from runtime.assembly import assemble
-    from runtime.optimize import parameter_mismatch, select_frozen
+    from runtime.optimize import parameter_mismatch, select_frozen, select_scaled
 
     asm = assemble(scenario)
     table = apply(asm.table, read_params(base_par), strict=True, removed=asm.circuit.removed)
@@ -118,6 +121,13 @@ def _frozen_names(spec: SweepSpec, scenario: str, base_par: Path,
             diags.append(Diagnostic("unknown-coordinate", f"start_coordinate {spec.start_coordinate!r} is not a free "
                                     "coordinate of the scenario's plant", spec.where("start_coordinate"),
                                     ", ".join(movable)))
+    _, _, twice, _ = select_scaled(free, groups, tuple(spec.search.step_scale.items()))
+    for pat, f in spec.search.step_scale.items():
+        if not (math.isfinite(f) and f > 0):
+            diags.append(Diagnostic("bad-value", f"search.step_scale {pat!r}: {f!r} is not a finite number above 0",
+                                    spec.where("search", "step_scale", pat), "a factor above 0, e.g. 10"))
+    diags += [Diagnostic("bad-value", f"search.step_scale: {n} is selected by two patterns", spec.where("search", "step_scale"),
+                         "patterns that select each parameter once") for n in sorted(set(twice))]
     for i, c in enumerate(spec.conditions):
         names, empty = select_frozen(free, groups, c.freeze)
         diags += [Diagnostic("patch-selects-nothing", f"conditions[{i}].freeze {p!r} selects no free parameter",
@@ -127,9 +137,19 @@ def _frozen_names(spec: SweepSpec, scenario: str, base_par: Path,
             diags.append(Diagnostic("bad-value", f"conditions[{i}].freeze leaves nothing to optimize",
                                     spec.where("conditions", i, "freeze"), "patterns that leave some parameters free"))
         out[c.name] = names
+    scale: dict[str, tuple[tuple[str, float], ...]] = {c.name: () for c in spec.conditions}
+    for pat, f in spec.search.step_scale.items():  # a pattern no condition leaves anything free for is unused
+        hit, _ = select_frozen(free, groups, [pat])
+        for c in spec.conditions:
+            if hit - out[c.name]:
+                scale[c.name] += ((pat, f),)
+        if not any(scale[c.name] and scale[c.name][-1][0] == pat for c in spec.conditions):
+            diags.append(Diagnostic("patch-selects-nothing", f"search.step_scale {pat!r} selects no parameter free in any "
+                                    "condition", spec.where("search", "step_scale", pat), "globs over the free parameters' "
+                                    "names, or @reflex, @cpg, @balance, @gait, @scenario, @drive"))
     if diags:
         raise SpecError(diags)
-    return out, {p.name: float(p.value) for p in table}
+    return out, {p.name: float(p.value) for p in table}, scale
 
 
 def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor: str | None = None,
@@ -174,7 +194,7 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
     scenario, replay_scenario = rel(spec.scenario), rel(spec.replay_scenario or spec.scenario)
     also_score = tuple(rel(a) for a in spec.also_score)
     base_par = Path(rel(spec.base))
-    frozen, base_values = _frozen_names(spec, scenario, base_par, also_score)
+    frozen, base_values, step_scale = _frozen_names(spec, scenario, base_par, also_score)
     say = display or (lambda _line: None)
     replay_backend = spec.replay_backend or spec.backend
 
@@ -246,7 +266,8 @@ def run_sweep(path: str | Path, out: str | Path, resume: bool = False, executor:
         settings = Settings(scenario=scenario, init=str(start_par), generations=spec.search.generations,
                             popsize=spec.search.popsize, sigma=spec.search.sigma, seed=spec.search.seed,
                             freeze=list(c.freeze), duration=spec.duration, backend=spec.backend,
-                            speed=window(spec, t), start_speeds=start_speeds(spec, t), also_score=also_score)
+                            speed=window(spec, t), start_speeds=start_speeds(spec, t), also_score=also_score,
+                            step_scale=step_scale[c.name])
         opt = Optimization(settings, folder, resume=(folder / CHECKPOINT).exists())
         try:
             say(f"{c.name} {target_name(t)} m/s (window {window(spec, t)}, from {start['from']}): generation "
@@ -325,8 +346,9 @@ def check_same_sweep(spec: SweepSpec, before: dict, out: Path) -> None:
     for key in SAME_ON_RESUME:
         if key in before and before[key] != now[key]:
             differs(key, spec.where(key), before[key])
-    old_search = {k: v for k, v in (before.get("search") or {}).items() if k != "generations"}
-    new_search = {k: v for k, v in now["search"].items() if k != "generations"}
+    # (an empty step_scale is the default a manifest from before the option lacks)
+    old_search = {k: v for k, v in (before.get("search") or {}).items() if k != "generations" and (k != "step_scale" or v)}
+    new_search = {k: v for k, v in now["search"].items() if k != "generations" and (k != "step_scale" or v)}
     if old_search and old_search != new_search:
         differs("search (its generations aside)", spec.where("search"), old_search)
     old_conditions = {c["name"]: c.get("freeze", []) for c in before.get("conditions", [])}
