@@ -14,6 +14,7 @@ import json
 import math
 import os
 import sys
+from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
@@ -450,6 +451,10 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     st = opt.state
     print(f"{'resuming' if args.resume else 'starting'} {args.out}: {len(opt.free)} of {len(opt.table)} parameters free, "
           f"population {st['es'].popsize}, generation {st['generation']} of {settings.generations}", file=sys.stderr)
+    if opt.step_factor:
+        scaled = Counter(opt.step_factor.values())
+        print("initial step " + ", ".join(f"x{f:g} for {n} parameter{'s' if n > 1 else ''}" for f, n in sorted(scaled.items())),
+              file=sys.stderr)
     try:
         try:
             executor = make_executor(args.executor, args.workers)

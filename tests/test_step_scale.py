@@ -76,6 +76,7 @@ def test_the_option_is_recorded_and_a_resume_must_keep_it(tmp_path, capsys):
     args = ["optimize", SCENARIO, "--out", str(out), "--generations", "1", "--executor", "serial", "--popsize", "2",
             "--duration", "0.2", "--init", INIT, "--step-scale", f"{OMEGA}=10"]
     assert main(args) == 0
+    assert "initial step x10 for 1 parameter\n" in capsys.readouterr().err
     s = json.loads((out / "summary.json").read_text())
     assert s["settings"]["step_scale"] == [[OMEGA, 10.0]]
     assert main([*args[:-2], "--resume"]) == 2  # without it
