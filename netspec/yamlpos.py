@@ -97,6 +97,29 @@ _Loader.add_implicit_resolver(
 )
 
 
+if getattr(yaml, "__with_libyaml__", False):
+    class _CLoader(yaml.CSafeLoader):
+        """:class:`_Loader` on libyaml's parser: the same nodes, marks and values, 10x faster (a
+        best.yaml of 256 rows: 10 ms against 116); text it refuses is parsed again by
+        :class:`_Loader`, so that an error's message and place are PyYAML's own."""
+
+    _CLoader.yaml_implicit_resolvers = {k: list(v) for k, v in _Loader.yaml_implicit_resolvers.items()}
+    _FAST: type | None = _CLoader
+else:  # pragma: no cover - PyYAML built without libyaml
+    _FAST = None
+
+
+def _compose(text: str) -> yaml.Node | None:
+    """The text's node tree: libyaml's parse where it has one and accepts the text, else PyYAML's
+    (which raises its own error for text that is not YAML)."""
+    if _FAST is not None:
+        try:
+            return yaml.compose(text, Loader=_FAST)
+        except yaml.YAMLError:
+            pass
+    return yaml.compose(text, Loader=_Loader)
+
+
 def _loc(file: str, mark: yaml.Mark | None) -> Location:
     if mark is None:
         return Location(file)
@@ -243,7 +266,7 @@ def loads_yaml(text: str, file: str = "<string>") -> tuple[Any, Positions, list[
 @functools.lru_cache(maxsize=64)
 def _parsed(text: str, file: str) -> tuple[Any, Positions, list[Diagnostic]]:
     try:
-        node = yaml.compose(text, Loader=_Loader)
+        node = _compose(text)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         what = exc.problem or exc.context or "invalid YAML"

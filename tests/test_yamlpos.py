@@ -55,3 +55,32 @@ def test_exponent_floats_and_empty_document():
     data, _, _ = loads_yaml("x: 1e-3\ny: -2E+2\nz: 0.5~0.1<0,2>\n")
     assert data == {"x": 0.001, "y": -200.0, "z": "0.5~0.1<0,2>"}
     assert loads_yaml("")[0] == {}
+
+
+def test_libyamls_parse_gives_pythons_values_and_places_for_every_bundled_file():
+    """The fast path (libyaml's parser) must not change a value or a place: every YAML file the
+    project ships, and some text with non-ASCII characters and 1e-3 floats, read both ways."""
+    import yaml
+    from conftest import ROOT
+
+    from netspec import yamlpos
+
+    if yamlpos._FAST is None:
+        pytest.skip("PyYAML without libyaml: the fast path is off")
+    texts = {str(f): f.read_text() for f in sorted((ROOT / "specs").rglob("*.yaml"))}
+    texts.update({str(f): f.read_text() for f in sorted((ROOT / "results").rglob("best.yaml"))[:5]})
+    texts["odd"] = "# µ ° é\nname: 'Ö ü'   # ß\nx: 1e-3\ny: [.5, -2E+4, .inf]\nz: {a: ~, b: yes}\n"
+    assert len(texts) > 50
+    for name, text in texts.items():
+        built = []
+        for loader in (yamlpos._FAST, yamlpos._Loader):
+            b = yamlpos._Builder(name)
+            built.append((b.build(yaml.compose(text, Loader=loader), ()), b.positions, b.diagnostics))
+        assert built[0] == built[1], name
+    assert yamlpos.loads_yaml(texts["odd"])[0]["x"] == 0.001
+
+
+def test_text_libyaml_refuses_gets_pythons_own_error():
+    _, _, diags = loads_yaml("a: 1\n b: 2\n", "f.yaml")
+    assert [d.code for d in diags] == ["yaml-syntax"]
+    assert "mapping values are not allowed" in diags[0].message and diags[0].location.line == 2
