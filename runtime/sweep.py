@@ -140,10 +140,10 @@ def _frozen_names(spec: SweepSpec, scenario: str, base_par: Path, also_score: tu
     scale: dict[str, tuple[tuple[str, float], ...]] = {c.name: () for c in spec.conditions}
     for pat, f in spec.search.step_scale.items():  # a pattern no condition leaves anything free for is unused
         hit, _ = select_frozen(free, groups, [pat])
-        for c in spec.conditions:
-            if hit - out[c.name]:
-                scale[c.name] += ((pat, f),)
-        if not any(scale[c.name] and scale[c.name][-1][0] == pat for c in spec.conditions):
+        takers = [c.name for c in spec.conditions if hit - out[c.name]]
+        for name in takers:
+            scale[name] += ((pat, f),)
+        if not takers:
             diags.append(Diagnostic("patch-selects-nothing", f"search.step_scale {pat!r} selects no parameter free in any "
                                     "condition", spec.where("search", "step_scale", pat), "globs over the free parameters' "
                                     "names, or @reflex, @cpg, @balance, @gait, @scenario, @drive"))
