@@ -4,7 +4,10 @@
 # went 20.85 to 18.96 and omega went down, not up (4.46 to 4.30 by 7,000), while the cadence is
 # what its gait lacks (0.61 s steps against the paper's 0.53 s at 1.91 m/s). The same start, the
 # same target, search and seed, with omega's step ten times wider (search.step_scale), 3,000
-# evaluations (150 generations of 20) (docs/speed_modulation.md).
+# evaluations (150 generations of 20) (docs/speed_modulation.md). It replayed at 1.775 m/s in
+# 0.54 s steps, objective 16.29 against fast_long's 18.96 at the same budget, so on 2026-12-21 it
+# was resumed towards 400 generations (8,000 evaluations; the generations are the one search
+# setting a --resume may change).
 #   netspec sweep specs/studies/speed_modulation_fast_omega.yaml --out results/speed_modulation_fast_omega [--resume]
 netspec: 1
 kind: sweep
@@ -20,6 +23,6 @@ targets: [2.0]
 window: 0.05
 conditions:
   - {name: full_control}
-search: {generations: 150, popsize: 20, sigma: 0.3, seed: 1, step_scale: {phase_oscillator.omega: 10}}
+search: {generations: 400, popsize: 20, sigma: 0.3, seed: 1, step_scale: {phase_oscillator.omega: 10}}
 reference:
   full_control: {speed: [0.30, 1.91], step_length: [0.23, 1.08], step_duration: [0.53, 0.84]}
