@@ -10,6 +10,7 @@ import json
 import numpy as np
 import pytest
 from conftest import ROOT
+from test_sweep import _sweep as tiny_sweep
 
 from netspec.errors import SpecError
 from netspec.study import load_sweep
@@ -86,24 +87,11 @@ def test_the_option_is_recorded_and_a_resume_must_keep_it(tmp_path, capsys):
     assert main([*args[:5], "2", *args[6:], "--resume"]) == 0
 
 
-def _sweep(tmp_path, search: str, freeze: str = OMEGA, full: str = "{name: full}"):
-    path = tmp_path / "sweep.yaml"
-    path.write_text(f"""netspec: 1
-kind: sweep
-name: tiny
-scenario: {SPECS / "scenarios" / "dirusso2023_native_stability.yaml"}
-backend: compiled
-base: {ROOT / "results" / "native_stability" / "best.par"}
-base_speed: 1.1
-duration: 0.2
-replay_duration: 0.2
-targets: [1.0]
-conditions:
-  - {full}
-  - {{name: fixed_freq, freeze: [{freeze}]}}
-search: {search}
-""")
-    return path
+def _sweep(tmp_path, search: str, full: str = "{name: full}"):
+    """test_sweep's tiny sweep (compiled, 0.4 s runs) at one target, with full control (or
+    ``full``) and the CPG frequency frozen, and this ``search``."""
+    return tiny_sweep(tmp_path, f"targets: [1.0]\nconditions:\n  - {full}\n"
+                      f"  - {{name: fixed_freq, freeze: [{OMEGA}]}}\nsearch: {search}\n")
 
 
 def test_a_sweep_gives_each_condition_the_patterns_that_select_its_free_parameters(tmp_path):
