@@ -2,7 +2,8 @@
 # walks the unperturbed PyBullet replay at 0.451 m/s (0.38 m steps of 0.85 s; 0.421 m/s where it
 # was optimized, with the pushes). The 0.3 m/s target again from it, the same search and scoring
 # (every candidate with and without the pushes, the mean objective), 1,200 candidates
-# (docs/speed_modulation.md).
+# (docs/speed_modulation.md). Its best walked with the pushes at 0.321 m/s but fell unperturbed
+# at 6.84 s, so on 2026-12-21 (14:10) it was resumed towards 200 generations (4,000 candidates).
 #   netspec sweep specs/studies/speed_modulation_paper_slow_robust2.yaml --out results/speed_modulation_paper_slow_robust2 [--resume]
 netspec: 1
 kind: sweep
@@ -19,6 +20,6 @@ targets: [0.3]
 window: 0.05
 conditions:
   - {name: full_control}
-search: {generations: 60, popsize: 20, sigma: 0.3, seed: 1}
+search: {generations: 200, popsize: 20, sigma: 0.3, seed: 1}
 reference:
   full_control: {speed: [0.30, 1.91], step_length: [0.23, 1.08], step_duration: [0.53, 0.84]}
