@@ -9,10 +9,14 @@ compiles what it needs from it.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from collections import OrderedDict
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -58,6 +62,19 @@ class Assembly:
     network: LoweredNetwork
     lowered_plant: LoweredPlant
     machine: GaitMachine
+    #: what a backend derives from the parts above (its compiled functions), shared by every
+    #: assembly of the same parts (:func:`assemble`'s memo; see :meth:`derived`)
+    shared: dict = field(default_factory=dict, compare=False, repr=False)
+
+    def derived(self, key: tuple, build: Callable[[], Any]) -> Any:
+        """``build()``, once per ``key`` for all the assemblies that share these parts (the same
+        scenario but for its measures, the same plant and network files): a backend's compiled
+        functions depend on the parts, never on the measures, so a sweep's optimizations and
+        replays at other speed windows reuse them. ``key`` names the backend and whatever of its
+        own settings the result depends on."""
+        if key not in self.shared:
+            self.shared[key] = build()
+        return self.shared[key]
 
     @property
     def layout(self) -> NetworkLayout:
@@ -244,6 +261,45 @@ def overlay_scope(scenario: str | Path, network: str | Path | None) -> Diagnosti
                       "dirusso2023_native* scenarios: specs/pathologies/native/)", severity="warning")
 
 
+@dataclass(frozen=True)
+class _Parts:
+    """What :func:`assemble` lowers (the expensive, symbolic part of a closed loop's build) and
+    what backends derive from it (:meth:`Assembly.derived`)."""
+
+    circuit: Circuit
+    network: LoweredNetwork
+    lowered_plant: LoweredPlant
+    machine: GaitMachine
+    derived: dict
+
+
+#: the lowered parts of the last few scenarios assembled in this process, by :func:`_parts_key`
+_PARTS: OrderedDict[str, _Parts] = OrderedDict()
+#: how many of them are kept (each holds the symbolic graphs of a plant and a network, a few MB)
+PARTS_KEPT = 6
+
+
+def _parts_key(spec: ScenarioSpec, base: Path, plant: PlantSpec, network: Path) -> str:
+    """What the lowered parts depend on: the scenario's every field but its measures (the
+    speed window of a sweep's target changes only those), where it lives, the plant spec's
+    content (it names no other file) and the bytes of the network file and of every file it
+    extends (read again here: an edited file is a new key, whatever its time stamp)."""
+    from netspec.loader import load_spec
+
+    files = load_spec(network).files
+    h = hashlib.sha256()
+    h.update(json.dumps([str(base), spec.model_dump(mode="json", exclude={"measures"}), plant.model_dump(mode="json"),
+                         [str(f) for f in files]], sort_keys=True, default=str).encode())
+    for f in files:
+        h.update(Path(f).read_bytes())
+    return h.hexdigest()
+
+
+def clear_parts() -> None:
+    """Forget every scenario's lowered parts (for a benchmark that times a build from scratch)."""
+    _PARTS.clear()
+
+
 def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None) -> Assembly:
     """Load and lower a scenario. ``overrides`` replace top-level fields of the spec (e.g.
     ``{"plant_substeps": 1}`` for a benchmark), validated as the spec is; ``speed_window``
@@ -276,16 +332,29 @@ def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None
     if bad:
         raise SpecError(bad)
     scenario_file(spec, base, "initial_state", "file")
+    network_path = scenario_file(spec, base, "network")
     with named_by(spec, "network"):
-        circuit = compile_spec(scenario_file(spec, base, "network"), spec.inputs, lambda *k: spec.where("inputs", *k))
-    network = lower(circuit, spec.dt)
-    lp = lower_plant_stepped(plant, spec.dt, spec.muscle_substeps, spec.plant_substeps, spec.muscle_forces,
-                             default_pins(plant) if spec.custom_joints == "pinned" else {}, spec.muscle_scheme)
-    lay = network.layout
-    bad = check_driven_muscles(spec, plant, list(lay.muscles))
-    if bad:
-        raise SpecError(bad)
-    machine = gait_machine(circuit.graph.graph.get("gait"), plant, lp.pins,
-                           [sd.suffix for sd in circuit.spec.sides.names.values()], lay.parameters, str(base / spec.network),
-                           spec.stance_threshold)
-    return Assembly(spec, base, str(scenario), plant, circuit, _parameter_table(spec, plant, circuit), network, lp, machine)
+        key = _parts_key(spec, base, plant, network_path)
+    parts = _PARTS.get(key)
+    if parts is None:
+        with named_by(spec, "network"):
+            circuit = compile_spec(network_path, spec.inputs, lambda *k: spec.where("inputs", *k))
+        network = lower(circuit, spec.dt)
+        lp = lower_plant_stepped(plant, spec.dt, spec.muscle_substeps, spec.plant_substeps, spec.muscle_forces,
+                                 default_pins(plant) if spec.custom_joints == "pinned" else {}, spec.muscle_scheme)
+        lay = network.layout
+        bad = check_driven_muscles(spec, plant, list(lay.muscles))
+        if bad:
+            raise SpecError(bad)
+        machine = gait_machine(circuit.graph.graph.get("gait"), plant, lp.pins,
+                               [sd.suffix for sd in circuit.spec.sides.names.values()], lay.parameters,
+                               str(base / spec.network), spec.stance_threshold)
+        parts = _Parts(circuit, network, lp, machine, {})
+        _PARTS[key] = parts
+        while len(_PARTS) > PARTS_KEPT:
+            _PARTS.popitem(last=False)
+    else:
+        _PARTS.move_to_end(key)
+    circuit, network, lp, machine = parts.circuit, parts.network, parts.lowered_plant, parts.machine
+    return Assembly(spec, base, str(scenario), plant, circuit, _parameter_table(spec, plant, circuit), network, lp, machine,
+                    parts.derived)

@@ -196,10 +196,15 @@ class CompiledBackend(FusedBackend):
 
         super().__init__(assembly, cache)
         asm = assembly
-        step, self.sense, self.channels = compiled_step_function(asm)
-        block = block_function(step, self.BLOCK, len(asm.layout.neurons))
+
+        def build() -> tuple:
+            step, sense, channels = compiled_step_function(asm)
+            block = block_function(step, self.BLOCK, len(asm.layout.neurons))
+            funcs, info = compile_functions([step, block, asm.network.init], cache=cache)
+            return sense, channels, funcs, info
+
         t0 = time.perf_counter()
-        funcs, info = compile_functions([step, block, asm.network.init], cache=cache)
+        self.sense, self.channels, funcs, info = asm.derived(("compiled", self.BLOCK, str(cache)), build)
         self.build_seconds, self.build_backend = time.perf_counter() - t0, info.backend
         self.step_fn, self.init_fn, self.block_fn = funcs["compiled_step"], funcs["network_init"], funcs["compiled_block"]
         lay, n, nm = asm.layout, len(asm.coordinates), len(asm.lowered_plant.muscles)

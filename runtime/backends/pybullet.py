@@ -340,14 +340,18 @@ class PyBulletBackend(FusedBackend):
         super().__init__(assembly, cache)
         asm, spec, lp = assembly, assembly.spec, assembly.lowered_plant
         plant = asm.plant
-        fused = closed_loop_function(asm)
-        step, self.sense, self.channels = fused.step, fused.sense, fused.channels
         # for plant substeps: contact and limits again at each substep, muscle forces held
-        t0 = time.perf_counter()
         # (muscle_forces: substep) or the muscles with them, under the excitation held
         self.coupled = spec.muscle_forces == "substep"
-        funcs, info = compile_functions([step, asm.network.init, pinned_forces_function(plant, lp.pins)]
-                                        + ([lp.step] if self.coupled else []), cache=cache)
+
+        def build() -> tuple:
+            fused = closed_loop_function(asm)
+            funcs, info = compile_functions([fused.step, asm.network.init, pinned_forces_function(plant, lp.pins)]
+                                            + ([lp.step] if self.coupled else []), cache=cache)
+            return fused.sense, fused.channels, funcs, info
+
+        t0 = time.perf_counter()
+        self.sense, self.channels, funcs, info = asm.derived(("pybullet", str(cache)), build)
         self.build_seconds, self.build_backend = time.perf_counter() - t0, info.backend
         self.step_fn, self.init_fn, self.forces_fn = funcs["closed_loop_step"], funcs["network_init"], funcs["plant_forces"]
         self.plant_fn = funcs.get("plant_step")
