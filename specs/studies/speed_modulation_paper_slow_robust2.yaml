@@ -3,7 +3,9 @@
 # was optimized, with the pushes). The 0.3 m/s target again from it, the same search and scoring
 # (every candidate with and without the pushes, the mean objective), 1,200 candidates
 # (docs/speed_modulation.md). Its best walked with the pushes at 0.321 m/s but fell unperturbed
-# at 6.84 s, so on 2026-12-21 (14:10) it was resumed towards 200 generations (4,000 candidates).
+# at 6.84 s, so on 2026-12-21 (14:06) it was resumed towards 200 generations (4,000 candidates),
+# and stopped at generation 99 (14:21, 1,980 candidates): no better candidate after generation 39,
+# and 1,863 of its runs fell. --resume continues it.
 #   netspec sweep specs/studies/speed_modulation_paper_slow_robust2.yaml --out results/speed_modulation_paper_slow_robust2 [--resume]
 netspec: 1
 kind: sweep
