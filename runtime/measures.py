@@ -22,8 +22,10 @@ its evaluation. Adding a kind is one model in netspec/scenario.py and one entry 
 from __future__ import annotations
 
 import fnmatch
+import json
 import math
 import sys
+from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -533,6 +535,10 @@ MEASURES.register("body", "band penalties on a body point's position, velocity o
 MEASURES.register("mimic", "mean squared difference to a reference trajectory (SCONE's MimicMeasure)", Mimic())
 
 
+#: the signal functions of the last few evaluators built in this process (see ``Evaluator._signal_function``)
+_SIGNALS: OrderedDict[tuple, tuple[dict, ca.Function, dict]] = OrderedDict()
+
+
 class Evaluator:
     """The scenario's measures over one plant; :meth:`evaluate` scores a trajectory.
 
@@ -568,6 +574,23 @@ class Evaluator:
 
     # ---------------------------------------------------------------- signals
     def _signal_function(self, pins: dict[str, Pin]) -> ca.Function:
+        """The compiled function of every measure's signals, and :attr:`_rows` (each signal's
+        rows in its output); kept for the last few (measures, plant, pins) of this process
+        (:data:`_SIGNALS`), as :func:`runtime.assembly.assemble` keeps the lowered parts."""
+        key = (id(pins), json.dumps([m.model_dump(mode="json") for m in self.measures], sort_keys=True, default=str),
+               self.plant.model_dump_json())
+        kept = _SIGNALS.get(key)
+        if kept is not None and kept[0] is pins:  # the same pins object, not a new one at a reused id
+            _SIGNALS.move_to_end(key)
+            self._rows = dict(kept[2])
+            return kept[1]
+        fn = self._build_signals(pins)
+        _SIGNALS[key] = (pins, fn, dict(self._rows))
+        while len(_SIGNALS) > 12:
+            _SIGNALS.popitem(last=False)
+        return fn
+
+    def _build_signals(self, pins: dict[str, Pin]) -> ca.Function:
         n, nm = len(self.coords), len(self.muscles)
         q, qd, qdd = ca.SX.sym("q", n), ca.SX.sym("qdot", n), ca.SX.sym("qddot", n)
         ms = ca.SX.sym("muscles", 2 * nm)

@@ -77,3 +77,19 @@ def test_an_edited_network_file_is_built_again(tmp_path):
     with pytest.raises(SpecError):  # a bad edit is an error every time, never a stale build
         assemble(SCENARIO, network_override(net))
     assert len(assembly._PARTS) <= assembly.PARTS_KEPT
+
+
+def test_an_evaluator_reuses_the_signals_of_the_same_measures_only():
+    import runtime.measures as measures
+
+    a, b, c = _loop([1.0, 1.2]), _loop([1.0, 1.2]), _loop([0.5, 0.6])
+    ea, eb = a.evaluator(), b.evaluator()
+    assert ea._signals is eb._signals and ea._rows == eb._rows
+    table = apply(a.table, read_params(BEST), removed=a.circuit.removed)
+    run = a.run(table, 0.3, stop_on_fall=False)
+    kept = a.score(run)
+    measures._SIGNALS.clear()
+    fresh = _loop([1.0, 1.2])
+    assert fresh.evaluator()._signals is not ea._signals
+    assert fresh.score(run) == kept  # the kept function scores as a new one
+    assert c.score(run).objective != kept.objective  # another window is another score
