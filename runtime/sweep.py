@@ -477,20 +477,27 @@ def correlations(spec: SweepSpec, rows: list[dict], values: dict) -> dict[str, l
     out = {}
     for c in spec.conditions:
         ok = [r for r in rows if r["condition"] == c.name and usable(r)]
-        found = []
-        if len(ok) >= 3:
-            figs = np.array([[r["achieved_speed"], r["step_length"], r["step_duration"]] for r in ok])
-            vals = [values[(c.name, None if r["base"] else r["target_speed"])] for r in ok]
-            for name in vals[0]:
-                x = np.array([v[name] for v in vals])
-                if not _varies(x):
-                    continue
-                rs = [pearson(x, figs[:, j]) for j in range(3)]
-                if any(abs(r) > THRESHOLD for r in rs if math.isfinite(r)):
-                    found.append((name, len(ok), rs))
-            found.sort(key=lambda e: -max(abs(r) for r in e[2] if math.isfinite(r)))
-        out[c.name] = found
+        out[c.name] = correlated(ok, [values[(c.name, None if r["base"] else r["target_speed"])] for r in ok])
     return out
+
+
+def correlated(ok: list[dict], vals: list[dict[str, float]]) -> list[tuple[str, int, list[float]]]:
+    """Over the solutions ``ok`` (rows that walk, at least three; ``vals`` their parameter
+    values), the parameters whose r with one of the figures exceeds :data:`THRESHOLD` in
+    magnitude, strongest first; those that do not vary are left out."""
+    found: list[tuple[str, int, list[float]]] = []
+    if len(ok) < 3:
+        return found
+    figs = np.array([[r["achieved_speed"], r["step_length"], r["step_duration"]] for r in ok])
+    for name in vals[0]:
+        x = np.array([v[name] for v in vals])
+        if not _varies(x):
+            continue
+        rs = [pearson(x, figs[:, j]) for j in range(3)]
+        if any(abs(r) > THRESHOLD for r in rs if math.isfinite(r)):
+            found.append((name, len(ok), rs))
+    found.sort(key=lambda e: -max(abs(r) for r in e[2] if math.isfinite(r)))
+    return found
 
 
 def usable(r: dict) -> bool:
@@ -508,21 +515,33 @@ def _varies(x: np.ndarray) -> bool:
     return bool(np.ptp(x) > 1e-12 * max(1.0, float(np.abs(x).max())))
 
 
-def chance_rate(rows: list[dict], base_speed: float, draws: int = 2000, seed: int = 0) -> float | None:
+def chance_rate(rows: list[dict], base_speed: float, draws: int = 2000, seed: int = 0,
+                parents: list[int | None] | None = None) -> float | None:
     """The share of parameters that would pass :data:`THRESHOLD` by chance: each solution starts
     from its neighbour, so a parameter that only drifts (a random walk along the continuation,
     one independent normal step per optimization) still correlates with speed, which grows along
     the same chains. ``rows`` are all of one condition's solutions with their ``start`` (``None``
     for the base, else ``base`` or the target it started from): the walk runs over every one of
     them, those that fell included (a solution that fell still passed its drift on), and the
-    correlation over those that walk; ``None`` below three of those."""
+    correlation over those that walk; ``None`` below three of those. ``parents`` gives each row's
+    start as an index into ``rows`` (``None``: a root) where the rows are not one sweep's (several
+    sweeps' solutions, :mod:`runtime.combined`)."""
     use = [i for i, r in enumerate(rows) if usable(r)]
     if len(use) < 3:
         return None
-    key = {("base" if r["base"] else target_name(r["target_speed"])): i for i, r in enumerate(rows)}
-    parent = [None if r["base"] else key.get(r["start"]) for r in rows]
-    # parents before children: a start is always nearer the base speed than what it started
-    order = sorted(range(len(rows)), key=lambda i: abs(rows[i]["target_speed"] - base_speed))
+    if parents is None:
+        key = {("base" if r["base"] else target_name(r["target_speed"])): i for i, r in enumerate(rows)}
+        parent = [None if r["base"] else key.get(r["start"]) for r in rows]
+    else:
+        parent = list(parents)
+
+    def depth(i: int) -> int:
+        d = 0
+        while parent[i] is not None and d <= len(rows):
+            i, d = parent[i], d + 1
+        return d
+
+    order = sorted(range(len(rows)), key=depth)  # parents before children
     figs = np.array([[rows[i]["achieved_speed"], rows[i]["step_length"], rows[i]["step_duration"]] for i in use])
     rng = np.random.default_rng(seed)
     steps = rng.normal(size=(draws, len(rows)))
@@ -542,9 +561,11 @@ def chance_rate(rows: list[dict], base_speed: float, draws: int = 2000, seed: in
     return float(hits.mean())
 
 
-def plot(spec: SweepSpec, rows: list[dict], values: dict, path: Path) -> None:
+def plot(spec: SweepSpec, rows: list[dict], values: dict, path: Path,
+         omega: Callable[[dict], float | None] | None = None) -> None:
     """Stride length and stride duration against speed (the reference ranges as boxes) and the CPG
-    frequency against speed, one colour per condition; solutions that fall are hollow."""
+    frequency against speed, one colour per condition; solutions that fall are hollow. A row's
+    omega is ``omega(row)``, else its values' (``values[(condition, target or None)]``)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -563,7 +584,8 @@ def plot(spec: SweepSpec, rows: list[dict], values: dict, path: Path) -> None:
             kw = {"color": col, "label": c.name if ok else None} if ok else {"mfc": "none", "color": col}
             ax[0].plot(v, [2 * r["step_length"] for r in sel], "o", **kw)
             ax[1].plot(v, [2 * r["step_duration"] for r in sel], "o", **kw)
-            om = [values[(c.name, None if r["base"] else r["target_speed"])].get("phase_oscillator.omega") for r in sel]
+            om = [omega(r) if omega is not None else
+                  values[(c.name, None if r["base"] else r["target_speed"])].get("phase_oscillator.omega") for r in sel]
             ax[2].plot(v, om, "o", **kw)
         ref = spec.reference.get(c.name)
         if ref is not None and ref.speed is not None:

@@ -1,0 +1,105 @@
+"""`scripts/speed_combined.py` (runtime/combined.py): several sweeps' solutions in one set of
+tables, each replayed as its sweep replays it, one row per parameter file, the chains of starts
+followed across sweeps; sweeps replayed otherwise are left out, with the reason."""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+import json
+
+import pytest
+from conftest import ROOT
+from test_sweep import BEST, SCENARIO, _sweep
+
+from runtime.cli import main
+from runtime.combined import EXTRA, combine
+from runtime.sweep import TABLE2, chance_rate
+
+ONE = """targets: [{target}]
+conditions:
+  - {{name: full}}
+search: {{generations: 1, popsize: 2}}
+reference:
+  full: {{speed: [0.3, 1.9], step_length: [0.2, 1.0], step_duration: [0.5, 0.8]}}
+"""
+
+
+def _head(base, replay: str | None = None) -> str:
+    return (f"netspec: 1\nkind: sweep\nname: tiny\nscenario: {SCENARIO}\nbackend: compiled\nbase: {base}\n"
+            "base_speed: 1.1\nduration: 0.4\nreplay_duration: 0.4\n" + (f"replay_scenario: {replay}\n" if replay else ""))
+
+
+@pytest.fixture(scope="module")
+def sweeps(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("combined")
+    a, b, c = tmp / "a", tmp / "b", tmp / "c"
+    for folder, base, target, replay in ((a, BEST, 1.0, None), (b, a / "out" / "full" / "1.00" / "best.par", 0.9, None),
+                                         (c, BEST, 1.2, ROOT / "specs" / "scenarios" / "dirusso2023_native_stability_nopush.yaml")):
+        folder.mkdir()
+        spec = _sweep(folder, ONE.format(target=target), head=_head(base, replay))
+        assert main(["sweep", str(spec), "--out", str(folder / "out"), "--executor", "serial"]) == 0
+    return tmp, a / "out", b / "out", c / "out"
+
+
+def test_the_sweeps_solutions_in_one_table_with_their_chains(sweeps):
+    tmp, a, b, c = sweeps
+    said: list[str] = []
+    got = combine([a, b, c], tmp / "both", ROOT, said.append)
+    assert not said  # every solution's own replay is fresh: nothing is run again
+    assert got["sweeps"] == ["out"] * 2 and list(got["left_out"]) == ["out"]
+    assert "nopush" in next(iter(got["left_out"].values()))
+    rows = got["rows"]
+    # b's base is a's 1.00 solution: one row, not two
+    by_target = {r["target_speed"]: r for r in rows}
+    assert sorted(by_target) == [0.9, 1.0, 1.1] and len(rows) == 3
+    assert by_target[0.9]["start"] == str(a.resolve() / "full" / "1.00" / "best.par")
+    assert by_target[1.0]["start"] == str(BEST.relative_to(ROOT)) and by_target[1.1]["start"] is None
+    assert all(r["finished"] for r in rows) and by_target[1.1]["base"] and by_target[0.9]["evaluations"] == 2
+    with (tmp / "both" / "table2.csv").open() as f:
+        table = list(csv.DictReader(f))
+    assert list(table[0]) == [*TABLE2, *EXTRA] and [t["target_speed"] for t in table] == ["0.9000", "1.0000", "1.1000"]
+    for name in ("ranges.csv", "table3.csv", "table3.json", "speed_modulation.png"):
+        assert (tmp / "both" / name).exists()
+
+
+def test_a_changed_or_stopped_solution_is_replayed_in_the_combined_folder(sweeps):
+    tmp, a, b, _ = sweeps
+    folder = b / "full" / "0.90"
+    summary = json.loads((folder / "summary.json").read_text())
+    (folder / "summary.json").write_text(json.dumps({**summary, "generation": 0}))  # as a run stopped early
+    (folder / "best.par").write_text((folder / "best.par").read_text() + "\n")  # its best file changed since its replay
+    said: list[str] = []
+    got = combine([a, b], tmp / "changed", ROOT, said.append)
+    assert said == [f"replaying {(folder / 'best.par').resolve()}"]
+    assert (tmp / "changed" / "replays" / "out" / "full" / "0.90" / "summary.json").exists()
+    row = next(r for r in got["rows"] if r["target_speed"] == 0.9)
+    assert row["finished"] is False
+    said.clear()
+    combine([a, b], tmp / "changed", ROOT, said.append)
+    assert not said  # the combined folder's replay is fresh now
+
+
+def test_the_script_refuses_a_folder_without_a_sweep(sweeps, tmp_path, capsys):
+    _, a, _, _ = sweeps
+    spec = importlib.util.spec_from_file_location("speed_combined", ROOT / "scripts" / "speed_combined.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    out = tmp_path / "never"
+    assert script.main([str(a), str(tmp_path), "--out", str(out)]) == 2
+    assert "holds no sweep" in capsys.readouterr().err and not out.exists()
+    assert script.main([str(a), "--out", str(a)]) == 2
+    assert "is one of the sweeps" in capsys.readouterr().err
+
+
+def test_explicit_parents_give_the_continuation_s_chance_rate():
+    speeds = [1.1, 1.3, 1.5, 1.7, 1.9]
+    rows = [{"base": i == 0, "target_speed": v, "start": None if i == 0 else ("base" if i == 1 else f"{speeds[i - 1]:.2f}"),
+             "achieved_speed": v, "step_length": 0.5 * v, "step_duration": 0.75 - 0.05 * v, "walks": True}
+            for i, v in enumerate(speeds)]
+    parents = [None, 0, 1, 2, 3]
+    assert chance_rate(rows, 1.1, parents=parents) == chance_rate(rows, 1.1)
+    shuffled = [rows[i] for i in (3, 0, 4, 1, 2)]  # parents after children: the same drift, other draws
+    moved = {3: 0, 0: 1, 4: 2, 1: 3, 2: 4}  # old index -> new
+    assert chance_rate(shuffled, 1.1, parents=[None if parents[i] is None else moved[parents[i]]
+                                               for i in (3, 0, 4, 1, 2)]) == pytest.approx(chance_rate(rows, 1.1), abs=0.03)
