@@ -202,26 +202,49 @@ def combine(folders: list[Path], out: Path, root: Path, say: Callable[[str], Non
     cw = csv.writer(buf, lineterminator="\n")
     cw.writerow(["condition", "parameter", "solutions", *(f"r_{f}" for f in FIGURES)])
     summary, found_all = {}, {}
+
+    def root(i: int) -> int:
+        while parents[i] is not None:
+            i = parents[i]
+        return i
+
     for name in conditions:
         mine = [i for i, r in enumerate(rows) if r["condition"] == name]
-        ok = [i for i in mine if usable(rows[i])]
-        found = correlated([rows[i] for i in ok], [values[i] for i in ok])
+        found = correlated([rows[i] for i in mine if usable(rows[i])], [values[i] for i in mine if usable(rows[i])])
         found_all[name] = found
         for param, n, rs in found:
             cw.writerow([name, param, n, *(f"{x:.3f}" for x in rs)])
-        tested = sum(1 for p in (values[ok[0]] if ok else {}) if _varies(np.array([values[i][p] for i in ok])))
-        local = {i: j for j, i in enumerate(mine)}
-        rate = chance_rate([rows[i] for i in mine], ref.spec.base_speed,
-                           parents=[None if parents[i] is None else local.get(parents[i]) for i in mine])
-        summary[name] = {"solutions": len(ok), "parameters_varying": tested, "above_threshold": len(found),
-                         "expected_by_chance": None if rate is None else rate * tested, "chance_rate": rate,
-                         "threshold": THRESHOLD}
+        summary[name] = _counts(rows, values, parents, mine, ref.spec.base_speed, len(found))
+        # each lineage (the solutions that descend from one root) alone: there the drift model
+        # is exact, where across roots of unrelated origins it is not (their offset is unknown)
+        lineages = {}
+        for r0 in dict.fromkeys(root(i) for i in mine):
+            fam = [i for i in mine if root(i) == r0]
+            ok = [i for i in fam if usable(rows[i])]
+            hits = correlated([rows[i] for i in ok], [values[i] for i in ok])
+            lineages[rows[r0]["params"]] = _counts(rows, values, parents, fam, ref.spec.base_speed, len(hits))
+        summary[name]["roots"] = len(lineages)
+        summary[name]["lineages"] = lineages
     atomic_write_text(out / "table3.csv", buf.getvalue())
     atomic_write_text(out / "table3.json", json.dumps({"summary": summary, "rows": {
         n: [{"parameter": p, "solutions": k, **{f"r_{f}": x for f, x in zip(FIGURES, rs, strict=True)}} for p, k, rs in found]
         for n, found in found_all.items()}}, indent=2) + "\n")
     plot(spec, rows, {}, out / "speed_modulation.png", omega=lambda r: r["omega"])
     return {"rows": [rows[i] for i in order], "left_out": left_out, "summary": summary, "sweeps": [sw.name for sw in used]}
+
+
+def _counts(rows: list[dict], values: list[dict], parents: list[int | None], members: list[int], base_speed: float,
+            above: int) -> dict:
+    """Table 3's counts over the rows ``members``: the solutions that walk, the parameters that
+    vary over them, how many pass (``above``) and how many would by drift alone, each root at 0
+    (:func:`runtime.sweep.chance_rate`)."""
+    ok = [i for i in members if usable(rows[i])]
+    tested = sum(1 for p in (values[ok[0]] if ok else {}) if _varies(np.array([values[i][p] for i in ok])))
+    local = {i: j for j, i in enumerate(members)}
+    rate = chance_rate([rows[i] for i in members], base_speed,
+                       parents=[None if parents[i] is None else local.get(parents[i]) for i in members])
+    return {"solutions": len(ok), "parameters_varying": tested, "above_threshold": above,
+            "expected_by_chance": None if rate is None else rate * tested, "chance_rate": rate, "threshold": THRESHOLD}
 
 
 def _figures(r: dict) -> dict:

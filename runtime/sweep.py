@@ -525,7 +525,9 @@ def chance_rate(rows: list[dict], base_speed: float, draws: int = 2000, seed: in
     them, those that fell included (a solution that fell still passed its drift on), and the
     correlation over those that walk; ``None`` below three of those. ``parents`` gives each row's
     start as an index into ``rows`` (``None``: a root) where the rows are not one sweep's (several
-    sweeps' solutions, :mod:`runtime.combined`)."""
+    sweeps' solutions, :mod:`runtime.combined`). Every root starts the walk at 0: right for one
+    root's descendants, but roots of unrelated origins differ in every parameter by an offset
+    this model does not know, and the rate over them counts none of it (docs/speed_modulation.md)."""
     use = [i for i, r in enumerate(rows) if usable(r)]
     if len(use) < 3:
         return None

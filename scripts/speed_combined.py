@@ -103,6 +103,15 @@ def main(argv: list[str] | None = None) -> int:
     for name, v in got["summary"].items():
         chance = "-" if v["expected_by_chance"] is None else f"{v['expected_by_chance']:.0f} ({100 * v['chance_rate']:.0f} %)"
         print(f"| {name} | {v['solutions']} | {v['parameters_varying']} | {v['above_threshold']} | {chance} |")
+    print("\nThe same counts within each lineage (the solutions descended from one root), where the drift model "
+          "holds: across roots of unrelated origins it counts none of their offset\n")
+    print("| condition | root | solutions | parameters varying | above 0.8 | expected by chance |")
+    print("|---|---|---|---|---|---|")
+    for name, v in got["summary"].items():
+        for root, c in v["lineages"].items():
+            chance = "-" if c["expected_by_chance"] is None else \
+                f"{c['expected_by_chance']:.0f} ({100 * c['chance_rate']:.0f} %)"
+            print(f"| {name} | `{root}` | {c['solutions']} | {c['parameters_varying']} | {c['above_threshold']} | {chance} |")
     print("\nThe paper's Table 3 parameters: the paper's r | ours\n")
     print("| condition | parameter (paper) | r speed | r step length | r step duration |")
     print("|---|---|---|---|---|")

@@ -59,6 +59,9 @@ def test_the_sweeps_solutions_in_one_table_with_their_chains(sweeps):
     with (tmp / "both" / "table2.csv").open() as f:
         table = list(csv.DictReader(f))
     assert list(table[0]) == [*TABLE2, *EXTRA] and [t["target_speed"] for t in table] == ["0.9000", "1.0000", "1.1000"]
+    summary = got["summary"]["full"]  # one root: the lineage is the whole set
+    assert summary["roots"] == 1 and list(summary["lineages"]) == [str(BEST.relative_to(ROOT))]
+    assert summary["lineages"][str(BEST.relative_to(ROOT))]["solutions"] == summary["solutions"]
     for name in ("ranges.csv", "table3.csv", "table3.json", "speed_modulation.png"):
         assert (tmp / "both" / name).exists()
 
