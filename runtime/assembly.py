@@ -68,10 +68,9 @@ class Assembly:
 
     def derived(self, key: tuple, build: Callable[[], Any]) -> Any:
         """``build()``, once per ``key`` for all the assemblies that share these parts (the same
-        scenario but for its measures, the same plant and network files): a backend's compiled
-        functions depend on the parts, never on the measures, so a sweep's optimizations and
-        replays at other speed windows reuse them. ``key`` names the backend and whatever of its
-        own settings the result depends on."""
+        scenario but for :data:`RUN_TIME_FIELDS`, the same plant and network files): a sweep's
+        optimizations and replays at other speed windows reuse them. ``key`` names the backend
+        and whatever else the result depends on (its settings, the pushes' bodies and points)."""
         if key not in self.shared:
             self.shared[key] = build()
         return self.shared[key]
@@ -279,17 +278,26 @@ _PARTS: OrderedDict[str, _Parts] = OrderedDict()
 PARTS_KEPT = 6
 
 
+#: the scenario's fields that only a run reads (its start, length, noise, pushes' schedule, fall
+#: and score), never the lowering or a backend's compiled functions: scenarios that differ only
+#: in these share their lowered parts (a backend keys what it compiles by the pushes' bodies and
+#: points, :attr:`Assembly.pushes`). Any other field, one added later included, is in the key.
+RUN_TIME_FIELDS = frozenset({"name", "description", "extends", "initial_state", "duration", "fall_height", "sensor_noise",
+                             "seed", "perturbations", "measures", "plant_backend"})
+
+
 def _parts_key(spec: ScenarioSpec, base: Path, plant: PlantSpec, network: Path) -> str:
-    """What the lowered parts depend on: the scenario's every field but its measures (the
-    speed window of a sweep's target changes only those), where it lives, the plant spec's
-    content (it names no other file) and the bytes of the network file and of every file it
-    extends (read again here: an edited file is a new key, whatever its time stamp)."""
+    """What the lowered parts depend on: the scenario's fields but :data:`RUN_TIME_FIELDS`
+    (the speed window of a sweep's target, or the pushes of its replay scenario, change only
+    those), where it lives, the plant spec's content (it names no other file) and the bytes of
+    the network file and of every file it extends (read again here: an edited file is a new
+    key, whatever its time stamp)."""
     from netspec.loader import load_spec
 
     files = load_spec(network).files
     h = hashlib.sha256()
-    h.update(json.dumps([str(base), spec.model_dump(mode="json", exclude={"measures"}), plant.model_dump(mode="json"),
-                         [str(f) for f in files]], sort_keys=True, default=str).encode())
+    h.update(json.dumps([str(base), spec.model_dump(mode="json", exclude=set(RUN_TIME_FIELDS)),
+                         plant.model_dump(mode="json"), [str(f) for f in files]], sort_keys=True, default=str).encode())
     for f in files:
         h.update(Path(f).read_bytes())
     return h.hexdigest()

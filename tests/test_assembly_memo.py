@@ -47,19 +47,36 @@ def test_a_speed_window_reuses_the_parts_and_runs_bit_identically():
     assert np.array_equal(_run(fresh), ra)  # reused parts run as parts built from scratch
 
 
-def test_anything_but_the_measures_is_a_new_key():
+def test_only_what_a_run_reads_shares_the_key():
     spec, base = load_scenario(SCENARIO)
     from netspec.plant import load_plant
 
     plant = load_plant(base / spec.plant)
     key = assembly._parts_key(spec, base, plant, NETWORK)
-    window = assembly.with_speed_window(spec, [0.3, 0.4])
-    assert assembly._parts_key(window, base, plant, NETWORK) == key
+    for same in (assembly.with_speed_window(spec, [0.3, 0.4]), spec.replace({"perturbations": []}),
+                 spec.replace({"duration": 2.0, "seed": 3, "sensor_noise": 0.0, "fall_height": 0.7})):
+        assert assembly._parts_key(same, base, plant, NETWORK) == key
     for other in (spec.replace({"plant_substeps": 1}), spec.replace({"dt": 0.002}),
-                  spec.replace({"perturbations": []})):
+                  spec.replace({"stance_threshold": 0.2}), spec.replace({"muscle_forces": "substep"})):
         assert assembly._parts_key(other, base, plant, NETWORK) != key
     heavier = plant.model_copy(update={"gravity": [0.0, -9.7, 0.0]})
     assert assembly._parts_key(spec, base, heavier, NETWORK) != key
+
+
+def test_the_pushes_bodies_not_their_schedule_key_the_compiled_functions():
+    def loop(pushes: list[dict]) -> ClosedLoop:
+        return ClosedLoop(SCENARIO, backend="compiled", overrides={"perturbations": pushes, "duration": 0.3})
+
+    pelvis = loop([{"body": "pelvis", "start": 0.1, "duration": 0.1, "force": [100, 0, 0]}])
+    later = loop([{"body": "pelvis", "start": 0.2, "duration": 0.05, "force": [-50, 0, 0]}])
+    none = loop([])
+    assert pelvis.lowered_plant is later.lowered_plant is none.lowered_plant  # one lowering
+    assert pelvis.backend.step_fn is later.backend.step_fn  # the same body: one compiled step
+    assert none.backend.step_fn is not pelvis.backend.step_fn  # no pushes: a step without them
+    table = apply(pelvis.table, read_params(BEST), removed=pelvis.circuit.removed)
+    a, b, c = (x.run(table).q for x in (pelvis, later, none))
+    assert np.array_equal(a[:100], c[:100]) and not np.array_equal(a, c)  # the push acts from 0.1 s
+    assert np.array_equal(b[:200], c[:200]) and not np.array_equal(a, b)  # each its own schedule
 
 
 def test_an_edited_network_file_is_built_again(tmp_path):

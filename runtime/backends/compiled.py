@@ -204,7 +204,7 @@ class CompiledBackend(FusedBackend):
             return sense, channels, funcs, info
 
         t0 = time.perf_counter()
-        self.sense, self.channels, funcs, info = asm.derived(("compiled", self.BLOCK, str(cache)), build)
+        self.sense, self.channels, funcs, info = asm.derived(("compiled", self.BLOCK, str(cache), tuple(asm.pushes)), build)
         self.build_seconds, self.build_backend = time.perf_counter() - t0, info.backend
         self.step_fn, self.init_fn, self.block_fn = funcs["compiled_step"], funcs["network_init"], funcs["compiled_block"]
         lay, n, nm = asm.layout, len(asm.coordinates), len(asm.lowered_plant.muscles)

@@ -351,7 +351,7 @@ class PyBulletBackend(FusedBackend):
             return fused.sense, fused.channels, funcs, info
 
         t0 = time.perf_counter()
-        self.sense, self.channels, funcs, info = asm.derived(("pybullet", str(cache)), build)
+        self.sense, self.channels, funcs, info = asm.derived(("pybullet", str(cache), tuple(asm.pushes)), build)
         self.build_seconds, self.build_backend = time.perf_counter() - t0, info.backend
         self.step_fn, self.init_fn, self.forces_fn = funcs["closed_loop_step"], funcs["network_init"], funcs["plant_forces"]
         self.plant_fn = funcs.get("plant_step")
