@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import sys
 from pathlib import Path
@@ -24,10 +23,6 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "scripts"))
-
-
-def _f(v: object, digits: int = 2) -> str:
-    return "-" if v in (None, "") or (isinstance(v, float) and math.isnan(v)) else f"{float(v):.{digits}f}"
 
 
 def default_folders() -> list[Path]:
@@ -43,12 +38,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "speed_modulation_combined")
     ap.add_argument("--json", action="store_true", help="the rows, ranges and Table 3 as JSON instead of Markdown")
     args = ap.parse_args(argv)
-    from speed_table import PAPER_TABLE3
+    from speed_table import _f, paper_parameters, print_paper_parameters
 
-    from compiler.scone_par import read_params
     from netspec.errors import SpecError
     from runtime.combined import combine
-    from runtime.sweep import pearson, usable
 
     os.chdir(ROOT)  # the sweeps' replays record their parameter files from the repository root
     try:
@@ -59,15 +52,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     rows = got["rows"]
     ranges = {r["condition"]: r for r in _csv(args.out / "ranges.csv")}
-    ours = {}
-    for cond, entries in PAPER_TABLE3.items():
-        ok = [r for r in rows if r["condition"] == cond and usable(r)]
-        if len(ok) < 3:
-            continue
-        vals = [read_params(ROOT / r["params"]).values() for r in ok]
-        figs = [[r["achieved_speed"] for r in ok], [r["step_length"] for r in ok], [r["step_duration"] for r in ok]]
-        ours[cond] = [(paper, name, rs, tuple(pearson([v.get(name, math.nan) for v in vals], f) for f in figs))
-                      for paper, name, rs in entries]
+    ours = paper_parameters(rows, lambda r: ROOT / r["params"])
     if args.json:
         print(json.dumps({**got, "ranges": ranges, "paper_table3": {
             c: [{"paper": p, "name": n, "paper_r": list(a), "r": list(b)} for p, n, a, b in e] for c, e in ours.items()}},
@@ -112,13 +97,7 @@ def main(argv: list[str] | None = None) -> int:
             chance = "-" if c["expected_by_chance"] is None else \
                 f"{c['expected_by_chance']:.0f} ({100 * c['chance_rate']:.0f} %)"
             print(f"| {name} | `{root}` | {c['solutions']} | {c['parameters_varying']} | {c['above_threshold']} | {chance} |")
-    print("\nThe paper's Table 3 parameters: the paper's r | ours\n")
-    print("| condition | parameter (paper) | r speed | r step length | r step duration |")
-    print("|---|---|---|---|---|")
-    for cond, entries in ours.items():
-        for paper, _name, a, b in entries:
-            cells = " | ".join(f"{x:+.2f} \\| {_f(y) if math.isnan(y) else f'{y:+.2f}'}" for x, y in zip(a, b, strict=True))
-            print(f"| {cond} | {paper} | {cells} |")
+    print_paper_parameters(ours)
     return 0
 
 

@@ -17,6 +17,7 @@ import csv
 import json
 import math
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -78,33 +79,52 @@ def compute(out: Path, rows: list[dict]) -> dict[str, dict]:
     return {**spent, "total": total}
 
 
+def paper_parameters(rows: list[dict], params_of: Callable[[dict], Path]) -> dict[str, list[tuple[str, str, tuple, tuple]]]:
+    """Our r for every parameter the paper's Table 3 names, over the walking solutions of each
+    of its conditions (three at least; ``params_of(row)``: the row's parameter file): per
+    condition ``(the paper's name, ours, the paper's r, our r)``."""
+    from compiler.scone_par import read_params
+    from runtime.sweep import pearson, usable
+
+    ours = {}
+    for cond, entries in PAPER_TABLE3.items():
+        ok = [r for r in rows if r["condition"] == cond and usable(r)]
+        if len(ok) < 3:
+            continue
+        vals = [read_params(params_of(r)).values() for r in ok]
+        figs = [[r["achieved_speed"] for r in ok], [r["step_length"] for r in ok], [r["step_duration"] for r in ok]]
+        ours[cond] = [(paper, name, rs, tuple(pearson([v.get(name, math.nan) for v in vals], f) for f in figs))
+                      for paper, name, rs in entries]
+    return ours
+
+
+def print_paper_parameters(ours: dict[str, list[tuple[str, str, tuple, tuple]]]) -> None:
+    """The paper's Table 3 parameters, its r beside ours, as a Markdown table."""
+    print("\nThe paper's Table 3 parameters: the paper's r | ours\n")
+    print("| condition | parameter (paper) | r speed | r step length | r step duration |")
+    print("|---|---|---|---|---|")
+    for cond, entries in ours.items():
+        for paper, _name, a, b in entries:
+            cells = " | ".join(f"{x:+.2f} \\| {_f(y) if math.isnan(y) else f'{y:+.2f}'}" for x, y in zip(a, b, strict=True))
+            print(f"| {cond} | {paper} | {cells} |")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("folder", nargs="?", default=str(ROOT / "results" / "speed_modulation"))
     ap.add_argument("--json", action="store_true", help="the figures as JSON instead of Markdown")
     args = ap.parse_args(argv)
-    from compiler.scone_par import read_params
-    from runtime.sweep import pearson, usable
 
     out = Path(args.folder)
     rows = json.loads((out / "table2.json").read_text())
     ranges = list(csv.DictReader((out / "ranges.csv").open()))
     table3 = list(csv.DictReader((out / "table3.csv").open()))
-    # our r for every parameter the paper names, over the same walking solutions table3.csv uses
-    ours: dict[str, list[tuple[str, str, tuple, tuple]]] = {}
     # the base's path as the sweep was run: from its working folder (the repository root for the bundled sweep)
     base_params = Path(json.loads((out / "base" / "replay" / "summary.json").read_text())["params"])
     if not base_params.is_absolute() and not base_params.exists():
         base_params = ROOT / base_params
-    for cond, entries in PAPER_TABLE3.items():
-        ok = [r for r in rows if r["condition"] == cond and usable(r)]
-        if len(ok) < 3:
-            continue
-        vals = [read_params(base_params if r["base"] else out / cond / f"{r['target_speed']:.2f}" / "best.par").values()
-                for r in ok]
-        figs = [[r["achieved_speed"] for r in ok], [r["step_length"] for r in ok], [r["step_duration"] for r in ok]]
-        ours[cond] = [(paper, name, rs, tuple(pearson([v.get(name, math.nan) for v in vals], f) for f in figs))
-                      for paper, name, rs in entries]
+    ours = paper_parameters(rows, lambda r: base_params if r["base"] else
+                            out / r["condition"] / f"{r['target_speed']:.2f}" / "best.par")
     spent = compute(out, rows)
     if args.json:
         print(json.dumps({"compute": spent, "rows": rows, "ranges": ranges, "table3": table3,
@@ -154,13 +174,7 @@ def main(argv: list[str] | None = None) -> int:
     for r in table3:
         print(f"| {r['condition']} | `{r['parameter']}` | {r['solutions']} | {r['r_speed']} | {r['r_step_length']} | "
               f"{r['r_step_duration']} |")
-    print("\nThe paper's Table 3 parameters: the paper's r | ours\n")
-    print("| condition | parameter (paper) | r speed | r step length | r step duration |")
-    print("|---|---|---|---|---|")
-    for cond, entries in ours.items():
-        for paper, _name, a, b in entries:
-            cells = " | ".join(f"{x:+.2f} \\| {_f(y) if math.isnan(y) else f'{y:+.2f}'}" for x, y in zip(a, b, strict=True))
-            print(f"| {cond} | {paper} | {cells} |")
+    print_paper_parameters(ours)
     return 0
 
 
