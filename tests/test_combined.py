@@ -83,11 +83,26 @@ def test_a_changed_or_stopped_solution_is_replayed_in_the_combined_folder(sweeps
     assert not said  # the combined folder's replay is fresh now
 
 
-def test_the_script_refuses_a_folder_without_a_sweep(sweeps, tmp_path, capsys):
-    _, a, _, _ = sweeps
+def _script():
     spec = importlib.util.spec_from_file_location("speed_combined", ROOT / "scripts" / "speed_combined.py")
     script = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(script)
+    return script
+
+
+def test_the_script_prints_the_tables(sweeps, tmp_path, capsys):
+    _, a, b, c = sweeps
+    assert _script().main([str(a), str(b), str(c), "--out", str(tmp_path / "md")]) == 0
+    text = capsys.readouterr().out
+    assert "Left out: out: its replay" in text and "| full | 3 (" in text and "within each lineage" in text
+    assert _script().main([str(a), str(b), "--out", str(tmp_path / "js"), "--json"]) == 0
+    got = json.loads(capsys.readouterr().out)
+    assert len(got["rows"]) == 3 and got["ranges"]["full"]["solutions"] == "3"
+
+
+def test_the_script_refuses_a_folder_without_a_sweep(sweeps, tmp_path, capsys):
+    _, a, _, _ = sweeps
+    script = _script()
     out = tmp_path / "never"
     assert script.main([str(a), str(tmp_path), "--out", str(out)]) == 2
     assert "holds no sweep" in capsys.readouterr().err and not out.exists()
