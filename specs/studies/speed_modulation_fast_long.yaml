@@ -4,7 +4,8 @@
 # generations of 20), the main sweep's scenario, window, replays and search otherwise
 # (docs/speed_modulation.md, "The start and the budget at the ends"). Its best came in its last
 # generation, so on 2026-12-21 it was resumed to 800 generations (9,000 more evaluations, 16,000
-# in all); the generations are the one search setting a --resume may change.
+# in all); the generations are the one search setting a --resume may change. It finished them
+# on 2026-12-21 at 15:33: 1.859 m/s on the replay (1.05 m steps of 0.56 s).
 #   netspec sweep specs/studies/speed_modulation_fast_long.yaml --out results/speed_modulation_fast_long [--resume]
 netspec: 1
 kind: sweep
