@@ -9,7 +9,8 @@
 # was resumed towards 400 generations (8,000 evaluations; the generations are the one search
 # setting a --resume may change), stopped at 322 and resumed again on 2026-12-21 (14:06)
 # towards 600 (12,000 evaluations), where it replayed at 1.931 m/s (0.525 s steps); resumed
-# again (15:14) towards 700, then (15:35, two workers) towards 800.
+# again (15:14) towards 700, then (15:25, two workers) towards 800: objective 10.72, 1.914 m/s.
+# Resumed (15:38) towards 1,000.
 #   netspec sweep specs/studies/speed_modulation_fast_omega.yaml --out results/speed_modulation_fast_omega [--resume]
 netspec: 1
 kind: sweep
@@ -25,6 +26,6 @@ targets: [2.0]
 window: 0.05
 conditions:
   - {name: full_control}
-search: {generations: 800, popsize: 20, sigma: 0.3, seed: 1, step_scale: {phase_oscillator.omega: 10}}
+search: {generations: 1000, popsize: 20, sigma: 0.3, seed: 1, step_scale: {phase_oscillator.omega: 10}}
 reference:
   full_control: {speed: [0.30, 1.91], step_length: [0.23, 1.08], step_duration: [0.53, 0.84]}
