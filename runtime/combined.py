@@ -14,7 +14,9 @@ from a better start, a wider step or a longer budget. :func:`combine` gathers th
 - each one replayed afresh as its sweep replays it (its own replay is reused when it is of the
   same file bytes, else the replay is made under ``OUT/replays/``);
 - each solution's parent: the solution its optimization started from (``start.json``), across
-  sweeps, so that :func:`runtime.sweep.chance_rate` counts the drift along every chain.
+  sweeps, so that :func:`runtime.sweep.chance_rate` counts the drift along every chain, and its
+  lineage (the root it descends from: a base no included solution precedes), for Table 3 within
+  each lineage.
 
 Written to ``OUT``: ``table2.csv`` (the sweep's columns, then the sweep, the parameter file,
 whether its run finished, its evaluations), ``table2.json``, ``ranges.csv``, ``table3.csv``,
@@ -52,7 +54,7 @@ from runtime.sweep import (
 )
 
 #: table2.csv's columns after the sweep's own
-EXTRA = ("sweep", "params", "finished", "evaluations")
+EXTRA = ("sweep", "params", "finished", "evaluations", "lineage")
 
 
 @dataclass
@@ -171,9 +173,16 @@ def combine(folders: list[Path], out: Path, root: Path, say: Callable[[str], Non
     for r, p in zip(rows, parents, strict=True):
         r["start"] = None if p is None else _relative(root, rows[p]["params"])
     values = [read_params(r["params"]).values() for r in rows]
-    for r, v in zip(rows, values, strict=True):
+    def first(i: int) -> int:  # the root of a row's lineage
+        while parents[i] is not None:
+            i = parents[i]
+        return i
+
+    lineage = [_relative(root, rows[first(i)]["params"]) for i in range(len(rows))]
+    for r, v, li in zip(rows, values, lineage, strict=True):
         r["omega"] = v.get("phase_oscillator.omega")
         r["params"] = _relative(root, r["params"])
+        r["lineage"] = li
     conditions = list(dict.fromkeys(r["condition"] for r in rows))
     spec = SweepSpec.model_validate({"name": out.name, "scenario": "-", "base": "-", "base_speed": ref.spec.base_speed,
                                      "targets": [ref.spec.base_speed], "conditions": [{"name": n} for n in conditions],
@@ -202,12 +211,6 @@ def combine(folders: list[Path], out: Path, root: Path, say: Callable[[str], Non
     cw = csv.writer(buf, lineterminator="\n")
     cw.writerow(["condition", "parameter", "solutions", *(f"r_{f}" for f in FIGURES)])
     summary, found_all = {}, {}
-
-    def root(i: int) -> int:
-        while parents[i] is not None:
-            i = parents[i]
-        return i
-
     for name in conditions:
         mine = [i for i, r in enumerate(rows) if r["condition"] == name]
         found = correlated([rows[i] for i in mine if usable(rows[i])], [values[i] for i in mine if usable(rows[i])])
@@ -218,11 +221,11 @@ def combine(folders: list[Path], out: Path, root: Path, say: Callable[[str], Non
         # each lineage (the solutions that descend from one root) alone: there the drift model
         # is exact, where across roots of unrelated origins it is not (their offset is unknown)
         lineages = {}
-        for r0 in dict.fromkeys(root(i) for i in mine):
-            fam = [i for i in mine if root(i) == r0]
+        for li in dict.fromkeys(lineage[i] for i in mine):
+            fam = [i for i in mine if lineage[i] == li]
             ok = [i for i in fam if usable(rows[i])]
             hits = correlated([rows[i] for i in ok], [values[i] for i in ok])
-            lineages[rows[r0]["params"]] = _counts(rows, values, parents, fam, ref.spec.base_speed, len(hits))
+            lineages[li] = _counts(rows, values, parents, fam, ref.spec.base_speed, len(hits))
         summary[name]["roots"] = len(lineages)
         summary[name]["lineages"] = lineages
     atomic_write_text(out / "table3.csv", buf.getvalue())

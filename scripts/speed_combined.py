@@ -42,6 +42,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from netspec.errors import SpecError
     from runtime.combined import combine
+    from runtime.sweep import usable
 
     os.chdir(ROOT)  # the sweeps' replays record their parameter files from the repository root
     try:
@@ -98,6 +99,14 @@ def main(argv: list[str] | None = None) -> int:
                 f"{c['expected_by_chance']:.0f} ({100 * c['chance_rate']:.0f} %)"
             print(f"| {name} | `{root}` | {c['solutions']} | {c['parameters_varying']} | {c['above_threshold']} | {chance} |")
     print_paper_parameters(ours)
+    print("\nThe same within each lineage of three walking solutions or more")
+    for li in dict.fromkeys(r["lineage"] for r in rows):
+        mine = [r for r in rows if r["lineage"] == li]
+        within = paper_parameters(mine, lambda r: ROOT / r["params"])
+        if within:
+            counts = {c: sum(1 for r in mine if r["condition"] == c and usable(r)) for c in within}
+            print(f"\n`{li}`, walking solutions: " + ", ".join(f"{c} {n}" for c, n in counts.items()))
+            print_paper_parameters(within)
     return 0
 
 
