@@ -10,7 +10,7 @@
 # setting a --resume may change), stopped at 322 and resumed again on 2026-12-21 (14:06)
 # towards 600 (12,000 evaluations), where it replayed at 1.931 m/s (0.525 s steps); resumed
 # again (15:14) towards 700, then (15:25, two workers) towards 800: objective 10.72, 1.914 m/s.
-# Resumed (15:38) towards 1,000.
+# Resumed (15:38) towards 1,000, finished at 15:55: no better best after 800 (still 10.72, 1.914 m/s).
 #   netspec sweep specs/studies/speed_modulation_fast_omega.yaml --out results/speed_modulation_fast_omega [--resume]
 netspec: 1
 kind: sweep
