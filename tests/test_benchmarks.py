@@ -58,3 +58,11 @@ def test_batched_evaluation_benchmark_times_each_way_on_the_same_candidates():
     # the batched calls step each candidate exactly as it steps alone
     assert r["batched_equal_to_one_at_a_time"] == {"map_serial": True, "map_thread": True}
     assert r["candidates_walking"] == 2 and r["simulated_s_per_candidate"] == 0.2
+
+
+def test_loop_builds_benchmark_times_a_sweeps_builds_with_and_without_the_memo():
+    scenario = str(ROOT / "specs" / "scenarios" / "dirusso2023_native_stability.yaml")
+    r = run("loop_builds.py", "--targets", "1.0", "1.2", "--repeats", "1", "--scenario", scenario, "--replay", scenario,
+            "--replay-backend", "compiled")
+    assert r["loops"] == 4 and r["without_memo_s"] > 0 and r["with_memo_s"] > 0 and r["ratio"] > 0
+    assert r["per_loop_without_s"] == pytest.approx(r["without_memo_s"] / 4, abs=1e-3)
