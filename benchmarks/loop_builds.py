@@ -72,7 +72,7 @@ def main(argv: list[str] | None = None) -> int:
            "with_memo_s": round(kept, 3), "per_loop_without_s": round(fresh / n, 3), "per_loop_with_s": round(kept / n, 3),
            "ratio": round(fresh / kept, 2)}
     if args.json:
-        print(json.dumps(out, indent=2))
+        print(json.dumps(out))
     else:
         print(f"{n} loop builds ({len(args.targets)} targets, each optimized and replayed; best of {args.repeats}): "
               f"{fresh:.2f} s without the memo, {kept:.2f} s with it ({out['ratio']}x)")
