@@ -152,8 +152,8 @@ def combine(folders: list[Path], out: Path, root: Path, say: Callable[[str], Non
                 nodes[key] = {**_figures(r), "condition": c.name, "target_speed": s.base_speed, "objective": None,
                               "sweep": sw.name, "params": base, "finished": True, "evaluations": 0, "base": True}
                 starts[key] = None
-            for folder in sorted(p for p in (sw.folder / c.name).glob("*") if (p / "best.par").exists()
-                                 and (p / "summary.json").exists()):
+            for folder in sorted(p for p in (sw.folder / c.name).glob("*") if _is_target(p.name)
+                                 and (p / "best.par").exists() and (p / "summary.json").exists()):
                 t = float(folder.name)
                 params = (folder / "best.par").resolve()
                 o = json.loads((folder / "summary.json").read_text())
@@ -173,8 +173,11 @@ def combine(folders: list[Path], out: Path, root: Path, say: Callable[[str], Non
     for r, p in zip(rows, parents, strict=True):
         r["start"] = None if p is None else _relative(root, rows[p]["params"])
     values = [read_params(r["params"]).values() for r in rows]
-    def first(i: int) -> int:  # the root of a row's lineage
-        while parents[i] is not None:
+
+    def first(i: int) -> int:  # the root of a row's lineage (a chain of starts never loops; the bound is a guard)
+        for _ in range(len(rows)):
+            if parents[i] is None:
+                break
             i = parents[i]
         return i
 
@@ -248,6 +251,15 @@ def _counts(rows: list[dict], values: list[dict], parents: list[int | None], mem
                        parents=[None if parents[i] is None else local.get(parents[i]) for i in members])
     return {"solutions": len(ok), "parameters_varying": tested, "above_threshold": above,
             "expected_by_chance": None if rate is None else rate * tested, "chance_rate": rate, "threshold": THRESHOLD}
+
+
+def _is_target(name: str) -> bool:
+    """A folder named as a target speed (``0.30``): a sweep's optimization."""
+    try:
+        float(name)
+    except ValueError:
+        return False
+    return True
 
 
 def _figures(r: dict) -> dict:
