@@ -28,29 +28,32 @@ from __future__ import annotations
 import csv
 import io
 import json
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from compiler.scone_par import _is_float
 from netspec.errors import Diagnostic, Location, SpecError
 from netspec.fileio import atomic_write_text
 from netspec.study import SweepSpec, target_name
 from runtime.sweep import (
-    FIGURES,
     MANIFEST,
     TABLE2,
     THRESHOLD,
     _fmt,
+    _row,
     _varies,
     chance_rate,
-    condition_ranges,
     correlated,
     plot,
     start_speeds,
     usable,
     window,
+    write_ranges,
+    write_table3,
 )
 
 #: table2.csv's columns after the sweep's own
@@ -152,7 +155,7 @@ def combine(folders: list[Path], out: Path, root: Path, say: Callable[[str], Non
                 nodes[key] = {**_figures(r), "condition": c.name, "target_speed": s.base_speed, "objective": None,
                               "sweep": sw.name, "params": base, "finished": True, "evaluations": 0, "base": True}
                 starts[key] = None
-            for folder in sorted(p for p in (sw.folder / c.name).glob("*") if _is_target(p.name)
+            for folder in sorted(p for p in (sw.folder / c.name).glob("*") if _is_float(p.name)
                                  and (p / "best.par").exists() and (p / "summary.json").exists()):
                 t = float(folder.name)
                 params = (folder / "best.par").resolve()
@@ -200,26 +203,12 @@ def combine(folders: list[Path], out: Path, root: Path, say: Callable[[str], Non
     atomic_write_text(out / "table2.csv", buf.getvalue())
     atomic_write_text(out / "table2.json", json.dumps({"sweeps": [sw.name for sw in used], "left_out": left_out,
                                                        "rows": [rows[i] for i in order]}, indent=2, default=str) + "\n")
-    ranges = condition_ranges(spec, rows)
-    buf = io.StringIO()
-    cw = csv.writer(buf, lineterminator="\n")
-    cw.writerow(["condition", "solutions", "walking", *(f"{f}_{e}" for f in FIGURES for e in ("min", "max")),
-                 *(f"reference_{f}_{e}" for f in FIGURES for e in ("min", "max"))])
-    for name, rg in ranges.items():
-        rf = spec.reference.get(name)
-        cw.writerow([name, rg["solutions"], rg["walking"], *(_fmt(v) for f in FIGURES for v in rg[f]),
-                     *(_fmt(v) for f in FIGURES for v in (getattr(rf, f, None) or [None, None]))])
-    atomic_write_text(out / "ranges.csv", buf.getvalue())
-    buf = io.StringIO()
-    cw = csv.writer(buf, lineterminator="\n")
-    cw.writerow(["condition", "parameter", "solutions", *(f"r_{f}" for f in FIGURES)])
+    write_ranges(spec, rows, out / "ranges.csv")
     summary, found_all = {}, {}
     for name in conditions:
         mine = [i for i, r in enumerate(rows) if r["condition"] == name]
         found = correlated([rows[i] for i in mine if usable(rows[i])], [values[i] for i in mine if usable(rows[i])])
         found_all[name] = found
-        for param, n, rs in found:
-            cw.writerow([name, param, n, *(f"{x:.3f}" for x in rs)])
         summary[name] = _counts(rows, values, parents, mine, ref.spec.base_speed, len(found))
         # each lineage (the solutions that descend from one root) alone: there the drift model
         # is exact, where across roots of unrelated origins it is not (their offset is unknown)
@@ -231,10 +220,7 @@ def combine(folders: list[Path], out: Path, root: Path, say: Callable[[str], Non
             lineages[li] = _counts(rows, values, parents, fam, ref.spec.base_speed, len(hits))
         summary[name]["roots"] = len(lineages)
         summary[name]["lineages"] = lineages
-    atomic_write_text(out / "table3.csv", buf.getvalue())
-    atomic_write_text(out / "table3.json", json.dumps({"summary": summary, "rows": {
-        n: [{"parameter": p, "solutions": k, **{f"r_{f}": x for f, x in zip(FIGURES, rs, strict=True)}} for p, k, rs in found]
-        for n, found in found_all.items()}}, indent=2) + "\n")
+    write_table3(out, found_all, summary)
     plot(spec, rows, {}, out / "speed_modulation.png", omega=lambda r: r["omega"])
     return {"rows": [rows[i] for i in order], "left_out": left_out, "summary": summary, "sweeps": [sw.name for sw in used]}
 
@@ -253,19 +239,10 @@ def _counts(rows: list[dict], values: list[dict], parents: list[int | None], mem
             "expected_by_chance": None if rate is None else rate * tested, "chance_rate": rate, "threshold": THRESHOLD}
 
 
-def _is_target(name: str) -> bool:
-    """A folder named as a target speed (``0.30``): a sweep's optimization."""
-    try:
-        float(name)
-    except ValueError:
-        return False
-    return True
-
-
 def _figures(r: dict) -> dict:
-    walks = not r["fell"] and not r["failed"]
-    return {"achieved_speed": r.get("speed"), "walks": walks, "step_length": r.get("step_length"),
-            "step_duration": r.get("step_duration"), "fall_time": r.get("fall_time")}
+    """A replay's gait figures, as a sweep's table row has them (:func:`runtime.sweep._row`)."""
+    row = _row("", math.nan, r, None)
+    return {k: row[k] for k in ("achieved_speed", "walks", "step_length", "step_duration")} | {"fall_time": r.get("fall_time")}
 
 
 def _relative(root: Path, path: Path) -> str:

@@ -416,24 +416,8 @@ def write_tables(spec: SweepSpec, out: Path, solved: dict, base_replay: dict, ba
     w.writerows({k: _fmt(v) for k, v in r.items()} for r in rows)
     atomic_write_text(out / "table2.csv", buf.getvalue())
     atomic_write_text(out / "table2.json", json.dumps(rows, indent=2) + "\n")
-    ranges = condition_ranges(spec, rows)
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(["condition", "solutions", "walking", *(f"{f}_{e}" for f in FIGURES for e in ("min", "max")),
-                *(f"reference_{f}_{e}" for f in FIGURES for e in ("min", "max"))])
-    for name, rg in ranges.items():
-        ref = spec.reference.get(name)
-        w.writerow([name, rg["solutions"], rg["walking"], *(_fmt(v) for f in FIGURES for v in rg[f]),
-                    *(_fmt(v) for f in FIGURES for v in (getattr(ref, f, None) or [None, None]))])
-    atomic_write_text(out / "ranges.csv", buf.getvalue())
+    write_ranges(spec, rows, out / "ranges.csv")
     corr = correlations(spec, rows, values)
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(["condition", "parameter", "solutions", *(f"r_{f}" for f in FIGURES)])
-    for name, found in corr.items():
-        for param, n, rs in found:
-            w.writerow([name, param, n, *(f"{r:.3f}" for r in rs)])
-    atomic_write_text(out / "table3.csv", buf.getvalue())
     summary = {}
     for c in spec.conditions:
         mine = [r for r in rows if r["condition"] == c.name]
@@ -444,11 +428,38 @@ def write_tables(spec: SweepSpec, out: Path, solved: dict, base_replay: dict, ba
         summary[c.name] = {"solutions": len(ok), "parameters_varying": tested, "above_threshold": len(corr[c.name]),
                            "expected_by_chance": None if rate is None else rate * tested, "chance_rate": rate,
                            "threshold": THRESHOLD}
-    atomic_write_text(out / "table3.json", json.dumps({"summary": summary, "rows": {
-        n: [{"parameter": p, "solutions": k, **{f"r_{f}": r for f, r in zip(FIGURES, rs, strict=True)}} for p, k, rs in found]
-        for n, found in corr.items()}}, indent=2) + "\n")
+    write_table3(out, corr, summary)
     plot(spec, rows, values, out / "speed_modulation.png")
     return rows
+
+
+def write_ranges(spec: SweepSpec, rows: list[dict], path: Path) -> None:
+    """``ranges.csv``: each condition's ranges over its walking solutions (:func:`condition_ranges`)
+    beside the spec's ``reference`` ranges."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["condition", "solutions", "walking", *(f"{f}_{e}" for f in FIGURES for e in ("min", "max")),
+                *(f"reference_{f}_{e}" for f in FIGURES for e in ("min", "max"))])
+    for name, rg in condition_ranges(spec, rows).items():
+        ref = spec.reference.get(name)
+        w.writerow([name, rg["solutions"], rg["walking"], *(_fmt(v) for f in FIGURES for v in rg[f]),
+                    *(_fmt(v) for f in FIGURES for v in (getattr(ref, f, None) or [None, None]))])
+    atomic_write_text(path, buf.getvalue())
+
+
+def write_table3(out: Path, found: dict[str, list[tuple[str, int, list[float]]]], summary: dict) -> None:
+    """``table3.csv`` (per condition, the parameters past :data:`THRESHOLD`, :func:`correlated`)
+    and ``table3.json`` (the same rows with each condition's counts, ``summary``)."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["condition", "parameter", "solutions", *(f"r_{f}" for f in FIGURES)])
+    for name, hits in found.items():
+        for param, n, rs in hits:
+            w.writerow([name, param, n, *(f"{r:.3f}" for r in rs)])
+    atomic_write_text(out / "table3.csv", buf.getvalue())
+    atomic_write_text(out / "table3.json", json.dumps({"summary": summary, "rows": {
+        n: [{"parameter": p, "solutions": k, **{f"r_{f}": r for f, r in zip(FIGURES, rs, strict=True)}} for p, k, rs in hits]
+        for n, hits in found.items()}}, indent=2) + "\n")
 
 
 def _fmt(v: object) -> object:
