@@ -39,14 +39,14 @@ def builds(targets: list[float], keep: bool, scenario: Path = SCENARIO, replay: 
     from runtime.closed_loop import ClosedLoop
 
     clear_parts()
-    measures._SIGNALS.clear()
+    measures.clear_signals()
     t0 = time.perf_counter()
     for t in targets:
         window = network_override(None, speed=[t - 0.05, t + 0.05])
         for path, backend in ((scenario, "compiled"), (replay, replay_backend)):
             if not keep:
                 clear_parts()
-                measures._SIGNALS.clear()
+                measures.clear_signals()
             loop = ClosedLoop(path, backend=backend, overrides=window)
             loop.evaluator()
             loop.close()

@@ -539,6 +539,12 @@ MEASURES.register("mimic", "mean squared difference to a reference trajectory (S
 _SIGNALS: OrderedDict[tuple, tuple[dict, ca.Function, dict]] = OrderedDict()
 
 
+def clear_signals() -> None:
+    """Forget the kept signal functions (for a benchmark that times a build from scratch, beside
+    :func:`runtime.assembly.clear_parts`)."""
+    _SIGNALS.clear()
+
+
 class Evaluator:
     """The scenario's measures over one plant; :meth:`evaluate` scores a trajectory.
 

@@ -105,7 +105,7 @@ def test_an_evaluator_reuses_the_signals_of_the_same_measures_only():
     table = apply(a.table, read_params(BEST), removed=a.circuit.removed)
     run = a.run(table, 0.3, stop_on_fall=False)
     kept = a.score(run)
-    measures._SIGNALS.clear()
+    measures.clear_signals()
     fresh = _loop([1.0, 1.2])
     assert fresh.evaluator()._signals is not ea._signals
     assert fresh.score(run) == kept  # the kept function scores as a new one
