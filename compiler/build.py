@@ -25,7 +25,7 @@ import subprocess
 import tempfile
 import time
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -159,35 +159,70 @@ def compile_functions(
     folder = (cache or cache_dir()) / key
     lib = folder / "libnetwork.so"
     cached = lib.exists()
+    refused = None
     if not cached:
         folder.mkdir(parents=True, exist_ok=True)
-        refused = None
-        with tempfile.TemporaryDirectory(dir=folder) as tmp:
-            gen = ca.CodeGenerator("network.c", {"with_header": False})
-            for f in functions:
-                gen.add(f)
-            gen.generate(tmp + os.sep)
-            out = Path(tmp) / "libnetwork.so"
-            cmd = [compiler, *flags, "-shared", "-fPIC", "-o", str(out), str(Path(tmp) / "network.c"), "-lm"]
-            res = subprocess.run(cmd, capture_output=True, text=True)
-            if res.returncode != 0 and flags == DEFAULT_FLAGS:
-                refused = res.stderr.strip()[-300:]
-            elif res.returncode != 0:
-                raise RuntimeError(f"building the network failed: {' '.join(cmd)}\n{res.stderr[-2000:]}")
-            else:
-                os.replace(Path(tmp) / "network.c", folder / "network.c")
-                os.replace(out, lib)  # atomic: a concurrent build never sees half a file
-        if refused is not None:
-            with contextlib.suppress(OSError):
-                folder.rmdir()  # nothing was built under this key
-            if not _warned_portable:
-                warnings.warn(f"'{compiler}' refused {' '.join(flags)} ({refused}): building with "
-                              f"{' '.join(PORTABLE_FLAGS)} (the same results, about 1.15x slower)", RuntimeWarning,
-                              stacklevel=2)
-                _warned_portable = True
-            return compile_functions(functions, compiler, PORTABLE_FLAGS, cache)
+        with _build_lock(folder):
+            cached = lib.exists()  # another process built it while this one waited
+            if not cached:
+                refused = _build(functions, compiler, flags, folder, lib)
+    if refused is not None:
+        with contextlib.suppress(OSError):
+            (folder / _LOCK).unlink()
+            folder.rmdir()  # nothing was built under this key
+        if not _warned_portable:
+            warnings.warn(f"'{compiler}' refused {' '.join(flags)} ({refused}): building with "
+                          f"{' '.join(PORTABLE_FLAGS)} (the same results, about 1.15x slower)", RuntimeWarning,
+                          stacklevel=2)
+            _warned_portable = True
+        return compile_functions(functions, compiler, PORTABLE_FLAGS, cache)
     loaded = {f.name(): ca.external(f.name(), str(lib)) for f in functions}
     return loaded, BuildInfo("c", key, lib, cached, time.perf_counter() - t0, flags)
+
+
+#: the file a build holds locked in its key's folder while it compiles
+_LOCK = ".lock"
+
+
+@contextlib.contextmanager
+def _build_lock(folder: Path) -> Iterator[None]:
+    """Hold ``folder``'s build lock: two processes that need the same library at once (the test
+    files on two cores, a pool's workers) compile it once, the second waiting and then loading the
+    first's. Without ``fcntl`` (not POSIX) there is no lock, and a concurrent build is only
+    duplicated work: the library appears by an atomic rename either way."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not on this project's machines
+        yield
+        return
+    with open(folder / _LOCK, "a") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
+
+
+def _build(functions: list[ca.Function], compiler: str, flags: tuple[str, ...], folder: Path, lib: Path) -> str | None:
+    """Generate and compile ``functions`` into ``lib``; the compiler's message when it refused
+    :data:`DEFAULT_FLAGS` (nothing built), else ``None``."""
+    refused = None
+    with tempfile.TemporaryDirectory(dir=folder) as tmp:
+        gen = ca.CodeGenerator("network.c", {"with_header": False})
+        for f in functions:
+            gen.add(f)
+        gen.generate(tmp + os.sep)
+        out = Path(tmp) / "libnetwork.so"
+        cmd = [compiler, *flags, "-shared", "-fPIC", "-o", str(out), str(Path(tmp) / "network.c"), "-lm"]
+        res = subprocess.run(cmd, capture_output=True, text=True)
+        if res.returncode != 0 and flags == DEFAULT_FLAGS:
+            refused = res.stderr.strip()[-300:]
+        elif res.returncode != 0:
+            raise RuntimeError(f"building the network failed: {' '.join(cmd)}\n{res.stderr[-2000:]}")
+        else:
+            os.replace(Path(tmp) / "network.c", folder / "network.c")
+            os.replace(out, lib)  # atomic: a concurrent build never sees half a file
+    return refused
 
 
 @dataclass(frozen=True)

@@ -325,3 +325,35 @@ def test_netspec_cflags_sets_the_flags_of_a_build(tmp_path, monkeypatch):
     x = ca.SX.sym("x")
     _, info = build.compile_functions([ca.Function("h", [x], [x * x])], cache=tmp_path)
     assert info.flags == ("-O1", "-fno-math-errno")
+
+
+def _build_at_once(barrier, cache: str, results) -> None:  # one of two processes that need one library at once
+    import casadi as ca
+
+    from compiler.build import compile_functions
+
+    x = ca.SX.sym("x")
+    f = ca.Function("k", [x], [ca.sin(x) * 3 + x * x])
+    barrier.wait()
+    funcs, info = compile_functions([f], cache=Path(cache))
+    results.put((info.cached, float(funcs["k"](0.25))))
+
+
+def test_two_processes_that_need_one_new_library_compile_it_once(tmp_path):
+    """The test files on two cores (the README's command) or a pool's workers can need the same
+    library at the same moment: one compiles it, the other waits on the key's lock and loads it."""
+    import multiprocessing as mp
+
+    ctx = mp.get_context("fork")
+    barrier, results = ctx.Barrier(2), ctx.Queue()
+    procs = [ctx.Process(target=_build_at_once, args=(barrier, str(tmp_path), results)) for _ in range(2)]
+    for p in procs:
+        p.start()
+    got = [results.get(timeout=120) for _ in procs]
+    for p in procs:
+        p.join(timeout=30)
+        assert p.exitcode == 0
+    assert sorted(c for c, _ in got) == [False, True]  # one built, one found it built
+    assert got[0][1] == got[1][1]
+    (folder,) = tmp_path.iterdir()
+    assert sorted(p.name for p in folder.iterdir()) == [".lock", "libnetwork.so", "network.c"]
