@@ -1,6 +1,6 @@
 # Fixed CPGs at the slow end, carried on: speed_modulation_fixed_cpgs_slow's 0.6 m/s target walks
 # its replay at 0.732 m/s (0.49 m steps of 0.67 s; the bundled chain's slowest was 0.89), and its
-# 0.45 target, taken from that in one step, falls (0.467 m/s until 10 s, 1 fall). This takes the
+# 0.45 target, taken from that in one step, falls at 8.82 s of its replay (0.467 m/s until then). This takes the
 # 0.6 target again from the 0.732 m/s gait, then 0.5 from that, with the same scoring (with and
 # without the pushes) and budget (docs/speed_modulation.md).
 #   netspec sweep specs/studies/speed_modulation_fixed_cpgs_slow2.yaml --out results/speed_modulation_fixed_cpgs_slow2 [--resume]
