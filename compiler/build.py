@@ -207,6 +207,7 @@ def _build(functions: list[ca.Function], compiler: str, flags: tuple[str, ...], 
     """Generate and compile ``functions`` into ``lib``; the compiler's message when it refused
     :data:`DEFAULT_FLAGS` (nothing built), else ``None``."""
     refused = None
+    folder.mkdir(parents=True, exist_ok=True)  # again: a refused build that held the lock before removes it
     with tempfile.TemporaryDirectory(dir=folder) as tmp:
         gen = ca.CodeGenerator("network.c", {"with_header": False})
         for f in functions:
