@@ -34,19 +34,16 @@ REPLAY = ROOT / "specs" / "scenarios" / "dirusso2023_paper_stability_unperturbed
 def builds(targets: list[float], keep: bool, scenario: Path = SCENARIO, replay: Path = REPLAY,
            replay_backend: str = "pybullet") -> float:
     """Seconds to build (and make the evaluator of) each target's optimized and replay loops."""
-    import runtime.measures as measures
     from runtime.assembly import clear_parts, network_override
     from runtime.closed_loop import ClosedLoop
 
     clear_parts()
-    measures.clear_signals()
     t0 = time.perf_counter()
     for t in targets:
         window = network_override(None, speed=[t - 0.05, t + 0.05])
         for path, backend in ((scenario, "compiled"), (replay, replay_backend)):
             if not keep:
                 clear_parts()
-                measures.clear_signals()
             loop = ClosedLoop(path, backend=backend, overrides=window)
             loop.evaluator()
             loop.close()

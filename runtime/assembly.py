@@ -45,6 +45,7 @@ from netspec.scenario import (
     scenario_file,
 )
 from runtime.initial_state import apply_offsets, read_sto, set_initial_load
+from runtime.measures import clear_signals
 
 EXACT_KNEES: dict = {}  # no pins: the geometry's own knee splines (one object, so the load function is cached once)
 
@@ -304,8 +305,11 @@ def _parts_key(spec: ScenarioSpec, base: Path, plant: PlantSpec, network: Path) 
 
 
 def clear_parts() -> None:
-    """Forget every scenario's lowered parts (for a benchmark that times a build from scratch)."""
+    """Forget every scenario's lowered parts, and the evaluators' signal functions built on their
+    pins (:func:`runtime.measures.clear_signals`: kept by those pins, they could not be reused
+    once the parts are gone), for a benchmark that times a build from scratch."""
     _PARTS.clear()
+    clear_signals()
 
 
 def assemble(scenario: str | Path, overrides: Mapping[str, object] | None = None) -> Assembly:

@@ -540,8 +540,8 @@ _SIGNALS: OrderedDict[tuple, tuple[dict, ca.Function, dict]] = OrderedDict()
 
 
 def clear_signals() -> None:
-    """Forget the kept signal functions (for a benchmark that times a build from scratch, beside
-    :func:`runtime.assembly.clear_parts`)."""
+    """Forget the kept signal functions (:func:`runtime.assembly.clear_parts` does too, with the
+    parts)."""
     _SIGNALS.clear()
 
 
