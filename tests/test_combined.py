@@ -121,3 +121,51 @@ def test_explicit_parents_give_the_continuation_s_chance_rate():
     moved = {3: 0, 0: 1, 4: 2, 1: 3, 2: 4}  # old index -> new
     assert chance_rate(shuffled, 1.1, parents=[None if parents[i] is None else moved[parents[i]]
                                                for i in (3, 0, 4, 1, 2)]) == pytest.approx(chance_rate(rows, 1.1), abs=0.03)
+
+
+def _referee():
+    spec = importlib.util.spec_from_file_location("speed_referee", ROOT / "scripts" / "speed_referee.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    return script
+
+
+def test_the_referee_takes_each_condition_s_slowest_and_fastest_walking_solutions():
+    def row(cond, speed, walks="True"):
+        return {"condition": cond, "achieved_speed": speed, "walks": walks}
+
+    rows = [row("a", "1.0"), row("a", "0.4"), row("a", "0.2", "False"), row("a", "1.9"), row("b", "0.7"), row("c", "", "False")]
+    got = [(end, r["condition"], r["achieved_speed"]) for end, r in _referee().ends(rows, 1)]
+    assert got == [("slow", "a", "0.4"), ("fast", "a", "1.9"), ("slow", "b", "0.7")]  # b's one solution once; c walks none
+    two = [(end, r["achieved_speed"]) for end, r in _referee().ends(rows, 2) if r["condition"] == "a"]
+    assert two == [("slow", "0.4"), ("slow", "1.0"), ("fast", "1.9")]
+
+
+def test_the_referee_refuses_a_missing_table_or_reference(sweeps, tmp_path, capsys):
+    _, a, _, _ = sweeps
+    out = tmp_path / "never"
+    assert _referee().main(["--table", str(tmp_path / "none.csv"), "--out", str(out)]) == 2
+    assert "no such table" in capsys.readouterr().err and not out.exists()
+    table = tmp_path / "t.csv"
+    table.write_text("condition,target_speed,achieved_speed,walks,params\n")
+    assert _referee().main(["--table", str(table), "--out", str(out), "--reference", str(tmp_path)]) == 2
+    assert "holds no sweep" in capsys.readouterr().err and not out.exists()
+    assert _referee().main(["--table", str(table), "--out", str(out), "--reference", str(a), "--ends", "0"]) == 2
+    assert not out.exists()
+
+
+@pytest.mark.skipif(importlib.util.find_spec("opensim") is None, reason="OpenSim is not installed (pip install -e .[test])")
+def test_the_referee_replays_the_ends_on_opensim_and_reuses_its_replays(sweeps, tmp_path, capsys):
+    tmp, a, b, _ = sweeps
+    combine([a, b], tmp_path / "both", ROOT)
+    args = ["--table", str(tmp_path / "both" / "table2.csv"), "--out", str(tmp_path / "ref"), "--reference", str(a)]
+    assert _referee().main([*args, "--json"]) == 0
+    captured = capsys.readouterr()
+    got = json.loads(captured.out)
+    assert [g["end"] for g in got] == ["slow", "fast"] and captured.err.count("on opensim") == 2
+    with (tmp_path / "ref" / "referee.csv").open() as f:
+        table = list(csv.DictReader(f))
+    assert len(table) == 2 and table[0]["opensim_walks"] in ("True", "False") and float(table[0]["opensim_speed"]) != 0
+    assert _referee().main(args) == 0
+    captured = capsys.readouterr()
+    assert "on opensim" not in captured.err and "| full | slow |" in captured.out  # the fresh replays are reused

@@ -1,0 +1,132 @@
+"""The ends of each speed-modulation condition replayed on the referee, OpenSim 4.6.
+
+    python scripts/speed_referee.py [--table results/speed_modulation_combined/table2.csv]
+                                    [--out results/speed_modulation_combined/referee] [--ends K] [--json]
+                                    [--reference results/speed_modulation]
+
+Table 2's `walks` and speeds are PyBullet's (the sweeps' replay: the unperturbed scenario, 10 s,
+no pushes, no noise). This replays each condition's K slowest and K fastest walking solutions of
+the combined table (`scripts/speed_combined.py`) on the same scenario with `--backend opensim`,
+the paper's .osim in OpenSim 4.6 (docs/plant.md), and prints and writes (`OUT/referee.csv`) both
+runs side by side. The scenario, duration and gait window are the reference sweep's replay's
+(every row of the combined table replays as it does). A replay already in OUT of the same file
+bytes, scenario and window is reused. A missing table or reference is an error (exit 2), and
+nothing is written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import hashlib
+import json
+import os
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+COLUMNS = ("condition", "end", "target_speed", "params", "pybullet_speed", "pybullet_step_length",
+           "pybullet_step_duration", "opensim_walks", "opensim_fall_time", "opensim_speed", "opensim_step_length",
+           "opensim_step_duration")
+
+
+def ends(rows: list[dict], k: int) -> list[tuple[str, dict]]:
+    """Each condition's ``k`` slowest and ``k`` fastest walking rows, as (end, row), conditions in
+    the table's order; a row that is both (a condition with few solutions) is taken once, as slow."""
+    out: list[tuple[str, dict]] = []
+    for cond in dict.fromkeys(r["condition"] for r in rows):
+        walking = sorted((r for r in rows if r["condition"] == cond and r["walks"] == "True" and r["achieved_speed"]),
+                         key=lambda r: float(r["achieved_speed"]))
+        slow, fast = walking[:k], walking[-k:] if k else []
+        out += [("slow", r) for r in slow]
+        out += [("fast", r) for r in fast if r not in slow]
+    return out
+
+
+def _f(v: object, digits: int = 3) -> str:
+    return "" if v is None or v == "" else f"{float(v):.{digits}f}"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--table", type=Path, default=ROOT / "results" / "speed_modulation_combined" / "table2.csv",
+                    help="the combined Table 2 (scripts/speed_combined.py)")
+    ap.add_argument("--out", type=Path, default=ROOT / "results" / "speed_modulation_combined" / "referee")
+    ap.add_argument("--ends", type=int, default=1, metavar="K", help="solutions at each end of each condition (default 1)")
+    ap.add_argument("--json", action="store_true", help="the rows as JSON instead of Markdown")
+    ap.add_argument("--reference", type=Path, default=ROOT / "results" / "speed_modulation",
+                    help="the sweep whose replay the combined table shares (its first folder)")
+    args = ap.parse_args(argv)
+    if not args.table.exists():
+        print(f"{args.table}: error[io-error]: no such table; allowed: the table2.csv that "
+              "`python scripts/speed_combined.py` writes", file=sys.stderr)
+        return 2
+    if args.ends < 1:
+        print(f"--ends {args.ends}: error[value]: allowed: a whole number of 1 or more", file=sys.stderr)
+        return 2
+    from netspec.errors import SpecError
+    from runtime.combined import read_sweep
+    from runtime.simulate import fresh_replay, simulate
+    from runtime.sweep import window
+
+    try:
+        reference = read_sweep(args.reference, ROOT)  # every combined row replays as it does
+    except SpecError as exc:
+        for d in exc.diagnostics:
+            print(d.format(), file=sys.stderr)
+        return 2
+
+    os.chdir(ROOT)  # the table's parameter files are written from the repository root
+    with args.table.open() as f:
+        rows = list(csv.DictReader(f))
+    spec = reference.spec
+    scenario = reference.path(spec.replay_scenario or spec.scenario)
+    got = []
+    for end, r in ends(rows, args.ends):
+        params = ROOT / r["params"]
+        target = float(r["target_speed"])
+        folder = args.out / f"{r['condition']}_{hashlib.sha256(r['params'].encode()).hexdigest()[:10]}"
+        expect = {"scenario": scenario, "speed_window": window(spec, target), "start_speeds": None, "backend": "opensim"}
+        s = fresh_replay(folder, params, **expect)
+        if s is None:
+            print(f"replaying {r['params']} on opensim", file=sys.stderr)
+            s = simulate(scenario, folder, params, spec.replay_duration, "opensim", report=False,
+                         speed=window(spec, target)).summary
+        got.append({"condition": r["condition"], "end": end, "target_speed": target, "params": r["params"],
+                    "pybullet_speed": float(r["achieved_speed"]), "pybullet_step_length": r["step_length"],
+                    "pybullet_step_duration": r["step_duration"], "opensim_walks": not s["fell"],
+                    "opensim_fall_time": s["fall_time"], "opensim_speed": s["speed"],
+                    "opensim_step_length": s["step_length"], "opensim_step_duration": s["step_duration"]})
+    text = _csv(got)
+    from netspec.fileio import atomic_write_text
+
+    args.out.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(args.out / "referee.csv", text)
+    if args.json:
+        print(json.dumps(got, indent=2))
+        return 0
+    print("| condition | end | target | PyBullet: speed / step length / duration | OpenSim 4.6 | params |")
+    print("|---|---|---|---|---|---|")
+    for g in got:
+        osim = (f"walks, {_f(g['opensim_speed'])} / {_f(g['opensim_step_length'], 2)} / {_f(g['opensim_step_duration'], 2)}"
+                if g["opensim_walks"] else f"falls at {_f(g['opensim_fall_time'], 2)} s ({_f(g['opensim_speed'])} m/s)")
+        print(f"| {g['condition']} | {g['end']} | {g['target_speed']:.2f} | {_f(g['pybullet_speed'])} / "
+              f"{_f(g['pybullet_step_length'], 2)} / {_f(g['pybullet_step_duration'], 2)} | {osim} | `{g['params']}` |")
+    return 0
+
+
+def _csv(rows: list[dict]) -> str:
+    import io
+
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=COLUMNS, lineterminator="\n")
+    w.writeheader()
+    for g in rows:
+        w.writerow({k: ("" if g[k] is None else g[k]) for k in COLUMNS})
+    return buf.getvalue()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
