@@ -9,7 +9,7 @@ import importlib.util
 import json
 
 import pytest
-from conftest import ROOT
+from conftest import MODEL, ROOT
 from test_sweep import BEST, SCENARIO, _sweep
 
 from runtime.cli import main
@@ -155,6 +155,7 @@ def test_the_referee_refuses_a_missing_table_or_reference(sweeps, tmp_path, caps
 
 
 @pytest.mark.skipif(importlib.util.find_spec("opensim") is None, reason="OpenSim is not installed (pip install -e .[test])")
+@pytest.mark.skipif(not MODEL.exists(), reason=f"the paper's model {MODEL} is not present (../shared/reference)")
 def test_the_referee_replays_the_ends_on_opensim_and_reuses_its_replays(sweeps, tmp_path, capsys):
     tmp, a, b, _ = sweeps
     combine([a, b], tmp_path / "both", ROOT)
