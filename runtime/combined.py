@@ -93,13 +93,14 @@ def read_sweep(folder: Path, root: Path) -> Sweep:
 
 
 def _replay(sw: Sweep, params: Path, own: Path, mine: Path, target: float, start: dict | None,
-            say: Callable[[str], None]) -> dict:
-    """The sweep's replay of ``params`` at ``target``: its own (``own``) when fresh, else ``mine``
-    when fresh, else made in ``mine``."""
+            say: Callable[[str], None], backend: str | None = None) -> dict:
+    """The sweep's replay of ``params`` at ``target`` (on ``backend`` in place of the sweep's
+    replay backend, when given): its own (``own``) when fresh, else ``mine`` when fresh, else made
+    in ``mine``."""
     from runtime.simulate import fresh_replay, simulate
 
     s = sw.spec
-    scen, backend = sw.path(s.replay_scenario or s.scenario), s.replay_backend or s.backend
+    scen, backend = sw.path(s.replay_scenario or s.scenario), backend or s.replay_backend or s.backend
     expect: dict = {"scenario": scen, "speed_window": window(s, target), "start_speeds": start, "backend": backend}
     if s.replay_duration is not None:
         expect["requested_duration"] = s.replay_duration

@@ -26,6 +26,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "scripts"))
 
 COLUMNS = ("condition", "end", "target_speed", "params", "pybullet_speed", "pybullet_step_length",
            "pybullet_step_duration", "opensim_walks", "opensim_fall_time", "opensim_speed", "opensim_step_length",
@@ -39,14 +40,10 @@ def ends(rows: list[dict], k: int) -> list[tuple[str, dict]]:
     for cond in dict.fromkeys(r["condition"] for r in rows):
         walking = sorted((r for r in rows if r["condition"] == cond and r["walks"] == "True" and r["achieved_speed"]),
                          key=lambda r: float(r["achieved_speed"]))
-        slow, fast = walking[:k], walking[-k:] if k else []
+        slow, fast = walking[:k], walking[-k:]
         out += [("slow", r) for r in slow]
         out += [("fast", r) for r in fast if r not in slow]
     return out
-
-
-def _f(v: object, digits: int = 3) -> str:
-    return "" if v is None or v == "" else f"{float(v):.{digits}f}"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -66,10 +63,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.ends < 1:
         print(f"--ends {args.ends}: error[value]: allowed: a whole number of 1 or more", file=sys.stderr)
         return 2
+    from speed_table import _f
+
     from netspec.errors import SpecError
-    from runtime.combined import read_sweep
-    from runtime.simulate import fresh_replay, simulate
-    from runtime.sweep import window
+    from runtime.combined import _replay, read_sweep
 
     try:
         reference = read_sweep(args.reference, ROOT)  # every combined row replays as it does
@@ -81,19 +78,12 @@ def main(argv: list[str] | None = None) -> int:
     os.chdir(ROOT)  # the table's parameter files are written from the repository root
     with args.table.open() as f:
         rows = list(csv.DictReader(f))
-    spec = reference.spec
-    scenario = reference.path(spec.replay_scenario or spec.scenario)
     got = []
     for end, r in ends(rows, args.ends):
-        params = ROOT / r["params"]
-        target = float(r["target_speed"])
         folder = args.out / f"{r['condition']}_{hashlib.sha256(r['params'].encode()).hexdigest()[:10]}"
-        expect = {"scenario": scenario, "speed_window": window(spec, target), "start_speeds": None, "backend": "opensim"}
-        s = fresh_replay(folder, params, **expect)
-        if s is None:
-            print(f"replaying {r['params']} on opensim", file=sys.stderr)
-            s = simulate(scenario, folder, params, spec.replay_duration, "opensim", report=False,
-                         speed=window(spec, target)).summary
+        target = float(r["target_speed"])
+        s = _replay(reference, ROOT / r["params"], folder, folder, target, None,
+                    lambda line: print(f"{line} on opensim", file=sys.stderr), backend="opensim")
         got.append({"condition": r["condition"], "end": end, "target_speed": target, "params": r["params"],
                     "pybullet_speed": float(r["achieved_speed"]), "pybullet_step_length": r["step_length"],
                     "pybullet_step_duration": r["step_duration"], "opensim_walks": not s["fell"],
@@ -110,10 +100,10 @@ def main(argv: list[str] | None = None) -> int:
     print("| condition | end | target | PyBullet: speed / step length / duration | OpenSim 4.6 | params |")
     print("|---|---|---|---|---|---|")
     for g in got:
-        osim = (f"walks, {_f(g['opensim_speed'])} / {_f(g['opensim_step_length'], 2)} / {_f(g['opensim_step_duration'], 2)}"
-                if g["opensim_walks"] else f"falls at {_f(g['opensim_fall_time'], 2)} s ({_f(g['opensim_speed'])} m/s)")
-        print(f"| {g['condition']} | {g['end']} | {g['target_speed']:.2f} | {_f(g['pybullet_speed'])} / "
-              f"{_f(g['pybullet_step_length'], 2)} / {_f(g['pybullet_step_duration'], 2)} | {osim} | `{g['params']}` |")
+        osim = (f"walks, {_f(g['opensim_speed'], 3)} / {_f(g['opensim_step_length'])} / {_f(g['opensim_step_duration'])}"
+                if g["opensim_walks"] else f"falls at {_f(g['opensim_fall_time'])} s ({_f(g['opensim_speed'], 3)} m/s)")
+        print(f"| {g['condition']} | {g['end']} | {g['target_speed']:.2f} | {_f(g['pybullet_speed'], 3)} / "
+              f"{_f(g['pybullet_step_length'])} / {_f(g['pybullet_step_duration'])} | {osim} | `{g['params']}` |")
     return 0
 
 
