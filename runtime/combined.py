@@ -93,15 +93,17 @@ def read_sweep(folder: Path, root: Path) -> Sweep:
 
 
 def _replay(sw: Sweep, params: Path, own: Path, mine: Path, target: float, start: dict | None,
-            say: Callable[[str], None], backend: str | None = None) -> dict:
+            say: Callable[[str], None], backend: str | None = None, backend_options: dict | None = None) -> dict:
     """The sweep's replay of ``params`` at ``target`` (on ``backend`` in place of the sweep's
-    replay backend, when given): its own (``own``) when fresh, else ``mine`` when fresh, else made
-    in ``mine``."""
+    replay backend, when given, with ``backend_options``, e.g. the OpenSim referee's integrator
+    and accuracy): its own (``own``) when fresh, else ``mine`` when fresh, else made in ``mine``."""
     from runtime.simulate import fresh_replay, simulate
 
     s = sw.spec
     scen, backend = sw.path(s.replay_scenario or s.scenario), backend or s.replay_backend or s.backend
-    expect: dict = {"scenario": scen, "speed_window": window(s, target), "start_speeds": start, "backend": backend}
+    options = dict(backend_options or {})
+    expect: dict = {"scenario": scen, "speed_window": window(s, target), "start_speeds": start, "backend": backend,
+                    "backend_options": options}
     if s.replay_duration is not None:
         expect["requested_duration"] = s.replay_duration
     for folder in (own, mine):
@@ -110,7 +112,7 @@ def _replay(sw: Sweep, params: Path, own: Path, mine: Path, target: float, start
             return got
     say(f"replaying {params}")
     return simulate(scen, mine, params, s.replay_duration, backend, report=False, speed=window(s, target),
-                    start_speeds=start).summary
+                    start_speeds=start, backend_options=options or None).summary
 
 
 def combine(folders: list[Path], out: Path, root: Path, say: Callable[[str], None] | None = None) -> dict:

@@ -3,6 +3,7 @@
     python scripts/speed_referee.py [--table results/speed_modulation_combined/table2.csv]
                                     [--out results/speed_modulation_combined/referee] [--ends K] [--json]
                                     [--reference results/speed_modulation]
+                                    [--integrator NAME --accuracy A]
 
 Table 2's `walks` and speeds are PyBullet's (the sweeps' replay: the unperturbed scenario, 10 s,
 no pushes, no noise). This replays each condition's K slowest and K fastest walking solutions of
@@ -10,8 +11,14 @@ the combined table (`scripts/speed_combined.py`) on the same scenario with `--ba
 the paper's .osim in OpenSim 4.6 (docs/plant.md), and prints and writes (`OUT/referee.csv`) both
 runs side by side. The scenario, duration and gait window are the reference sweep's replay's
 (every row of the combined table replays as it does). A replay already in OUT of the same file
-bytes, scenario and window is reused. A missing table or reference is an error (exit 2), and
-nothing is written.
+bytes, scenario, window and integrator is reused. A missing table or reference is an error (exit
+2), and nothing is written.
+
+`--integrator` and `--accuracy` run the referee with another of OpenSim's integrators or another
+accuracy than the paper's SemiExplicitEuler2 at 1e-3 (`netspec simulate --backend opensim`'s
+options), into their own folder (default `OUT/../referee_<integrator>_<accuracy>`): the
+paper's settings are looser than our plant's steps (docs/fidelity.md), so a gait that falls there
+and walks at a tight accuracy falls by the referee's integration error, not the model's.
 """
 
 from __future__ import annotations
@@ -50,12 +57,28 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--table", type=Path, default=ROOT / "results" / "speed_modulation_combined" / "table2.csv",
                     help="the combined Table 2 (scripts/speed_combined.py)")
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "speed_modulation_combined" / "referee")
+    ap.add_argument("--out", type=Path, default=None,
+                    help="where the replays and referee.csv go (default results/speed_modulation_combined/referee, "
+                    "or referee_<integrator>_<accuracy> beside it with --integrator or --accuracy)")
     ap.add_argument("--ends", type=int, default=1, metavar="K", help="solutions at each end of each condition (default 1)")
     ap.add_argument("--json", action="store_true", help="the rows as JSON instead of Markdown")
     ap.add_argument("--reference", type=Path, default=ROOT / "results" / "speed_modulation",
                     help="the sweep whose replay the combined table shares (its first folder)")
+    from runtime.cli import OPENSIM_INTEGRATORS
+
+    ap.add_argument("--integrator", choices=OPENSIM_INTEGRATORS, default=None,
+                    help="OpenSim's integrator (default SemiExplicitEuler2, the paper's)")
+    ap.add_argument("--accuracy", type=float, default=None, help="its accuracy (default 1e-3, the paper's)")
     args = ap.parse_args(argv)
+    options = {k: v for k, v in (("integrator", args.integrator), ("accuracy", args.accuracy)) if v is not None}
+    if args.accuracy is not None and not args.accuracy > 0:
+        print(f"--accuracy {args.accuracy}: error[value]: allowed: a number above 0", file=sys.stderr)
+        return 2
+    if args.out is None:
+        base = ROOT / "results" / "speed_modulation_combined"
+        args.out = base / ("referee" if not options else
+                           "referee_" + "_".join(str(v) for v in (args.integrator or "SemiExplicitEuler2",
+                                                                  args.accuracy if args.accuracy is not None else 1e-3)))
     if not args.table.exists():
         print(f"{args.table}: error[io-error]: no such table; allowed: the table2.csv that "
               "`python scripts/speed_combined.py` writes", file=sys.stderr)
@@ -83,7 +106,8 @@ def main(argv: list[str] | None = None) -> int:
         folder = args.out / f"{r['condition']}_{hashlib.sha256(r['params'].encode()).hexdigest()[:10]}"
         target = float(r["target_speed"])
         s = _replay(reference, ROOT / r["params"], folder, folder, target, None,
-                    lambda line: print(f"{line} on opensim", file=sys.stderr), backend="opensim")
+                    lambda line: print(f"{line} on opensim", file=sys.stderr), backend="opensim",
+                    backend_options=options)
         got.append({"condition": r["condition"], "end": end, "target_speed": target, "params": r["params"],
                     "pybullet_speed": float(r["achieved_speed"]), "pybullet_step_length": r["step_length"],
                     "pybullet_step_duration": r["step_duration"], "opensim_walks": not s["fell"],

@@ -170,3 +170,73 @@ def test_the_referee_replays_the_ends_on_opensim_and_reuses_its_replays(sweeps, 
     assert _referee().main(args) == 0
     captured = capsys.readouterr()
     assert "on opensim" not in captured.err and "| full | slow |" in captured.out  # the fresh replays are reused
+
+
+@pytest.mark.skipif(importlib.util.find_spec("opensim") is None, reason="OpenSim is not installed (pip install -e .[test])")
+@pytest.mark.skipif(not MODEL.exists(), reason=f"the paper's model {MODEL} is not present (../shared/reference)")
+def test_the_referee_s_integrator_is_its_own_replay(sweeps, tmp_path, capsys):
+    tmp, a, b, _ = sweeps
+    combine([a, b], tmp_path / "both", ROOT)
+    args = ["--table", str(tmp_path / "both" / "table2.csv"), "--out", str(tmp_path / "ref"), "--reference", str(a)]
+    assert _referee().main([*args, "--integrator", "RungeKuttaMerson", "--accuracy", "1e-4"]) == 0
+    assert capsys.readouterr().err.count("on opensim") == 2
+    summaries = [json.loads(p.read_text()) for p in (tmp_path / "ref").glob("*/summary.json")]
+    assert [s["backend_options"] for s in summaries] == [{"integrator": "RungeKuttaMerson", "accuracy": 1e-4}] * 2
+    assert _referee().main(args) == 0  # the paper's integrator: not the replays above
+    assert capsys.readouterr().err.count("on opensim") == 2
+    assert _referee().main([*args, "--accuracy", "0"]) == 2
+
+
+def _robustness():
+    spec = importlib.util.spec_from_file_location("speed_robustness", ROOT / "scripts" / "speed_robustness.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    return script
+
+
+def test_robustness_refuses_a_missing_table_or_a_bad_option(sweeps, tmp_path, capsys):
+    _, a, _, _ = sweeps
+    out = tmp_path / "never"
+    assert _robustness().main(["--table", str(tmp_path / "none.csv"), "--out", str(out)]) == 2
+    assert "no such table" in capsys.readouterr().err
+    table = tmp_path / "t.csv"
+    table.write_text("condition,target_speed,achieved_speed,walks,params\n")
+    for bad, said in ((["--seeds", "0"], "--seeds 0"), (["--noise", "0"], "--noise 0.0"),
+                      (["--reference", str(tmp_path)], "holds no sweep"), (["--backend", "nonesuch"], "nonesuch")):
+        assert _robustness().main(["--table", str(table), "--out", str(out), "--reference", str(a), *bad]) == 2
+        assert said in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_robustness_runs_each_end_under_noise_draws_and_reuses_its_rows(sweeps, tmp_path, capsys):
+    tmp, a, b, _ = sweeps
+    combine([a, b], tmp_path / "both", ROOT)
+    args = ["--table", str(tmp_path / "both" / "table2.csv"), "--out", str(tmp_path / "rob"), "--reference", str(a),
+            "--seeds", "3"]
+    assert _robustness().main([*args, "--json"]) == 0
+    captured = capsys.readouterr()
+    got = json.loads(captured.out)
+    assert [g["end"] for g in got] == ["slow", "fast"] and captured.err.count("3 runs on compiled") == 2
+    for g in got:  # every draw is a run of the sweep's replay duration, walked or fallen
+        assert g["walks"] + len(g["fall_times"]) == 3 and g["duration"] == "0.4"
+        assert (g["speed_min"] is None) == (g["walks"] == 0)
+        if g["walks"]:
+            assert g["speed_min"] <= g["speed_median"] <= g["speed_max"]
+    # the draws differ: noise on the sensors moves the runs
+    from compiler.scone_par import apply, read_params
+    from runtime.closed_loop import ClosedLoop
+    from runtime.combined import read_sweep
+
+    ref = read_sweep(a, ROOT)
+    scen = ref.path(ref.spec.replay_scenario or ref.spec.scenario)
+    ends = [ClosedLoop(scen, backend="compiled", overrides={"sensor_noise": 0.01, "seed": k}) for k in (0, 1)]
+    par = read_params(ROOT / got[0]["params"])
+    runs = [lp.run(apply(lp.table, par, strict=True, removed=lp.circuit.removed), duration=0.4) for lp in ends]
+    assert not (runs[0].q[-1] == runs[1].q[-1]).all()
+    assert _robustness().main(args) == 0
+    captured = capsys.readouterr()
+    assert "runs on compiled" not in captured.err and "| full | slow |" in captured.out  # its rows are reused
+    with (tmp_path / "rob" / "robustness.csv").open() as f:
+        assert len(list(csv.DictReader(f))) == 2
+    assert _robustness().main([*args[:-1], "2"]) == 0  # other seeds: run again
+    assert capsys.readouterr().err.count("2 runs on compiled") == 2
