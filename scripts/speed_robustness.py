@@ -104,7 +104,7 @@ def main(argv: list[str] | None = None) -> int:
     done = {}
     if (args.out / "robustness.csv").exists():
         with (args.out / "robustness.csv").open() as f:
-            done = {tuple(r[k] for k in KEY): r for r in csv.DictReader(f)}
+            done = {tuple(r.get(k) for k in KEY): r for r in csv.DictReader(f)}  # an older file: no match
     scen = os.path.relpath(scenario, ROOT)
     duration = reference.spec.replay_duration or loops[0].spec.duration
     got = []
