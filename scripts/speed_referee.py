@@ -28,6 +28,7 @@ import csv
 import hashlib
 import json
 import os
+import statistics
 import sys
 from pathlib import Path
 
@@ -128,6 +129,13 @@ def main(argv: list[str] | None = None) -> int:
                 if g["opensim_walks"] else f"falls at {_f(g['opensim_fall_time'])} s ({_f(g['opensim_speed'], 3)} m/s)")
         print(f"| {g['condition']} | {g['end']} | {g['target_speed']:.2f} | {_f(g['pybullet_speed'], 3)} / "
               f"{_f(g['pybullet_step_length'])} / {_f(g['pybullet_step_duration'])} | {osim} | `{g['params']}` |")
+    print()
+    for end in ("slow", "fast"):
+        mine = [g for g in got if g["end"] == end]
+        walked = [abs(g["opensim_speed"] - g["pybullet_speed"]) for g in mine if g["opensim_walks"]]
+        gap = (f"; OpenSim's speed off PyBullet's by {_f(statistics.median(walked), 3)} m/s (median), "
+               f"{_f(max(walked), 3)} at most" if walked else "")
+        print(f"{end} ends: {len(walked)} of {len(mine)} walk on OpenSim{gap}")
     return 0
 
 

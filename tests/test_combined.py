@@ -170,6 +170,8 @@ def test_the_referee_replays_the_ends_on_opensim_and_reuses_its_replays(sweeps, 
     assert _referee().main(args) == 0
     captured = capsys.readouterr()
     assert "on opensim" not in captured.err and "| full | slow |" in captured.out  # the fresh replays are reused
+    walked = sum(g["opensim_walks"] for g in got if g["end"] == "slow")
+    assert f"slow ends: {walked} of 1 walk on OpenSim" in captured.out and "fast ends: " in captured.out
 
 
 @pytest.mark.skipif(importlib.util.find_spec("opensim") is None, reason="OpenSim is not installed (pip install -e .[test])")
