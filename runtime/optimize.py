@@ -283,6 +283,7 @@ class Optimization:
         es = cma.CMAEvolutionStrategy(list(x0), settings.sigma, opts)
         return {"version": VERSION, "settings": settings, "es": es, "np_random": np.random.get_state(),
                 "generation": 0, "evaluations": 0, "best": None, "history": [], "failures": Counter(),
+                "x0": [float(v) for v in x0], "start": None,
                 "falls": 0, "elapsed": 0.0, "eval_seconds": 0.0, "free": list(self.free),
                 "problem": self._identity()}
 
@@ -310,6 +311,8 @@ class Optimization:
         st, es = self.state, self.state["es"]
         ex = executor if hasattr(executor, "map") else make_executor(executor, workers)
         try:
+            if st.get("x0") is not None and st.get("start") is None and st["generation"] == 0:
+                self._score_start(ex)
             while st["generation"] < self.settings.generations:
                 t0 = time.perf_counter()
                 xs = es.ask()
@@ -335,6 +338,18 @@ class Optimization:
             ex.close()
         self.finish()
         return self.summary()
+
+    def _score_start(self, ex: object) -> None:
+        """Score the start (CMA-ES's initial mean, which it never samples itself) once, before the
+        first generation, and make it the best so far: a search whose candidates are all worse
+        than its start keeps its start as its best, not the best of the worse. Its run is not
+        one of the search's ``evaluations`` (summary.json's ``start`` holds it and its time)."""
+        st = self.state
+        t0 = time.perf_counter()
+        r: EvalResult = ex.map(self.problem, [np.array(st["x0"])])[0]
+        st["start"] = {"objective": float(r.objective), "seconds": time.perf_counter() - t0, "result": asdict(r)}
+        st["best"] = {"objective": float(r.objective), "x": list(st["x0"]), "generation": 0, "result": asdict(r)}
+        self._checkpoint()
 
     def _account(self, xs: list, results: list[EvalResult]) -> None:
         st = self.state
@@ -415,7 +430,7 @@ class Optimization:
         return {
             "scenario": self.settings.scenario, "settings": asdict(self.settings), "free_parameters": len(self.free),
             "parameters": len(self.table), "popsize": int(st["es"].popsize), "generation": st["generation"],
-            "evaluations": ev, "best": st["best"], "falls": st["falls"],
+            "evaluations": ev, "best": st["best"], "start": st.get("start"), "falls": st["falls"],
             "failed_evaluations": int(sum(st["failures"].values())), "failures_by_reason": dict(st["failures"]),
             "optimizer_seconds": gen_time, "evaluation_seconds": st["eval_seconds"],
             "checkpoint_seconds": st.get("write_seconds", 0.0),

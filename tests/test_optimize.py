@@ -46,7 +46,9 @@ def test_a_run_writes_its_artefacts(serial_run):
     assert [int(r["evaluations"]) for r in rows] == [4, 8, 12]
     s = json.loads((serial_run / "summary.json").read_text())
     assert s["generation"] == 3 and s["evaluations"] == 12
-    assert s["best"]["objective"] == pytest.approx(min(float(r["best"]) for r in rows))
+    # the start is scored once before the first generation, not one of the evaluations
+    assert s["start"]["objective"] > 0 and s["start"]["seconds"] > 0
+    assert s["best"]["objective"] == pytest.approx(min([s["start"]["objective"]] + [float(r["best"]) for r in rows]))
     assert s["final"]["objective"] == pytest.approx(s["best"]["objective"])  # the replay of the best scores the same
     for name in ("best.par", "best.yaml", "convergence.png", "checkpoint.pkl"):
         assert (serial_run / name).stat().st_size > 0
@@ -218,3 +220,46 @@ def test_history_csv_takes_the_columns_later_rows_add(tmp_path):
         opt.close()
     rows = history(tmp_path / "o")
     assert rows == [{"generation": "1", "best": "1.0", "seconds": ""}, {"generation": "2", "best": "0.5", "seconds": "3.0"}]
+
+
+class _Scripted:
+    """An executor whose candidates all score worse than the start (the start scores 1, every
+    other point 5): what a search at the edge of falling sees."""
+
+    def __init__(self, x0):
+        self.x0, self.calls = x0, []
+
+    def map(self, problem, xs):
+        import numpy as np
+
+        self.calls.append(len(xs))
+        return [EvalResult(objective=1.0 if np.allclose(x, self.x0) else 5.0) for x in xs]
+
+    def close(self):
+        pass
+
+
+def test_a_search_whose_candidates_are_all_worse_keeps_its_start(tmp_path):
+    from compiler.scone_par import read_params
+
+    settings = Settings(scenario=SCENARIO, init=INIT, generations=2, popsize=4, duration=0.2, seed=7)
+    opt = Optimization(settings, tmp_path / "o")
+    try:
+        ex = _Scripted(opt.state["x0"])
+        s = opt.run(executor=ex)
+    finally:
+        opt.close()
+    assert ex.calls == [1, 4, 4]  # the start once, then two generations
+    assert s["start"]["objective"] == 1.0 and s["evaluations"] == 8
+    assert s["best"]["generation"] == 0 and s["best"]["objective"] == 1.0
+    best, start = read_params(tmp_path / "o" / "best.par").values(), read_params(INIT).values()
+    assert all(best[n] == pytest.approx(start[n], abs=1e-12) for n in opt.free)  # best.par is the start
+    assert [float(r["best_so_far"]) for r in history(tmp_path / "o")] == [1.0, 1.0]
+    # resumed for more generations, the start is not scored again
+    settings2 = Settings(scenario=SCENARIO, init=INIT, generations=3, popsize=4, duration=0.2, seed=7)
+    opt = Optimization(settings2, tmp_path / "o", resume=True)
+    try:
+        ex = _Scripted(opt.state["x0"])
+        assert opt.run(executor=ex)["evaluations"] == 12 and ex.calls == [4]
+    finally:
+        opt.close()
