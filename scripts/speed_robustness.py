@@ -2,17 +2,18 @@
 
     python scripts/speed_robustness.py [--table results/speed_modulation_combined/table2.csv]
                                        [--out results/speed_modulation_combined/robustness] [--ends K]
-                                       [--seeds N] [--noise SD] [--backend compiled] [--json]
+                                       [--seeds N] [--noise SD] [--backend compiled] [--duration S]
+                                       [--json]
                                        [--reference results/speed_modulation]
 
 Table 2's `walks` is one deterministic run (the sweeps' replay: the unperturbed scenario, 10 s, no
 pushes, no noise). A gait at the edge of falling walks that run and falls after the smallest change:
 another plant's integration (the referee, `scripts/speed_referee.py`), another integrator accuracy,
 or noise. This runs each condition's K slowest and K fastest walking solutions of the combined table
-(`scripts/speed_combined.py`) on the same scenario and duration with proportional sensor noise of
-SD (default 0.01, the paper's noise_p) under N seeds (default 8, seeds 0 to N-1), and prints and
-writes (`OUT/robustness.csv`) how many of the N runs walk the whole run, their speeds and the
-falls' times. A row already in OUT for the same file bytes, scenario, duration, backend, noise and
+(`scripts/speed_combined.py`) on the same scenario and duration (or `--duration` s) with
+proportional sensor noise of SD (default 0.01, the paper's noise_p) under N seeds (default 8,
+seeds 0 to N-1), and prints and writes (`OUT/robustness.csv`) how many of the N runs walk the
+whole run, their speeds and the falls' times. A row already in OUT for the same file bytes, scenario, duration, backend, noise and
 seeds is reused. A missing table or reference, or a bad option, is an error (exit 2), and nothing
 is written.
 """
@@ -64,6 +65,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--noise", type=float, default=0.01, metavar="SD",
                     help="proportional sensor noise (default 0.01, the paper's)")
     ap.add_argument("--backend", default="compiled", help="plant backend (default compiled)")
+    ap.add_argument("--duration", type=float, default=None, metavar="S",
+                    help="seconds per run (default: the reference sweep's replay's), e.g. 30 to ask whether a "
+                    "gait that walks 10 s keeps walking")
     ap.add_argument("--json", action="store_true", help="the rows as JSON instead of Markdown")
     ap.add_argument("--reference", type=Path, default=ROOT / "results" / "speed_modulation",
                     help="the sweep whose replay the combined table shares (its first folder)")
@@ -76,6 +80,9 @@ def main(argv: list[str] | None = None) -> int:
         if value < least:
             print(f"{name} {value}: error[value]: allowed: a whole number of {least} or more", file=sys.stderr)
             return 2
+    if args.duration is not None and not args.duration > 0:
+        print(f"--duration {args.duration}: error[value]: allowed: seconds above 0", file=sys.stderr)
+        return 2
     if not args.noise > 0:
         print(f"--noise {args.noise}: error[value]: allowed: a standard deviation above 0", file=sys.stderr)
         return 2
@@ -106,7 +113,7 @@ def main(argv: list[str] | None = None) -> int:
         with (args.out / "robustness.csv").open() as f:
             done = {tuple(r.get(k) for k in KEY): r for r in csv.DictReader(f)}  # an older file: no match
     scen = os.path.relpath(scenario, ROOT)
-    duration = reference.spec.replay_duration or loops[0].spec.duration
+    duration = args.duration or reference.spec.replay_duration or loops[0].spec.duration
     got = []
     try:
         for end, r in ends(rows, args.ends):

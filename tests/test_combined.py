@@ -203,7 +203,7 @@ def test_robustness_refuses_a_missing_table_or_a_bad_option(sweeps, tmp_path, ca
     assert "no such table" in capsys.readouterr().err
     table = tmp_path / "t.csv"
     table.write_text("condition,target_speed,achieved_speed,walks,params\n")
-    for bad, said in ((["--seeds", "0"], "--seeds 0"), (["--noise", "0"], "--noise 0.0"),
+    for bad, said in ((["--seeds", "0"], "--seeds 0"), (["--noise", "0"], "--noise 0.0"), (["--duration", "0"], "--duration 0.0"),
                       (["--reference", str(tmp_path)], "holds no sweep"), (["--backend", "nonesuch"], "nonesuch")):
         assert _robustness().main(["--table", str(table), "--out", str(out), "--reference", str(a), *bad]) == 2
         assert said in capsys.readouterr().err
@@ -242,3 +242,6 @@ def test_robustness_runs_each_end_under_noise_draws_and_reuses_its_rows(sweeps, 
         assert len(list(csv.DictReader(f))) == 2
     assert _robustness().main([*args[:-1], "2"]) == 0  # other seeds: run again
     assert capsys.readouterr().err.count("2 runs on compiled") == 2
+    assert _robustness().main([*args[:-1], "2", "--duration", "0.2", "--json"]) == 0  # another duration: again
+    captured = capsys.readouterr()
+    assert captured.err.count("2 runs on compiled") == 2 and {g["duration"] for g in json.loads(captured.out)} == {"0.2"}
