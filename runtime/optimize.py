@@ -112,6 +112,12 @@ def parameter_mismatch(table: object, theirs: object, free: list[str]) -> tuple[
     return sorted(names ^ other), [n for n in free if n in other and theirs[n].fixed]
 
 
+def initial_stds(values: np.ndarray, stds: np.ndarray) -> np.ndarray:
+    """The initial step of each free parameter before sigma: its standard deviation, or 1e-3 or
+    1 % of its value where that is 0 (a prior without spread)."""
+    return np.where(stds > 0, stds, np.maximum(1e-3, 0.01 * np.abs(values)))
+
+
 def select_frozen(names: list[str], groups: dict[str, str], patterns: list[str]) -> tuple[set[str], list[str]]:
     """The names matched by ``patterns`` (globs; ``@group`` selects a parameter group), and the
     patterns that matched nothing."""
@@ -264,7 +270,7 @@ class Optimization:
 
         x0 = np.array([self.table[n].value for n in self.free])
         stds = np.array([init_std.get(n, 0.0) if settings.init_std else self.table[n].prior.std for n in self.free])
-        stds = np.where(stds > 0, stds, np.maximum(1e-3, 0.01 * np.abs(x0)))
+        stds = initial_stds(x0, stds)
         stds = stds * np.array([self.step_factor.get(n, 1.0) for n in self.free])
         lo = [self.table[n].prior.lower for n in self.free]
         hi = [self.table[n].prior.upper for n in self.free]

@@ -31,14 +31,17 @@ def draws(table: object, sigma: float, n: int, seed: int) -> list[dict[str, floa
     """``n`` sets of values for the table's free parameters, each moved from its value by
     ``sigma`` prior standard deviations times a normal draw, clipped to its bounds (a parameter
     whose prior has no spread moves by 1e-3 or 1 % of its value, as the optimizer's steps do)."""
+    from runtime.optimize import initial_stds
+
     rng = np.random.default_rng(seed)
     free = [p for p in table if not p.fixed]
+    x0 = np.array([p.value for p in free])
+    stds = initial_stds(x0, np.array([p.prior.std for p in free]))
     out = []
     for _ in range(n):
         values = {}
-        for p in free:
-            std = p.prior.std if p.prior.std > 0 else max(1e-3, 0.01 * abs(p.value))
-            values[p.name] = float(np.clip(p.value + sigma * std * rng.standard_normal(), p.prior.lower, p.prior.upper))
+        for p, x, std in zip(free, x0, stds, strict=True):
+            values[p.name] = float(np.clip(x + sigma * std * rng.standard_normal(), p.prior.lower, p.prior.upper))
         out.append(values)
     return out
 
@@ -79,8 +82,7 @@ def main(argv: list[str] | None = None) -> int:
         loop = ClosedLoop(args.scenario, backend=args.backend)
         base = apply(loop.table, read_params(args.params), strict=True, removed=loop.circuit.removed)
     except SpecError as exc:
-        for d in exc.diagnostics:
-            print(d.format(), file=sys.stderr)
+        print(exc, file=sys.stderr)  # every diagnostic, one a line
         return 2
     try:
         runs = [{"draw": "start", **describe(loop, base, args.duration)}]

@@ -48,8 +48,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         got = combine(args.folders or default_folders(), args.out, ROOT, lambda line: print(line, file=sys.stderr))
     except SpecError as exc:
-        for d in exc.diagnostics:
-            print(d.format(), file=sys.stderr)
+        print(exc, file=sys.stderr)  # every diagnostic, one a line
         return 2
     rows = got["rows"]
     ranges = {r["condition"]: r for r in _csv(args.out / "ranges.csv")}

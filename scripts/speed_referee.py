@@ -95,8 +95,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         reference = read_sweep(args.reference, ROOT)  # every combined row replays as it does
     except SpecError as exc:
-        for d in exc.diagnostics:
-            print(d.format(), file=sys.stderr)
+        print(exc, file=sys.stderr)  # every diagnostic, one a line
         return 2
 
     os.chdir(ROOT)  # the table's parameter files are written from the repository root
@@ -114,7 +113,7 @@ def main(argv: list[str] | None = None) -> int:
                     "pybullet_step_duration": r["step_duration"], "opensim_walks": not s["fell"],
                     "opensim_fall_time": s["fall_time"], "opensim_speed": s["speed"],
                     "opensim_step_length": s["step_length"], "opensim_step_duration": s["step_duration"]})
-    text = _csv(got)
+    text = csv_text(got, COLUMNS)
     from netspec.fileio import atomic_write_text
 
     args.out.mkdir(parents=True, exist_ok=True)
@@ -139,14 +138,16 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-def _csv(rows: list[dict]) -> str:
+def csv_text(rows: list[dict], columns: tuple[str, ...]) -> str:
+    """``rows`` as CSV text with ``columns``: None is an empty cell, a list its items joined by spaces."""
     import io
 
     buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=COLUMNS, lineterminator="\n")
+    w = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
     w.writeheader()
     for g in rows:
-        w.writerow({k: ("" if g[k] is None else g[k]) for k in COLUMNS})
+        w.writerow({k: "" if g[k] is None else " ".join(map(str, g[k])) if isinstance(g[k], list) else g[k]
+                    for k in columns})
     return buf.getvalue()
 
 

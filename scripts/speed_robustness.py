@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import io
 import json
 import os
 import statistics
@@ -35,6 +34,7 @@ sys.path.insert(0, str(ROOT / "scripts"))
 
 COLUMNS = ("condition", "end", "target_speed", "params", "params_sha256", "scenario", "duration", "backend", "noise", "seeds",
            "pybullet_speed", "walks", "speed_min", "speed_median", "speed_max", "fall_times")
+SPEEDS = ("speed_min", "speed_median", "speed_max")
 #: what must match for a row of an earlier robustness.csv to be reused
 KEY = ("params", "params_sha256", "scenario", "duration", "backend", "noise", "seeds")
 
@@ -86,7 +86,7 @@ def main(argv: list[str] | None = None) -> int:
     if not args.noise > 0:
         print(f"--noise {args.noise}: error[value]: allowed: a standard deviation above 0", file=sys.stderr)
         return 2
-    from speed_referee import ends
+    from speed_referee import csv_text, ends
     from speed_table import _f
 
     from netspec.errors import SpecError
@@ -101,8 +101,7 @@ def main(argv: list[str] | None = None) -> int:
         loops = [ClosedLoop(scenario, backend=args.backend, overrides={"sensor_noise": args.noise, "seed": k})
                  for k in range(args.seeds)]
     except SpecError as exc:
-        for d in exc.diagnostics:
-            print(d.format(), file=sys.stderr)
+        print(exc, file=sys.stderr)  # every diagnostic, one a line
         return 2
 
     os.chdir(ROOT)  # the table's parameter files are written from the repository root
@@ -123,26 +122,22 @@ def main(argv: list[str] | None = None) -> int:
                    "noise": repr(args.noise), "seeds": str(args.seeds), "pybullet_speed": float(r["achieved_speed"])}
             old = done.get(tuple(str(row[k]) for k in KEY))
             if old is not None:
-                row.update(walks=int(old["walks"]), speeds=[float(v) for v in (old["speed_min"], old["speed_median"],
-                                                                               old["speed_max"]) if v != ""],
-                           fall_times=[float(v) for v in old["fall_times"].split()])
+                row.update({k: float(old[k]) if old[k] != "" else None for k in SPEEDS},
+                           walks=int(old["walks"]), fall_times=[float(v) for v in old["fall_times"].split()])
             else:
                 print(f"{r['params']}: {args.seeds} runs on {args.backend}, noise {args.noise}", file=sys.stderr)
                 speeds, falls = robustness(loops, params, duration)
-                row.update(walks=len(speeds), fall_times=sorted(falls),
-                           speeds=[min(speeds), statistics.median(speeds), max(speeds)] if speeds else [])
+                spread = (min(speeds), statistics.median(speeds), max(speeds)) if speeds else (None, None, None)
+                row.update(dict(zip(SPEEDS, spread, strict=True)), walks=len(speeds), fall_times=sorted(falls))
             got.append(row)
     except SpecError as exc:
-        for d in exc.diagnostics:
-            print(d.format(), file=sys.stderr)
+        print(exc, file=sys.stderr)  # every diagnostic, one a line
         return 2
     finally:
         for loop in loops:
             loop.close()
-    for g in got:
-        g["speed_min"], g["speed_median"], g["speed_max"] = (g.pop("speeds") or [None, None, None])
     args.out.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(args.out / "robustness.csv", _csv(got))
+    atomic_write_text(args.out / "robustness.csv", csv_text(got, COLUMNS))
     if args.json:
         print(json.dumps(got, indent=2))
         return 0
@@ -150,20 +145,11 @@ def main(argv: list[str] | None = None) -> int:
           "| falls at (s) | params |")
     print("|---|---|---|---|---|---|---|---|")
     for g in got:
-        speeds = " / ".join(_f(g[k], 3) for k in ("speed_min", "speed_median", "speed_max")) if g["walks"] else "-"
+        speeds = " / ".join(_f(g[k], 3) for k in SPEEDS) if g["walks"] else "-"
         falls = ", ".join(_f(t) for t in g["fall_times"]) or "-"
         print(f"| {g['condition']} | {g['end']} | {g['target_speed']:.2f} | {_f(g['pybullet_speed'], 3)} | {g['walks']} "
               f"| {speeds} | {falls} | `{g['params']}` |")
     return 0
-
-
-def _csv(rows: list[dict]) -> str:
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=COLUMNS, lineterminator="\n")
-    w.writeheader()
-    for g in rows:
-        w.writerow({k: ("" if g[k] is None else " ".join(map(str, g[k])) if k == "fall_times" else g[k]) for k in COLUMNS})
-    return buf.getvalue()
 
 
 if __name__ == "__main__":

@@ -16,6 +16,16 @@ INIT = REFERENCE / "import" / "initializations"
 MODEL = REFERENCE / "import" / "models" / "gait9dof18musc_Thelen_20170320.osim"
 
 
+def load_script(name: str) -> object:
+    """``scripts/NAME.py`` as a module (the scripts are not a package), loaded afresh."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / f"{name}.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    return script
+
+
 def reference_file(path: Path) -> Path:
     """A file of the paper's repository (in ../shared); skip when this checkout has none."""
     if not path.exists():

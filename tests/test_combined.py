@@ -9,7 +9,7 @@ import importlib.util
 import json
 
 import pytest
-from conftest import MODEL, ROOT
+from conftest import MODEL, ROOT, load_script
 from test_sweep import BEST, SCENARIO, _sweep
 
 from runtime.cli import main
@@ -83,26 +83,19 @@ def test_a_changed_or_stopped_solution_is_replayed_in_the_combined_folder(sweeps
     assert not said  # the combined folder's replay is fresh now
 
 
-def _script():
-    spec = importlib.util.spec_from_file_location("speed_combined", ROOT / "scripts" / "speed_combined.py")
-    script = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(script)
-    return script
-
-
 def test_the_script_prints_the_tables(sweeps, tmp_path, capsys):
     _, a, b, c = sweeps
-    assert _script().main([str(a), str(b), str(c), "--out", str(tmp_path / "md")]) == 0
+    assert load_script("speed_combined").main([str(a), str(b), str(c), "--out", str(tmp_path / "md")]) == 0
     text = capsys.readouterr().out
     assert "Left out: out: its replay" in text and "| full | 3 (" in text and "within each lineage" in text
-    assert _script().main([str(a), str(b), "--out", str(tmp_path / "js"), "--json"]) == 0
+    assert load_script("speed_combined").main([str(a), str(b), "--out", str(tmp_path / "js"), "--json"]) == 0
     got = json.loads(capsys.readouterr().out)
     assert len(got["rows"]) == 3 and got["ranges"]["full"]["solutions"] == "3"
 
 
 def test_the_script_refuses_a_folder_without_a_sweep(sweeps, tmp_path, capsys):
     _, a, _, _ = sweeps
-    script = _script()
+    script = load_script("speed_combined")
     out = tmp_path / "never"
     assert script.main([str(a), str(tmp_path), "--out", str(out)]) == 2
     assert "holds no sweep" in capsys.readouterr().err and not out.exists()
@@ -123,34 +116,27 @@ def test_explicit_parents_give_the_continuation_s_chance_rate():
                                                for i in (3, 0, 4, 1, 2)]) == pytest.approx(chance_rate(rows, 1.1), abs=0.03)
 
 
-def _referee():
-    spec = importlib.util.spec_from_file_location("speed_referee", ROOT / "scripts" / "speed_referee.py")
-    script = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(script)
-    return script
-
-
 def test_the_referee_takes_each_condition_s_slowest_and_fastest_walking_solutions():
     def row(cond, speed, walks="True"):
         return {"condition": cond, "achieved_speed": speed, "walks": walks}
 
     rows = [row("a", "1.0"), row("a", "0.4"), row("a", "0.2", "False"), row("a", "1.9"), row("b", "0.7"), row("c", "", "False")]
-    got = [(end, r["condition"], r["achieved_speed"]) for end, r in _referee().ends(rows, 1)]
+    got = [(end, r["condition"], r["achieved_speed"]) for end, r in load_script("speed_referee").ends(rows, 1)]
     assert got == [("slow", "a", "0.4"), ("fast", "a", "1.9"), ("slow", "b", "0.7")]  # b's one solution once; c walks none
-    two = [(end, r["achieved_speed"]) for end, r in _referee().ends(rows, 2) if r["condition"] == "a"]
+    two = [(end, r["achieved_speed"]) for end, r in load_script("speed_referee").ends(rows, 2) if r["condition"] == "a"]
     assert two == [("slow", "0.4"), ("slow", "1.0"), ("fast", "1.9")]
 
 
 def test_the_referee_refuses_a_missing_table_or_reference(sweeps, tmp_path, capsys):
     _, a, _, _ = sweeps
     out = tmp_path / "never"
-    assert _referee().main(["--table", str(tmp_path / "none.csv"), "--out", str(out)]) == 2
+    assert load_script("speed_referee").main(["--table", str(tmp_path / "none.csv"), "--out", str(out)]) == 2
     assert "no such table" in capsys.readouterr().err and not out.exists()
     table = tmp_path / "t.csv"
     table.write_text("condition,target_speed,achieved_speed,walks,params\n")
-    assert _referee().main(["--table", str(table), "--out", str(out), "--reference", str(tmp_path)]) == 2
+    assert load_script("speed_referee").main(["--table", str(table), "--out", str(out), "--reference", str(tmp_path)]) == 2
     assert "holds no sweep" in capsys.readouterr().err and not out.exists()
-    assert _referee().main(["--table", str(table), "--out", str(out), "--reference", str(a), "--ends", "0"]) == 2
+    assert load_script("speed_referee").main(["--table", str(table), "--out", str(out), "--reference", str(a), "--ends", "0"]) == 2
     assert not out.exists()
 
 
@@ -160,14 +146,14 @@ def test_the_referee_replays_the_ends_on_opensim_and_reuses_its_replays(sweeps, 
     tmp, a, b, _ = sweeps
     combine([a, b], tmp_path / "both", ROOT)
     args = ["--table", str(tmp_path / "both" / "table2.csv"), "--out", str(tmp_path / "ref"), "--reference", str(a)]
-    assert _referee().main([*args, "--json"]) == 0
+    assert load_script("speed_referee").main([*args, "--json"]) == 0
     captured = capsys.readouterr()
     got = json.loads(captured.out)
     assert [g["end"] for g in got] == ["slow", "fast"] and captured.err.count("on opensim") == 2
     with (tmp_path / "ref" / "referee.csv").open() as f:
         table = list(csv.DictReader(f))
     assert len(table) == 2 and table[0]["opensim_walks"] in ("True", "False") and float(table[0]["opensim_speed"]) != 0
-    assert _referee().main(args) == 0
+    assert load_script("speed_referee").main(args) == 0
     captured = capsys.readouterr()
     assert "on opensim" not in captured.err and "| full | slow |" in captured.out  # the fresh replays are reused
     walked = sum(g["opensim_walks"] for g in got if g["end"] == "slow")
@@ -180,32 +166,25 @@ def test_the_referee_s_integrator_is_its_own_replay(sweeps, tmp_path, capsys):
     tmp, a, b, _ = sweeps
     combine([a, b], tmp_path / "both", ROOT)
     args = ["--table", str(tmp_path / "both" / "table2.csv"), "--out", str(tmp_path / "ref"), "--reference", str(a)]
-    assert _referee().main([*args, "--integrator", "RungeKuttaMerson", "--accuracy", "1e-4"]) == 0
+    assert load_script("speed_referee").main([*args, "--integrator", "RungeKuttaMerson", "--accuracy", "1e-4"]) == 0
     assert capsys.readouterr().err.count("on opensim") == 2
     summaries = [json.loads(p.read_text()) for p in (tmp_path / "ref").glob("*/summary.json")]
     assert [s["backend_options"] for s in summaries] == [{"integrator": "RungeKuttaMerson", "accuracy": 1e-4}] * 2
-    assert _referee().main(args) == 0  # the paper's integrator: not the replays above
+    assert load_script("speed_referee").main(args) == 0  # the paper's integrator: not the replays above
     assert capsys.readouterr().err.count("on opensim") == 2
-    assert _referee().main([*args, "--accuracy", "0"]) == 2
-
-
-def _robustness():
-    spec = importlib.util.spec_from_file_location("speed_robustness", ROOT / "scripts" / "speed_robustness.py")
-    script = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(script)
-    return script
+    assert load_script("speed_referee").main([*args, "--accuracy", "0"]) == 2
 
 
 def test_robustness_refuses_a_missing_table_or_a_bad_option(sweeps, tmp_path, capsys):
     _, a, _, _ = sweeps
     out = tmp_path / "never"
-    assert _robustness().main(["--table", str(tmp_path / "none.csv"), "--out", str(out)]) == 2
+    assert load_script("speed_robustness").main(["--table", str(tmp_path / "none.csv"), "--out", str(out)]) == 2
     assert "no such table" in capsys.readouterr().err
     table = tmp_path / "t.csv"
     table.write_text("condition,target_speed,achieved_speed,walks,params\n")
     for bad, said in ((["--seeds", "0"], "--seeds 0"), (["--noise", "0"], "--noise 0.0"), (["--duration", "0"], "--duration 0.0"),
                       (["--reference", str(tmp_path)], "holds no sweep"), (["--backend", "nonesuch"], "nonesuch")):
-        assert _robustness().main(["--table", str(table), "--out", str(out), "--reference", str(a), *bad]) == 2
+        assert load_script("speed_robustness").main(["--table", str(table), "--out", str(out), "--reference", str(a), *bad]) == 2
         assert said in capsys.readouterr().err
     assert not out.exists()
 
@@ -215,7 +194,7 @@ def test_robustness_runs_each_end_under_noise_draws_and_reuses_its_rows(sweeps, 
     combine([a, b], tmp_path / "both", ROOT)
     args = ["--table", str(tmp_path / "both" / "table2.csv"), "--out", str(tmp_path / "rob"), "--reference", str(a),
             "--seeds", "3"]
-    assert _robustness().main([*args, "--json"]) == 0
+    assert load_script("speed_robustness").main([*args, "--json"]) == 0
     captured = capsys.readouterr()
     got = json.loads(captured.out)
     assert [g["end"] for g in got] == ["slow", "fast"] and captured.err.count("3 runs on compiled") == 2
@@ -235,13 +214,13 @@ def test_robustness_runs_each_end_under_noise_draws_and_reuses_its_rows(sweeps, 
     par = read_params(ROOT / got[0]["params"])
     runs = [lp.run(apply(lp.table, par, strict=True, removed=lp.circuit.removed), duration=0.4) for lp in ends]
     assert not (runs[0].q[-1] == runs[1].q[-1]).all()
-    assert _robustness().main(args) == 0
+    assert load_script("speed_robustness").main(args) == 0
     captured = capsys.readouterr()
     assert "runs on compiled" not in captured.err and "| full | slow |" in captured.out  # its rows are reused
     with (tmp_path / "rob" / "robustness.csv").open() as f:
         assert len(list(csv.DictReader(f))) == 2
-    assert _robustness().main([*args[:-1], "2"]) == 0  # other seeds: run again
+    assert load_script("speed_robustness").main([*args[:-1], "2"]) == 0  # other seeds: run again
     assert capsys.readouterr().err.count("2 runs on compiled") == 2
-    assert _robustness().main([*args[:-1], "2", "--duration", "0.2", "--json"]) == 0  # another duration: again
+    assert load_script("speed_robustness").main([*args[:-1], "2", "--duration", "0.2", "--json"]) == 0  # another duration: again
     captured = capsys.readouterr()
     assert captured.err.count("2 runs on compiled") == 2 and {g["duration"] for g in json.loads(captured.out)} == {"0.2"}
