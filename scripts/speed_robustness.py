@@ -26,6 +26,7 @@ import json
 import os
 import statistics
 import sys
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -39,7 +40,33 @@ SPEEDS = ("speed_min", "speed_median", "speed_max")
 KEY = ("params", "params_sha256", "scenario", "duration", "backend", "noise", "seeds")
 
 
-def robustness(loops: list, params: Path, duration: float | None = None) -> tuple[list[float], list[float]]:
+class Draws:
+    """The closed loops of the noise draws (seeds 0 to ``seeds - 1``), the first built at once and
+    the others on first iteration, so that a run whose rows are all reused builds one."""
+
+    def __init__(self, scenario: Path, backend: str, noise: float, seeds: int) -> None:
+        from runtime.closed_loop import ClosedLoop
+
+        self._make = lambda k: ClosedLoop(scenario, backend=backend, overrides={"sensor_noise": noise, "seed": k})
+        self.seeds = seeds
+        self.loops = [self._make(0)]
+
+    @property
+    def first(self) -> object:
+        return self.loops[0]
+
+    def __iter__(self) -> Iterator[object]:
+        for k in range(self.seeds):
+            if k == len(self.loops):
+                self.loops.append(self._make(k))
+            yield self.loops[k]
+
+    def close(self) -> None:
+        for loop in self.loops:
+            loop.close()
+
+
+def robustness(loops: Iterable, params: Path, duration: float | None = None) -> tuple[list[float], list[float]]:
     """The speeds of the runs that walk and the fall times of those that do not, one run of
     ``duration`` s (default: the scenario's) per loop."""
     from compiler.scone_par import apply, read_params
@@ -91,15 +118,15 @@ def main(argv: list[str] | None = None) -> int:
 
     from netspec.errors import SpecError
     from netspec.fileio import atomic_write_text
-    from runtime.closed_loop import ClosedLoop
     from runtime.combined import read_sweep
     from runtime.simulate import file_digest
 
     try:
         reference = read_sweep(args.reference, ROOT)  # every combined row replays as it does
         scenario = reference.path(reference.spec.replay_scenario or reference.spec.scenario)
-        loops = [ClosedLoop(scenario, backend=args.backend, overrides={"sensor_noise": args.noise, "seed": k})
-                 for k in range(args.seeds)]
+        # one loop per noise draw, the first built now (a bad scenario is reported before any run),
+        # the others when a row is not reused (building the eight takes seconds)
+        loops = Draws(scenario, args.backend, args.noise, args.seeds)
     except SpecError as exc:
         print(exc, file=sys.stderr)  # every diagnostic, one a line
         return 2
@@ -112,7 +139,7 @@ def main(argv: list[str] | None = None) -> int:
         with (args.out / "robustness.csv").open() as f:
             done = {tuple(r.get(k) for k in KEY): r for r in csv.DictReader(f)}  # an older file: no match
     scen = os.path.relpath(scenario, ROOT)
-    duration = args.duration or reference.spec.replay_duration or loops[0].spec.duration
+    duration = args.duration or reference.spec.replay_duration or loops.first.spec.duration
     got = []
     try:
         for end, r in ends(rows, args.ends):
@@ -134,8 +161,7 @@ def main(argv: list[str] | None = None) -> int:
         print(exc, file=sys.stderr)  # every diagnostic, one a line
         return 2
     finally:
-        for loop in loops:
-            loop.close()
+        loops.close()
     args.out.mkdir(parents=True, exist_ok=True)
     atomic_write_text(args.out / "robustness.csv", csv_text(got, COLUMNS))
     if args.json:

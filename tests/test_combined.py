@@ -189,7 +189,7 @@ def test_robustness_refuses_a_missing_table_or_a_bad_option(sweeps, tmp_path, ca
     assert not out.exists()
 
 
-def test_robustness_runs_each_end_under_noise_draws_and_reuses_its_rows(sweeps, tmp_path, capsys):
+def test_robustness_runs_each_end_under_noise_draws_and_reuses_its_rows(sweeps, tmp_path, capsys, monkeypatch):
     tmp, a, b, _ = sweeps
     combine([a, b], tmp_path / "both", ROOT)
     args = ["--table", str(tmp_path / "both" / "table2.csv"), "--out", str(tmp_path / "rob"), "--reference", str(a),
@@ -214,9 +214,20 @@ def test_robustness_runs_each_end_under_noise_draws_and_reuses_its_rows(sweeps, 
     par = read_params(ROOT / got[0]["params"])
     runs = [lp.run(apply(lp.table, par, strict=True, removed=lp.circuit.removed), duration=0.4) for lp in ends]
     assert not (runs[0].q[-1] == runs[1].q[-1]).all()
+    import runtime.closed_loop
+
+    built = []
+
+    class Counted(ClosedLoop):
+        def __init__(self, *a, **k):
+            built.append(k["overrides"]["seed"])
+            super().__init__(*a, **k)
+
+    monkeypatch.setattr(runtime.closed_loop, "ClosedLoop", Counted)
     assert load_script("speed_robustness").main(args) == 0
     captured = capsys.readouterr()
     assert "runs on compiled" not in captured.err and "| full | slow |" in captured.out  # its rows are reused
+    assert built == [0]  # so only the first draw's loop is built
     with (tmp_path / "rob" / "robustness.csv").open() as f:
         assert len(list(csv.DictReader(f))) == 2
     assert load_script("speed_robustness").main([*args[:-1], "2"]) == 0  # other seeds: run again
