@@ -5,7 +5,8 @@
 # only down to 0.480 (docs/speed_modulation.md). This asks for a slow gait that lasts. From the
 # 0.410 m/s gait (speed_modulation_slow_sigma's 0.3 target), at a search step of 0.1 prior standard
 # deviations; the table replays the usual 10 s unperturbed run, so that its row compares with the
-# others, and scripts/speed_robustness.py --duration 30 checks it over 30 s.
+# others, and scripts/speed_robustness.py --duration 30 checks it over 30 s. First run 40
+# generations (its best, at generation 36, walked the replay at 0.414 m/s), then resumed to 100.
 #   netspec sweep specs/studies/speed_modulation_slow_20s.yaml --out results/speed_modulation_slow_20s [--resume]
 netspec: 1
 kind: sweep
@@ -23,6 +24,6 @@ targets: [0.3]
 window: 0.05
 conditions:
   - {name: full_control}
-search: {generations: 40, popsize: 20, sigma: 0.1, seed: 5}
+search: {generations: 100, popsize: 20, sigma: 0.1, seed: 5}
 reference:
   full_control: {speed: [0.30, 1.91], step_length: [0.23, 1.08], step_duration: [0.53, 0.84]}
