@@ -4,6 +4,8 @@
 # pushes the same gaits walk about 1.88 m/s, and the search's candidates fell in half the runs.
 # From fast_21's best, at a search step of 0.1 prior standard deviations, omega's ten times wider
 # (docs/speed_modulation.md). Whatever it finds is also run under the noise draws and on the referee.
+# First run 50 generations (its best, at generation 21, walked the replay at 2.033 m/s), then
+# resumed to 120.
 #   netspec sweep specs/studies/speed_modulation_fast_noiseless.yaml --out results/speed_modulation_fast_noiseless [--resume]
 netspec: 1
 kind: sweep
@@ -19,6 +21,6 @@ targets: [2.1]
 window: 0.05
 conditions:
   - {name: full_control}
-search: {generations: 50, popsize: 20, sigma: 0.1, seed: 7, step_scale: {phase_oscillator.omega: 10}}
+search: {generations: 120, popsize: 20, sigma: 0.1, seed: 7, step_scale: {phase_oscillator.omega: 10}}
 reference:
   full_control: {speed: [0.30, 1.91], step_length: [0.23, 1.08], step_duration: [0.53, 0.84]}
