@@ -117,7 +117,8 @@ def _replay(sw: Sweep, params: Path, own: Path, mine: Path, target: float, start
 
 def combine(folders: list[Path], out: Path, root: Path, say: Callable[[str], None] | None = None) -> dict:
     """The combined tables of ``folders`` (the first is the reference: the others must replay as
-    it does) written to ``out``; returns ``{"rows": ..., "left_out": {sweep: reason}, "summary":
+    it does) written to ``out``; returns ``{"rows": ..., "left_out": {sweep: reason}, "unchanged":
+    {best.par: the start it repeats}, "summary":
     table 3's counts}``.
 
     Raises
@@ -147,9 +148,34 @@ def combine(folders: list[Path], out: Path, root: Path, say: Callable[[str], Non
     # every solution, one per (condition, parameter file): (condition, path) -> its row
     nodes: dict[tuple[str, Path], dict] = {}
     starts: dict[tuple[str, Path], Path | None] = {}
+    # a best.par whose values are its start's (the search found nothing better, and the optimizer
+    # keeps its start as the best: docs/optimize.md) is that start again, not a solution of its own:
+    # counted once, and whatever started from it descends from the start
+    unchanged: dict[str, str] = {}
+    alias: dict[Path, Path] = {}
+    solved = {(sw.folder, c.name): sorted(p for p in (sw.folder / c.name).glob("*") if _is_float(p.name)
+                                   and (p / "best.par").exists() and (p / "summary.json").exists())
+              for sw in used for c in sw.spec.conditions}
+    origins: dict[Path, Path | None] = {}
+    for folders_ in solved.values():
+        for folder in folders_:
+            params = (folder / "best.par").resolve()
+            start = json.loads((folder / "start.json").read_text()) if (folder / "start.json").exists() else {}
+            origin = origins[folder] = (folder / start["params"]).resolve() if start.get("params") else None
+            if origin is not None and origin.exists() and read_params(params).values() == read_params(origin).values():
+                unchanged[_relative(root, params)] = f"the same parameters as its start, {_relative(root, origin)}"
+                alias[params] = origin
+
+    def repeated(path: Path | None) -> Path | None:  # an unchanged best stands for the start it repeats
+        for _ in range(len(alias)):  # a chain of starts never loops; the bound is a guard
+            if path not in alias:
+                break
+            path = alias[path]
+        return path
+
     for sw in used:
         s = sw.spec
-        base = sw.path(s.base)
+        base = repeated(sw.path(s.base))
         for c in s.conditions:
             key = (c.name, base)
             if key not in nodes:
@@ -158,20 +184,20 @@ def combine(folders: list[Path], out: Path, root: Path, say: Callable[[str], Non
                 nodes[key] = {**_figures(r), "condition": c.name, "target_speed": s.base_speed, "objective": None,
                               "sweep": sw.name, "params": base, "finished": True, "evaluations": 0, "base": True}
                 starts[key] = None
-            for folder in sorted(p for p in (sw.folder / c.name).glob("*") if _is_float(p.name)
-                                 and (p / "best.par").exists() and (p / "summary.json").exists()):
+            for folder in solved[sw.folder, c.name]:
                 t = float(folder.name)
                 params = (folder / "best.par").resolve()
+                if params in alias:
+                    continue
                 o = json.loads((folder / "summary.json").read_text())
                 r = _replay(sw, params, folder / "replay", out / "replays" / sw.name / c.name / target_name(t), t,
                             start_speeds(s, t), say)
-                start = json.loads((folder / "start.json").read_text()) if (folder / "start.json").exists() else {}
                 key = (c.name, params)
                 nodes[key] = {**_figures(r), "condition": c.name, "target_speed": t,
                               "objective": (o.get("best") or {}).get("objective"), "sweep": sw.name, "params": params,
                               "finished": int(o["generation"]) >= s.search.generations,
                               "evaluations": int(o["evaluations"]), "base": False}
-                starts[key] = (folder / start["params"]).resolve() if start.get("params") else None
+                starts[key] = repeated(origins[folder])
     keys = list(nodes)
     rows = [nodes[k] for k in keys]
     parents = [keys.index((k[0], starts[k])) if starts[k] is not None and (k[0], starts[k]) in nodes else None
@@ -205,6 +231,7 @@ def combine(folders: list[Path], out: Path, root: Path, say: Callable[[str], Non
     w.writerows({k: _fmt(v) for k, v in rows[i].items()} for i in order)
     atomic_write_text(out / "table2.csv", buf.getvalue())
     atomic_write_text(out / "table2.json", json.dumps({"sweeps": [sw.name for sw in used], "left_out": left_out,
+                                                       "unchanged": unchanged,
                                                        "rows": [rows[i] for i in order]}, indent=2, default=str) + "\n")
     write_ranges(spec, rows, out / "ranges.csv")
     summary, found_all = {}, {}
@@ -225,7 +252,8 @@ def combine(folders: list[Path], out: Path, root: Path, say: Callable[[str], Non
         summary[name]["lineages"] = lineages
     write_table3(out, found_all, summary)
     plot(spec, rows, {}, out / "speed_modulation.png", omega=lambda r: r["omega"])
-    return {"rows": [rows[i] for i in order], "left_out": left_out, "summary": summary, "sweeps": [sw.name for sw in used]}
+    return {"rows": [rows[i] for i in order], "left_out": left_out, "unchanged": unchanged, "summary": summary,
+            "sweeps": [sw.name for sw in used]}
 
 
 def _counts(rows: list[dict], values: list[dict], parents: list[int | None], members: list[int], base_speed: float,

@@ -61,6 +61,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"Sweeps combined: {', '.join(got['sweeps'])}")
     for name, why in got["left_out"].items():
         print(f"Left out: {name}: {why}")
+    for name, why in got["unchanged"].items():
+        print(f"Counted once: {name}: {why}")
     print("\nTable 2: ranges over the solutions that walk 10 s (fresh replay), ours | the paper's\n")
     print("| condition | solutions (walking) | speed (m/s) | step length (m) | step duration (s) |")
     print("|---|---|---|---|---|")

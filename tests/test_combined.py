@@ -5,13 +5,16 @@ followed across sweeps; sweeps replayed otherwise are left out, with the reason.
 from __future__ import annotations
 
 import csv
+import dataclasses
 import importlib.util
 import json
+from pathlib import Path
 
 import pytest
 from conftest import MODEL, ROOT, load_script
 from test_sweep import BEST, SCENARIO, _sweep
 
+from compiler.scone_par import read_params, write_par
 from runtime.cli import main
 from runtime.combined import EXTRA, combine
 from runtime.sweep import TABLE2, chance_rate
@@ -30,6 +33,17 @@ def _head(base, replay: str | None = None) -> str:
             "base_speed: 1.1\nduration: 0.4\nreplay_duration: 0.4\n" + (f"replay_scenario: {replay}\n" if replay else ""))
 
 
+def _moved(best: Path) -> None:
+    """``best`` moved off its start by a small step in its first parameter. A search of two
+    candidates keeps its start (the optimizer scores it, and a random step from an optimized start
+    is worse: docs/optimize.md), and a best that repeats its start is counted once
+    (:func:`test_a_best_that_repeats_its_start_is_counted_once_and_its_children_descend_from_the_start`);
+    these sweeps stand for searches that found solutions of their own."""
+    pf = read_params(best)
+    first = pf.rows[0]
+    write_par(dataclasses.replace(pf, rows=(dataclasses.replace(first, value=first.value + 0.01 * first.std), *pf.rows[1:])), best)
+
+
 @pytest.fixture(scope="module")
 def sweeps(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("combined")
@@ -39,6 +53,9 @@ def sweeps(tmp_path_factory):
         folder.mkdir()
         spec = _sweep(folder, ONE.format(target=target), head=_head(base, replay))
         assert main(["sweep", str(spec), "--out", str(folder / "out"), "--executor", "serial"]) == 0
+        _moved(folder / "out" / "full" / f"{target:.2f}" / "best.par")
+        # a finished run is not run again: the resumed sweep replays the moved best afresh
+        assert main(["sweep", str(spec), "--out", str(folder / "out"), "--executor", "serial", "--resume"]) == 0
     return tmp, a / "out", b / "out", c / "out"
 
 
@@ -235,3 +252,31 @@ def test_robustness_runs_each_end_under_noise_draws_and_reuses_its_rows(sweeps, 
     assert load_script("speed_robustness").main([*args[:-1], "2", "--duration", "0.2", "--json"]) == 0  # another duration: again
     captured = capsys.readouterr()
     assert captured.err.count("2 runs on compiled") == 2 and {g["duration"] for g in json.loads(captured.out)} == {"0.2"}
+
+
+def test_a_best_that_repeats_its_start_is_counted_once_and_its_children_descend_from_the_start(sweeps, tmp_path):
+    """A search that finds nothing better than its start leaves the start as its best.par (the
+    optimizer scores its start: docs/optimize.md); that file is the start again, not another
+    solution, and a sweep started from it descends from the start."""
+    import shutil
+
+    _, a, b, _ = sweeps
+    b2 = tmp_path / "b"  # b's copy, its base and start a's 1.00 solution
+    shutil.copytree(b, b2)
+    folder = b2 / "full" / "0.90"
+    start = json.loads((folder / "start.json").read_text())
+    (folder / "start.json").write_text(json.dumps({**start, "params": str(a / "full" / "1.00" / "best.par")}))
+    shutil.copyfile(folder / "start.par", folder / "best.par")  # as the search left it: its start kept
+    # a third sweep started from that unchanged best
+    c2 = tmp_path / "c"
+    c2.mkdir()
+    spec = _sweep(c2, ONE.format(target=0.8), head=_head(folder / "best.par"))
+    assert main(["sweep", str(spec), "--out", str(c2 / "out"), "--executor", "serial"]) == 0
+    _moved(c2 / "out" / "full" / "0.80" / "best.par")
+    assert main(["sweep", str(spec), "--out", str(c2 / "out"), "--executor", "serial", "--resume"]) == 0
+    got = combine([a, c2 / "out", b2], tmp_path / "both", ROOT)
+    assert list(got["unchanged"]) == [str(folder.resolve() / "best.par")]
+    rows = {r["target_speed"]: r for r in got["rows"]}
+    assert sorted(rows) == [0.8, 1.0, 1.1]  # no 0.9 row, and no base row for c's base: it is a's 1.00
+    assert rows[0.8]["start"] == str((a / "full" / "1.00" / "best.par").resolve())
+    assert got["summary"]["full"]["roots"] == 1
