@@ -118,8 +118,7 @@ def _replay(sw: Sweep, params: Path, own: Path, mine: Path, target: float, start
 def combine(folders: list[Path], out: Path, root: Path, say: Callable[[str], None] | None = None) -> dict:
     """The combined tables of ``folders`` (the first is the reference: the others must replay as
     it does) written to ``out``; returns ``{"rows": ..., "left_out": {sweep: reason}, "unchanged":
-    {best.par: the start it repeats}, "summary":
-    table 3's counts}``.
+    {best.par: the start it repeats}, "summary": table 3's counts}``.
 
     Raises
     ------
