@@ -19,6 +19,7 @@ import functools
 import hashlib
 import os
 import platform
+import re
 import shlex
 import shutil
 import subprocess
@@ -95,11 +96,47 @@ def native(flags: tuple[str, ...]) -> bool:
     return any(f.startswith(("-march=native", "-mcpu=native", "-mtune=native")) for f in flags)
 
 
+#: whether a build rewrites CasADi's helpers as :func:`inline_helpers` does (part of the cache key)
+INLINE_HELPERS = True
+
+#: CasADi's C99 ``fmin``/``fmax`` helpers and the comparisons that replace them
+_MINMAX = {
+    "casadi_real casadi_fmax(casadi_real x, casadi_real y) {\n/* Pre-c99 compatibility */\n#if __STDC_VERSION__ < 199901L\n"
+    "  return x>y ? x : y;\n#else\n  return fmax(x, y);\n#endif\n}":
+    "static inline casadi_real casadi_fmax(casadi_real x, casadi_real y) { return x>y ? x : y; }",
+    "casadi_real casadi_fmin(casadi_real x, casadi_real y) {\n/* Pre-c99 compatibility */\n#if __STDC_VERSION__ < 199901L\n"
+    "  return x<y ? x : y;\n#else\n  return fmin(x, y);\n#endif\n}":
+    "static inline casadi_real casadi_fmin(casadi_real x, casadi_real y) { return x<y ? x : y; }",
+}
+
+
+def inline_helpers(code: str) -> str:
+    """CasADi's generated C with its small helpers made inlinable.
+
+    CasADi defines its helpers (``casadi_sq``, ``casadi_fmin``, ``casadi_copy``, ...) as external
+    functions, and in a shared library built with ``-fPIC`` gcc calls every external function
+    through the procedure linkage table, since another library could replace it: the plant's
+    control step made about 2,300 such calls per 1 ms (``x*x`` among them), and every ``fmin`` and
+    ``fmax`` then called libm's. Here every helper is ``static`` (so inlined where gcc likes), and
+    ``fmin``/``fmax`` are the comparisons ``x<y ? x : y`` / ``x>y ? x : y``, which return the same
+    double as libm's for every pair of numbers, signed zeros and infinities included (they differ
+    only for a NaN, which no running model has; ``tests/test_build.py``). No operation changes, so
+    the results are the same to the bit.
+    """
+    for old, new in _MINMAX.items():
+        if code.count(old) != 1:
+            raise RuntimeError("CasADi's generated fmin/fmax helpers are not the ones compiler.build rewrites "
+                               f"(CasADi {ca.__version__}); set compiler.build.INLINE_HELPERS = False")
+        code = code.replace(old, new)
+    return re.sub(r"^(casadi_real|casadi_int|void|int) (casadi_\w+\()", r"static \1 \2", code, flags=re.M)
+
+
 def build_key(functions: list[ca.Function], compiler: str, flags: tuple[str, ...]) -> str:
     """Hash of everything that determines the library."""
     h = hashlib.sha256()
     parts = (*(f.serialize() for f in functions), ca.__version__, compiler, _compiler_id(compiler),
-             platform.machine(), platform.system(), " ".join(flags), processor_id() if native(flags) else "")
+             platform.machine(), platform.system(), " ".join(flags), processor_id() if native(flags) else "",
+             "inline-helpers-1" if INLINE_HELPERS else "")
     for part in parts:
         h.update(part.encode())
         h.update(b"\0")
@@ -213,6 +250,9 @@ def _build(functions: list[ca.Function], compiler: str, flags: tuple[str, ...], 
         for f in functions:
             gen.add(f)
         gen.generate(tmp + os.sep)
+        if INLINE_HELPERS:
+            src = Path(tmp) / "network.c"
+            src.write_text(inline_helpers(src.read_text()))
         out = Path(tmp) / "libnetwork.so"
         cmd = [compiler, *flags, "-shared", "-fPIC", "-o", str(out), str(Path(tmp) / "network.c"), "-lm"]
         res = subprocess.run(cmd, capture_output=True, text=True)

@@ -35,14 +35,17 @@ PARAMS = ROOT / "specs" / "params" / "spinall_good_ankle_perturbations.par"
 RECORDED = ("q", "qdot", "grf", "com", "com_velocity", "excitation", "probes", "activation", "fiber_length", "neurons")
 
 
-def walk(flags: tuple[str, ...], duration: float) -> tuple[ClosedLoop, object]:
+def walk(flags: tuple[str, ...], duration: float, inline: bool = True) -> tuple[ClosedLoop, object]:
     """The scenario's closed loop on the compiled backend built with ``flags`` (``$NETSPEC_CFLAGS``
-    while it is built), and its run."""
-    before = os.environ.get("NETSPEC_CFLAGS")
+    while it is built) and CasADi's helpers rewritten or not (:data:`compiler.build.INLINE_HELPERS`),
+    and its run."""
+    before, before_inline = os.environ.get("NETSPEC_CFLAGS"), build.INLINE_HELPERS
     os.environ["NETSPEC_CFLAGS"] = shlex.join(flags)
+    build.INLINE_HELPERS = inline
     try:
         loop = ClosedLoop(str(SCENARIO), backend="compiled")
     finally:
+        build.INLINE_HELPERS = before_inline
         if before is None:
             del os.environ["NETSPEC_CFLAGS"]
         else:

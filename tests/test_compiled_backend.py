@@ -2,6 +2,7 @@
 PyBullet backend and OpenSim; the muscles stepped with each skeleton substep."""
 
 import importlib.util
+import re
 import sys
 from pathlib import Path
 
@@ -84,8 +85,6 @@ def test_simulate_on_the_compiled_backend_writes_it(tmp_path):
 
 
 def test_unequal_muscle_shares_are_a_located_error(tmp_path, capsys):
-    import re
-
     src = re.sub(r"^muscle_substeps: 8.*$", "muscle_substeps: 3", NATIVE.read_text(), count=1, flags=re.M)
     for key in ("plant: ../plants/gait9dof18musc.yaml", "network: ../examples/dirusso2023_native.yaml",
                 "file: ../initial_states/f0918_init_walk_20170205.sto"):
@@ -278,6 +277,54 @@ def test_the_default_build_flags_give_plain_O2s_results_to_the_bit(tmp_path):
         a, b = (built[fl](**args) for fl in (DEFAULT_FLAGS, PORTABLE_FLAGS))
         for k in a:
             assert np.isfinite(np.array(a[k])).all() and np.array_equal(np.array(a[k]), np.array(b[k])), k
+
+
+def test_casadis_helpers_rewritten_give_the_generated_codes_results_to_the_bit(tmp_path, monkeypatch):
+    """compiler.build.inline_helpers makes CasADi's helpers static (inlinable, no call through the
+    procedure linkage table) and fmin/fmax two comparisons (1.17x on the native control step,
+    docs/plant.md): the same double for every pair of numbers, signed zeros and infinities included,
+    and a substep of the native plant the same to the bit at random states."""
+    import casadi as ca
+
+    import compiler.build as build
+    from compiler.plant.skeleton import coupled_substep
+    from runtime.assembly import assemble
+
+    x, y = ca.SX.sym("x"), ca.SX.sym("y")
+    mm = ca.Function("minmax", [x, y], [ca.fmin(x, y), ca.fmax(x, y), ca.fmin(y, x), ca.fmax(y, x)])
+    asm = assemble(NATIVE)
+    sub = coupled_substep(asm.lowered_plant)
+    built = {}
+    for inline in (True, False):
+        monkeypatch.setattr(build, "INLINE_HELPERS", inline)
+        funcs, info = build.compile_functions([mm, sub], cache=tmp_path)
+        built[inline] = funcs
+        code = (info.library.parent / "network.c").read_text()
+        assert ("return fmin(x, y)" in code) is not inline
+        assert (re.search(r"^casadi_real casadi_sq\(", code, flags=re.M) is None) is inline
+    special = [0.0, -0.0, 1.0, -1.0, 1e-300, -1e-300, 5e-324, np.inf, -np.inf, 2.5, 2.5]
+    for a in special:
+        for b in special:
+            got, ref = (np.array([float(v) for v in built[k]["minmax"](a, b)]) for k in (True, False))
+            assert np.array_equal(got.view(np.int64), ref.view(np.int64)), (a, b)
+    rng = np.random.default_rng(7)
+    q0 = np.array([c.default for c in asm.plant.coordinates.values()])
+    nm = len(asm.lowered_plant.muscles)
+    for _ in range(20):
+        ms = np.empty(2 * nm)
+        ms[0::2], ms[1::2] = rng.uniform(0.01, 1.0, nm), rng.uniform(0.05, 0.12, nm)
+        args = {"q": q0 + rng.uniform(-0.3, 0.3, q0.size), "qdot": rng.uniform(-2, 2, q0.size), "muscles": ms,
+                "excitation": rng.uniform(0, 1, nm), "tau_push": rng.uniform(-5, 5, q0.size)}
+        a, b = (built[k]["coupled_substep"](**args) for k in (True, False))
+        for k in a:
+            assert np.isfinite(np.array(a[k])).all() and np.array_equal(np.array(a[k]), np.array(b[k])), k
+
+
+def test_helpers_casadi_no_longer_generates_are_an_error_not_a_silent_skip():
+    import compiler.build as build
+
+    with pytest.raises(RuntimeError, match="fmin/fmax helpers .*INLINE_HELPERS = False"):
+        build.inline_helpers("casadi_real casadi_sq(casadi_real x) { return x*x;}\n")
 
 
 def test_a_build_for_the_machines_processor_is_keyed_by_it(monkeypatch):
