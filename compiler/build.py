@@ -217,6 +217,57 @@ def compile_functions(
     return loaded, BuildInfo("c", key, lib, cached, time.perf_counter() - t0, flags)
 
 
+def compile_source(name: str, source: str, compiler: str = "gcc", flags: tuple[str, ...] | None = None,
+                   cache: Path | None = None) -> Path:
+    """Compile C ``source`` (written here, not by CasADi: :mod:`compiler.lanes`) into a cached
+    shared library ``lib<name>.so`` and return its path; keyed, locked and renamed into place as
+    :func:`compile_functions` does. A compiler that refuses :data:`DEFAULT_FLAGS` builds with
+    :data:`PORTABLE_FLAGS`, with one warning per process.
+
+    Raises
+    ------
+    RuntimeError
+        No compiler, or the source does not compile.
+    """
+    global _warned_portable
+    if shutil.which(compiler) is None:
+        raise RuntimeError(f"no C compiler '{compiler}' found: {name} is C written by netspec and needs one")
+    flags = configured_flags() if flags is None else tuple(flags)
+    h = hashlib.sha256()
+    for part in (source, compiler, _compiler_id(compiler), platform.machine(), platform.system(), " ".join(flags),
+                 processor_id() if native(flags) else ""):
+        h.update(part.encode())
+        h.update(b"\0")
+    folder = (cache or cache_dir()) / h.hexdigest()[:24]
+    lib = folder / f"lib{name}.so"
+    if lib.exists():
+        return lib
+    folder.mkdir(parents=True, exist_ok=True)
+    with _build_lock(folder):
+        if lib.exists():
+            return lib
+        with tempfile.TemporaryDirectory(dir=folder) as tmp:
+            src, out = Path(tmp) / f"{name}.c", Path(tmp) / f"lib{name}.so"
+            src.write_text(source)
+            cmd = [compiler, *flags, "-shared", "-fPIC", "-o", str(out), str(src), "-lm"]
+            res = subprocess.run(cmd, capture_output=True, text=True)
+            if res.returncode == 0:
+                os.replace(src, folder / src.name)
+                os.replace(out, lib)
+                return lib
+    if flags == DEFAULT_FLAGS:
+        with contextlib.suppress(OSError):
+            (folder / _LOCK).unlink()
+            folder.rmdir()
+        if not _warned_portable:
+            warnings.warn(f"'{compiler}' refused {' '.join(flags)} ({res.stderr.strip()[-300:]}): building with "
+                          f"{' '.join(PORTABLE_FLAGS)} (the same results, about 1.15x slower)", RuntimeWarning,
+                          stacklevel=2)
+            _warned_portable = True
+        return compile_source(name, source, compiler, PORTABLE_FLAGS, cache)
+    raise RuntimeError(f"building {name} failed: {' '.join(cmd)}\n{res.stderr[-2000:]}")
+
+
 #: the file a build holds locked in its key's folder while it compiles
 _LOCK = ".lock"
 

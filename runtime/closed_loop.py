@@ -21,7 +21,7 @@ parameter vector.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Generator, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -88,6 +88,7 @@ class ClosedLoop:
         self.table, self.layout, self.lowered_plant, self.machine = asm.table, asm.layout, asm.lowered_plant, asm.machine
         self.names = asm.coordinates
         self.backend: PlantBackend = make(asm, cache, **dict(backend_options or {}))
+        self._cache = cache
         self.build_seconds = self.backend.build_seconds
 
     # ------------------------------------------------------------------ running
@@ -98,7 +99,65 @@ class ClosedLoop:
     def run(self, table: ParameterTable | None = None, duration: float | None = None,
             progress: Callable[[float], None] | None = None, stop_on_fall: bool = True) -> RunResult:
         """Simulate; a fall or a non-finite state ends the run early, with its reason."""
-        spec, be = self.spec, self.backend
+        run = self._run(self.backend, table, duration, progress, stop_on_fall)
+        try:
+            be = next(run)
+            while True:
+                be = run.send(be.run_block())
+        except StopIteration as done:
+            return done.value
+
+    def run_many(self, tables: Sequence[ParameterTable | None], duration: float | None = None,
+                 stop_on_fall: bool = True, lanes: int | None = None) -> list[RunResult]:
+        """:meth:`run` for each of ``tables``, ``lanes`` (default
+        :data:`compiler.lanes.DEFAULT_LANES`) at a time in one compiled call per block
+        (:class:`~runtime.backends.lanes.LaneBlock`; the compiled backend only): each result is the
+        one :meth:`run` gives that table, to the bit, in less time per run (docs/plant.md).
+
+        Raises
+        ------
+        ValueError
+            The loop's backend is not ``compiled``, or ``lanes`` is under 1.
+        """
+        from compiler.lanes import DEFAULT_LANES
+        from runtime.backends.compiled import CompiledBackend
+        from runtime.backends.lanes import LaneBlock
+
+        if not isinstance(self.backend, CompiledBackend):
+            raise ValueError(f"run_many steps candidates side by side on the compiled backend, not {self.backend.name}")
+        L = DEFAULT_LANES if lanes is None else lanes
+        if L < 1:
+            raise ValueError(f"lanes must be 1 or more, not {L}")
+        if getattr(self, "_lanes", None) is None or self._lanes[0].lanes != L:
+            extra = [CompiledBackend(self.assembly, self._cache) for _ in range(L - 1)]
+            self._lanes = (LaneBlock(self.backend, L, self._cache), [self.backend, *extra])
+        block, backends = self._lanes
+        out: list[RunResult | None] = [None] * len(tables)
+        for first in range(0, len(tables), L):
+            runs = {i: self._run(backends[i - first], tables[i], duration, None, stop_on_fall)
+                    for i in range(first, min(first + L, len(tables)))}
+            waiting: dict[int, object] = {}
+            for i, r in runs.items():
+                try:
+                    waiting[i] = next(r)
+                except StopIteration as done:
+                    out[i] = done.value
+            while waiting:
+                block.run(list(waiting.values()))
+                for i in list(waiting):
+                    try:
+                        waiting[i] = runs[i].send(waiting[i].block_rows)
+                    except StopIteration as done:
+                        out[i] = done.value
+                        del waiting[i]
+        return out  # type: ignore[return-value]
+
+    def _run(self, be: PlantBackend, table: ParameterTable | None, duration: float | None,
+             progress: Callable[[float], None] | None, stop_on_fall: bool) -> Generator:
+        """:meth:`run` on ``be`` as a generator: it yields the backend whenever it needs a block
+        of steps run (``be.run_block()``, or several backends' blocks at once), is sent the
+        block's rows, and returns the run's result."""
+        spec = self.spec
         table = table or self.table
         q0, u0 = self.assembly.initial_state(table)
         com_start = be.reset(self.assembly.parameters(table), q0, u0)
@@ -112,8 +171,8 @@ class ClosedLoop:
         t0 = time.perf_counter()
         start, network_ok = 0, None
         if hasattr(be, "run_block"):  # whole blocks of steps in one compiled call, then the rest step by step
-            start, fell, fall_time, failed, stopped, network_ok = self._blocks(steps, rec, rng, com_start, stop_on_fall,
-                                                                               progress)
+            start, fell, fall_time, failed, stopped, network_ok = yield from self._blocks(be, steps, rec, rng, com_start,
+                                                                                          stop_on_fall, progress)
             if stopped is not None:
                 start = k = steps = stopped  # the loop below has nothing left to do
         for k in range(start, steps):
@@ -148,16 +207,17 @@ class ClosedLoop:
                           info={"build_seconds": self.build_seconds, "backend": be.build_backend,
                                 "plant_backend": be.name, "initial_com_height": float(com_start), "q0": q0.tolist()})
 
-    def _blocks(self, steps: int, rec: Recorder, rng: np.random.Generator, com_start: float, stop_on_fall: bool,
-                progress: Callable[[float], None] | None) -> tuple:
+    def _blocks(self, be: PlantBackend, steps: int, rec: Recorder, rng: np.random.Generator, com_start: float,
+                stop_on_fall: bool, progress: Callable[[float], None] | None) -> Generator:
         """As many whole blocks of :attr:`~runtime.backends.compiled.CompiledBackend.BLOCK` steps
         as fit, each one compiled call (the pushes and the noise of its steps drawn first, in the
         order the step-by-step loop draws them), with the step-by-step loop's checks applied to its
         rows: the finiteness of the pending update every 10 steps (a non-finite one ends the run
         before its row), then the fall after the row. Returns ``(next step, fell, fall_time,
         failed, the step count when the run ended inside, whether the network's state was finite
-        there)``; ``None`` for the last two when it did not end."""
-        spec, be = self.spec, self.backend
+        there)``; ``None`` for the last two when it did not end. A generator: it yields ``be``
+        for each block to be run and is sent the block's rows (:meth:`_run`)."""
+        spec = self.spec
         K, dt = be.BLOCK, spec.dt
         fell, fall_time, failed = False, None, None
         rows_at = self.assembly.push_index()
@@ -173,7 +233,7 @@ class ClosedLoop:
                 force[pushing(pz, t), 2 * row:2 * row + 2] += pz.force[:2]
             if spec.sensor_noise:
                 be.block_noise[:] = rng.normal(0.0, spec.sensor_noise, be.block_noise.shape)
-            rows = be.run_block()
+            rows = yield be
             checked = (k + np.arange(K)) % 10 == 0
             bad = np.flatnonzero(checked & ~np.isfinite(rows["next_sum"][:, 0]))
             down = np.flatnonzero(rows["com"][:, 1] < spec.fall_height * com_start) if not fell else np.zeros(0, int)

@@ -69,11 +69,7 @@ def _split_step(asm: Assembly, fused: object, mx_in: list[ca.MX], res: dict[str,
     spec, lp = asm.spec, asm.lowered_plant
     coupled = spec.muscle_forces == "substep"
     h = substep_length(lp, spec.dt, spec.plant_substeps, coupled)
-    q1, qd1 = skeleton_update(lp.plant, lp.pins, h)(mx_in[0], mx_in[1], res["tau"])
-    carried = ("plant_excitation", "tau_push", "tau_held", "muscles_next")
-    head_out = [k for k in STEP_OUTPUTS if k not in ("q_next", "qdot_next", "muscles_next")]
-    head = ca.Function("compiled_head", mx_in, [res[k] for k in head_out] + [q1, qd1] + [res[k] for k in carried])
-    head = merged(head.expand())
+    head, head_out = split_head(asm, mx_in, res)
     o = head(*mx_in)
     out = dict(zip(head_out, o[: len(head_out)], strict=True))
     q, qd = o[len(head_out)], o[len(head_out) + 1]
@@ -81,6 +77,23 @@ def _split_step(asm: Assembly, fused: object, mx_in: list[ca.MX], res: dict[str,
     q, qd, ms = later_substeps(lp, h, spec.plant_substeps - 1, coupled, q, qd, ms, u, push, held)
     out.update({"q_next": q, "qdot_next": qd, "muscles_next": ms})
     return ca.Function("compiled_step", mx_in, [out[k] for k in STEP_OUTPUTS], list(INPUTS), list(STEP_OUTPUTS))
+
+
+#: what :func:`split_head` passes on to the later substeps, after its outputs and the first update's state
+HEAD_CARRIED = ("plant_excitation", "tau_push", "tau_held", "muscles_next")
+
+
+def split_head(asm: Assembly, mx_in: list[ca.MX], res: dict[str, ca.MX]) -> tuple[ca.Function, list[str]]:
+    """The split step's head: ``compiled_head(INPUTS) -> (head_out..., q1, qdot1, HEAD_CARRIED...)``,
+    the fused step (``res``, its outputs at ``mx_in``) and the first skeleton update as one SX
+    function with its common subexpressions merged, and the names of its first outputs
+    (:data:`STEP_OUTPUTS` but the next state)."""
+    spec, lp = asm.spec, asm.lowered_plant
+    h = substep_length(lp, spec.dt, spec.plant_substeps, spec.muscle_forces == "substep")
+    q1, qd1 = skeleton_update(lp.plant, lp.pins, h)(mx_in[0], mx_in[1], res["tau"])
+    head_out = [k for k in STEP_OUTPUTS if k not in ("q_next", "qdot_next", "muscles_next")]
+    head = ca.Function("compiled_head", mx_in, [res[k] for k in head_out] + [q1, qd1] + [res[k] for k in HEAD_CARRIED])
+    return merged(head.expand()), head_out
 
 
 def open_loop_function(lp: LoweredPlant, dt: float, plant_substeps: int, coupled: bool) -> ca.Function:
