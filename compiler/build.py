@@ -124,6 +124,9 @@ def inline_helpers(code: str) -> str:
     the results are the same to the bit.
     """
     for old, new in _MINMAX.items():
+        defined = old.split("{")[0].strip() + " {"  # the helper's signature: CasADi defines it only when used
+        if defined not in code:
+            continue
         if code.count(old) != 1:
             raise RuntimeError("CasADi's generated fmin/fmax helpers are not the ones compiler.build rewrites "
                                f"(CasADi {ca.__version__}); set compiler.build.INLINE_HELPERS = False")

@@ -324,7 +324,9 @@ def test_helpers_casadi_no_longer_generates_are_an_error_not_a_silent_skip():
     import compiler.build as build
 
     with pytest.raises(RuntimeError, match="fmin/fmax helpers .*INLINE_HELPERS = False"):
-        build.inline_helpers("casadi_real casadi_sq(casadi_real x) { return x*x;}\n")
+        build.inline_helpers("casadi_real casadi_fmin(casadi_real x, casadi_real y) {\n  return fmin(x, y);\n}\n")
+    # a library whose code takes no minimum has no such helper: nothing to rewrite there
+    assert build.inline_helpers("casadi_real casadi_sq(casadi_real x) { return x*x;}\n").startswith("static ")
 
 
 def test_a_build_for_the_machines_processor_is_keyed_by_it(monkeypatch):
