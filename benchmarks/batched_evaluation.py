@@ -9,7 +9,11 @@ workers)? Measured in one run, side by side, on the same candidates:
 - ``map_serial``: ``compiled_block.map(B)``: the B candidates' blocks in one call, one thread;
 - ``map_thread``: ``compiled_block.map(B, "thread", 2)``: the same call on two threads;
 - ``two_processes``: two processes, each stepping half the candidates one at a time (what the
-  optimizer's pool of two workers does).
+  optimizer's pool of two workers did before lanes);
+- ``lanes``: the candidates four at a time in vector registers (``LaneBlock``, what
+  ``ClosedLoop.run_many`` calls per block: the state in and out of each call included), one process;
+- ``lanes_two_processes``: two processes, each stepping half the candidates four at a time (what
+  the optimizer's pool of two workers does now on the compiled backend).
 
 Only the compiled calls and the state's copies between blocks are timed, not the Python loop's
 per-block recording, checks and scoring, which a batched loop would still do per candidate: the
@@ -122,13 +126,44 @@ class Batched:
                        "com": self.rows["com"][(c + 1) * self.K - 1].copy()} for c in range(self.batch)]
 
 
+class Lanes:
+    """The candidates :data:`compiler.lanes.DEFAULT_LANES` at a time through ``LaneBlock``."""
+
+    def __init__(self, loop: object) -> None:
+        from compiler.lanes import DEFAULT_LANES
+        from runtime.backends.compiled import CompiledBackend
+        from runtime.backends.lanes import LaneBlock
+
+        self.lanes = DEFAULT_LANES
+        self.backends = [CompiledBackend(loop.assembly) for _ in range(self.lanes)]
+        self.block = LaneBlock(self.backends[0], self.lanes)
+
+    def run(self, starts: list[dict], ps: list[np.ndarray], blocks: int) -> tuple[float, list[dict]]:
+        ends: list[dict] = []
+        t0 = time.perf_counter()
+        for first in range(0, len(starts), self.lanes):
+            group = self.backends[:len(starts[first:first + self.lanes])]
+            for be, s, p in zip(group, starts[first:first + self.lanes], ps[first:first + self.lanes], strict=True):
+                for k, dst in zip(STATE, (be.q, be.qdot, be.a["x"], be.a["muscles"], be.a["prev"]), strict=True):
+                    np.copyto(dst, s[k])
+                np.copyto(be.a["p"], p)
+                be.block_force[:] = 0.0
+                be.block_noise[:] = 0.0
+            for _ in range(blocks):
+                self.block.run(group)
+            ends += [{"q": be.q.copy(), "x": be.a["x"].copy(), "com": be.block_rows["com"][-1].copy()} for be in group]
+        return time.perf_counter() - t0, ends
+
+
 def _worker(args: tuple) -> float:
-    """One process of ``two_processes``: its share of the candidates one at a time (wall time)."""
-    batch, spread, blocks, share = args
+    """One process of ``two_processes`` (or ``lanes_two_processes``): its share of the candidates
+    one at a time (or in lanes), wall time."""
+    batch, spread, blocks, share, lanes = args
     loop, starts, ps = _setup(batch, spread)
     try:
-        _one_at_a_time(loop.backend, starts[:1], ps[:1], 2)  # warm
-        return _one_at_a_time(loop.backend, [starts[i] for i in share], [ps[i] for i in share], blocks)[0]
+        way = Lanes(loop).run if lanes else (lambda s, p, b: _one_at_a_time(loop.backend, s, p, b))
+        way(starts[:1], ps[:1], 2)  # warm
+        return way([starts[i] for i in share], [ps[i] for i in share], blocks)[0]
     finally:
         loop.close()
 
@@ -146,7 +181,8 @@ def main() -> int:
     blocks = int(round(args.duration / loop.spec.dt)) // be.BLOCK
     simulated = args.batch * blocks * be.BLOCK * loop.spec.dt
     try:
-        ways = {"map_serial": Batched(be, args.batch, "serial"), "map_thread": Batched(be, args.batch, "thread")}
+        ways = {"map_serial": Batched(be, args.batch, "serial"), "map_thread": Batched(be, args.batch, "thread"),
+                "lanes": Lanes(loop)}
         _one_at_a_time(be, starts[:1], ps[:1], 2)  # warm
         walls: dict[str, list[float]] = {k: [] for k in ("one_at_a_time", *ways)}
         ref = None
@@ -165,11 +201,12 @@ def main() -> int:
         loop.close()
     half = list(range(0, args.batch, 2)), list(range(1, args.batch, 2))
     ctx = mp.get_context("spawn")
-    two = []
+    two: dict[str, list[float]] = {"two_processes": [], "lanes_two_processes": []}
     with ctx.Pool(2) as pool:
         for _ in range(args.repeats):
-            two.append(max(pool.map(_worker, [(args.batch, args.spread, blocks, s) for s in half])))
-    walls["two_processes"] = two
+            for name, lanes in (("two_processes", False), ("lanes_two_processes", True)):
+                two[name].append(max(pool.map(_worker, [(args.batch, args.spread, blocks, s, lanes) for s in half])))
+    walls.update(two)
     best = {k: min(v) for k, v in walls.items()}
     out = {
         "scenario": SCENARIO.name, "params": str(PARAMS.relative_to(ROOT)), "batch": args.batch,
@@ -179,7 +216,8 @@ def main() -> int:
                      "us_per_candidate_step": round(w / (args.batch * blocks * be.BLOCK) * 1e6, 2),
                      "speedup_over_one_at_a_time": round(best["one_at_a_time"] / w, 2)} for k, w in best.items()},
         "batched_equal_to_one_at_a_time": same,
-        "note": "compiled calls and state copies only; the Python loop's per-block work is not timed",
+        "note": "compiled calls and state copies only (for lanes also the state into and out of each call); "
+                "the Python loop's per-block work is not timed",
     }
     print(json.dumps(out) if args.json else json.dumps(out, indent=2))
     return 0

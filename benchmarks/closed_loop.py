@@ -11,7 +11,9 @@ warning on standard error.
 - ``pybullet``: the network, muscles, contact and limits in one compiled step, PyBullet's
   skeleton (three PyBullet calls per substep); goal (issue 10): at least 20x real time;
 - ``compiled``: the whole closed loop, skeleton included, in one generated C function per control
-  step; goal (issue 12): at least 100x real time on one core;
+  step; goal (issue 12): at least 100x real time on one core; ``lanes``: its throughput with
+  four candidates side by side in vector registers (``ClosedLoop.run_many``, what an
+  optimization's workers run), per run;
 - ``opensim``: the referee (OpenSim 4.6 in its own process; one run, when OpenSim is installed
   and the paper's model is present; ``--no-opensim`` leaves it out).
 
@@ -37,6 +39,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+
+import numpy as np  # noqa: E402
 
 from compiler.scone_par import apply, read_params  # noqa: E402
 from runtime.closed_loop import ClosedLoop  # noqa: E402
@@ -64,9 +68,36 @@ def measure(scenario: str, params: str, duration: float, backend: str, repeats: 
                "speed_m_s": round(loop.gait(r).speed, 4), "repeats": repeats}
         if backend == "compiled":
             out["profile_us_per_step"] = profile_compiled(loop, table, duration)
+            out["lanes"] = measure_lanes(loop, table, duration, repeats, r.wall_time)
         return out
     finally:
         loop.close()
+
+
+def measure_lanes(loop: ClosedLoop, table: object, duration: float, repeats: int, one_wall: float) -> dict:
+    """The compiled backend's throughput with candidates side by side (``ClosedLoop.run_many``,
+    :data:`compiler.lanes.DEFAULT_LANES` of them in one call per block): that many copies of the
+    walking run (each lane does a whole walking run's arithmetic), the fastest of ``repeats``;
+    each lane's run is checked equal to the run alone, to the bit."""
+    from compiler.lanes import DEFAULT_LANES
+
+    L = DEFAULT_LANES
+    loop.run_many([table] * L, 0.2)  # warm (and build)
+    alone = loop.run(table, duration, stop_on_fall=False)
+    best, runs = float("inf"), []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        runs = loop.run_many([table] * L, duration, stop_on_fall=False)
+        best = min(best, time.perf_counter() - t0)
+    same = all(np.array_equal(r.q, alone.q) and np.array_equal(r.neurons, alone.neurons) and r.fell == alone.fell
+               for r in runs)
+    per = best / L
+    steps = len(alone.time)
+    return {"lanes": L, "wall_s_all": round(best, 4), "wall_s_per_run": round(per, 4),
+            "step_us_per_run": round(per / steps * 1e6, 2),
+            "realtime_factor_per_run": round(steps * loop.spec.dt / per, 1),
+            "meets_goal_per_run": bool(steps * loop.spec.dt / per >= GOALS["compiled"]),
+            "over_one_at_a_time": round(one_wall / per, 2), "walks": not alone.fell, "runs_equal_to_the_run_alone": same}
 
 
 def profile_compiled(loop: ClosedLoop, table: object, duration: float) -> dict:
@@ -117,7 +148,9 @@ def main() -> int:
         if not r["walks"]:
             print(f"warning: the {b} run fell at {r['fall_time']:.2f} s: its figure times a fallen model", file=sys.stderr)
     out = {"scenario": Path(args.scenario).name, "params": Path(args.params).name, **res,
-           "compiled_over_pybullet": round(res["compiled"]["realtime_factor"] / res["pybullet"]["realtime_factor"], 2)}
+           "compiled_over_pybullet": round(res["compiled"]["realtime_factor"] / res["pybullet"]["realtime_factor"], 2),
+           "compiled_lanes_over_pybullet": round(res["compiled"]["lanes"]["realtime_factor_per_run"]
+                                                 / res["pybullet"]["realtime_factor"], 2)}
     if "opensim" in res:
         out["compiled_over_opensim"] = round(res["compiled"]["realtime_factor"] / res["opensim"]["realtime_factor"], 1)
     print(json.dumps(out) if args.json else json.dumps(out, indent=2))

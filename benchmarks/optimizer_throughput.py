@@ -23,7 +23,9 @@ writes; goal, issue 6: at most 10 %), and the workers' idle share while a genera
         [--sigma 0.3] [--backend pybullet|compiled]
 
 ``--backend`` is the plant backend of every evaluation (the closed loop alone too); the compiled
-backend builds its closed loop in each worker on first use (about 20 s, cached after).
+backend builds its closed loop in each worker on first use (about 20 s, cached after). On the
+compiled backend the optimizer runs four candidates side by side (``ClosedLoop.run_many``), and
+the same two searches are run again one candidate at a time, beside them.
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ import os
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as `netspec optimize` (see docs/imitation.md)
@@ -48,22 +51,26 @@ SCENARIO = ROOT / "specs" / "scenarios" / "dirusso2023_native_stability.yaml"
 INIT = ROOT / "results" / "native_stability" / "best.par"  # walks 10 s on every backend
 
 
-def optimize(executor: str, workers: int, args: argparse.Namespace, folder: Path) -> dict:
+def optimize(executor: str, workers: int, args: argparse.Namespace, folder: Path, lanes: bool = True) -> dict:
     """``--generations`` timed generations after one untimed warm-up generation (the workers
-    start, import and build their closed loop during the first)."""
+    start, import and build their closed loop during the first); ``lanes`` false: the compiled
+    backend's candidates one at a time (as before lanes) instead of side by side."""
     s = Settings(scenario=str(SCENARIO), init=str(INIT), generations=args.generations + 1, popsize=args.popsize,
                  duration=args.duration, seed=3, sigma=args.sigma, backend=args.backend)
-    opt = Optimization(s, folder / executor)
+    opt = Optimization(s, folder / f"{executor}_{lanes}")
+    if not lanes:
+        opt.problem = replace(opt.problem, lanes=1)
     try:
         opt.run(None, executor=executor, workers=workers)
         hist = opt.state["history"][1:]
     finally:
         opt.close()
     evals = sum(args.popsize for _ in hist)
+    lanes_used = opt.problem.lanes
     wall = sum(h["seconds"] + h["write_seconds"] for h in hist)
     in_map = sum(h["map_seconds"] for h in hist)
     worker_busy = sum(h["eval_wall"] for h in hist)  # summed over the workers
-    return {"evaluations": evals, "evaluations_per_second": round(evals / wall, 3),
+    return {"evaluations": evals, "evaluations_per_second": round(evals / wall, 3), "lanes": lanes_used,
             "optimizer_overhead": round(1 - in_map / wall, 4),
             "seconds": round(wall, 3), "in_evaluations_s": round(in_map, 3),
             "worker_idle_share": round(1 - worker_busy / (workers * in_map), 4) if in_map > 0 else None,
@@ -94,6 +101,10 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         serial = optimize("serial", 1, args, Path(tmp))
         pool = optimize("process", 2, args, Path(tmp))
+        alone = {}
+        if serial["lanes"] > 1:  # the compiled backend: the same searches one candidate at a time
+            alone = {"serial_one_at_a_time": optimize("serial", 1, args, Path(tmp), lanes=False),
+                     "process_2_workers_one_at_a_time": optimize("process", 2, args, Path(tmp), lanes=False)}
     ideal = 2.0 / closed
     out = {
         "backend": args.backend,
@@ -103,7 +114,12 @@ def main() -> int:
         "serial": serial, "process_2_workers": pool,
         "speedup_2_workers": round(pool["evaluations_per_second"] / serial["evaluations_per_second"], 3),
         "efficiency_vs_ideal_2x": round(pool["evaluations_per_second"] / (2 * serial["evaluations_per_second"]), 3),
-        "same_candidates": serial.pop("search") == pool.pop("search"),  # every generation's best, median, worst
+        **alone,
+        "lanes_over_one_at_a_time_2_workers": (round(pool["evaluations_per_second"]
+                                                     / alone["process_2_workers_one_at_a_time"]["evaluations_per_second"], 3)
+                                               if alone else None),
+        # every generation's best, median, worst: the same in every way of running the search
+        "same_candidates": all(r.pop("search") == pool["search"] for r in (serial, *alone.values())) and bool(pool.pop("search")),
         "goal_overhead": 0.10,
         "meets_goal": bool(pool["optimizer_overhead"] <= 0.10),
         "note": "candidates around a walking solution (results/native_stability/best.par, the paper's plant with its "

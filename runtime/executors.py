@@ -16,6 +16,7 @@ import os
 import threading
 import time
 import traceback
+import warnings
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
@@ -42,6 +43,9 @@ class Problem:
     speed: tuple[float, float] | None = None  # the gait measures' window (a target speed)
     start_speeds: tuple[tuple[str, float], ...] | None = None  # coordinate speeds of the start (name, value)
     also_score: tuple[str, ...] = ()  # more scenarios (absolute paths) every candidate is run on: the objective is the mean
+    # candidates a worker runs side by side in one compiled call (ClosedLoop.run_many; the compiled
+    # backend only): the same results as one at a time, to the bit, so not part of the key
+    lanes: int = 1
 
     @property
     def key(self) -> tuple:
@@ -135,7 +139,12 @@ def evaluate_one(problem: Problem, x: Sequence[float]) -> EvalResult:
 
 def _score_on(loop: object, table: object, problem: Problem, x: Sequence[float]) -> EvalResult:
     """One candidate run and scored on one scenario's closed loop (its wall time left at 0)."""
-    run = loop.run(table.with_values(dict(zip(problem.free, map(float, x), strict=True))), problem.duration)
+    return _scored(loop, loop.run(table.with_values(dict(zip(problem.free, map(float, x), strict=True))),
+                                  problem.duration), problem)
+
+
+def _scored(loop: object, run: object, problem: Problem) -> EvalResult:
+    """A candidate's run on one scenario's closed loop, scored (its wall time left at 0)."""
     ev = loop.score(run, problem.duration)
     objective = ev.objective if math.isfinite(ev.objective) else FAILED_OBJECTIVE
     failed = run.failed if math.isfinite(ev.objective) else (run.failed or "non-finite objective")
@@ -174,8 +183,46 @@ def _evaluate_one(problem: Problem, x: Sequence[float]) -> EvalResult:
                           wall_time=time.perf_counter() - t0)
 
 
+def evaluate_many(problem: Problem, xs: Sequence[Sequence[float]]) -> list[EvalResult]:
+    """Simulate and score candidates side by side, :attr:`Problem.lanes` at a time
+    (:meth:`~runtime.closed_loop.ClosedLoop.run_many`): each result is the one
+    :func:`evaluate_one` gives, its wall time the call's shared out. Should anything raise, the
+    candidates are evaluated again one at a time, so that a failure is its own candidate's."""
+    with _LOCK:
+        if problem.lanes <= 1 or len(xs) <= 1:
+            return [_evaluate_one(problem, x) for x in xs]
+        t0 = time.perf_counter()
+        try:
+            pairs = _loops_for(problem)
+            scored = []
+            for loop, table in pairs:
+                tables = [table.with_values(dict(zip(problem.free, map(float, x), strict=True))) for x in xs]
+                runs = loop.run_many(tables, problem.duration, lanes=problem.lanes)
+                scored.append([_scored(loop, run, problem) for run in runs])
+        except Exception as exc:
+            last = traceback.extract_tb(exc.__traceback__)[-1]
+            warnings.warn(f"{len(xs)} candidates side by side raised {type(exc).__name__} at "
+                          f"{os.path.basename(last.filename)}:{last.lineno} ({exc}): evaluating them one at a time",
+                          RuntimeWarning, stacklevel=2)
+            return [_evaluate_one(problem, x) for x in xs]
+        wall = (time.perf_counter() - t0) / len(xs)
+        names = [loop.spec.name for loop, _ in pairs]
+        out = []
+        for i in range(len(xs)):
+            r = combined([s[i] for s in scored], names)
+            r.wall_time = wall
+            out.append(r)
+        return out
+
+
+def chunks(problem: Problem, xs: Sequence) -> list[list]:
+    """``xs`` in runs of :attr:`Problem.lanes` (one each without lanes)."""
+    size = max(1, problem.lanes)
+    return [list(xs[i:i + size]) for i in range(0, len(xs), size)]
+
+
 def evaluate_batch(problem: Problem, xs: Sequence[Sequence[float]]) -> list[EvalResult]:
-    return [evaluate_one(problem, x) for x in xs]
+    return [r for chunk in chunks(problem, xs) for r in evaluate_many(problem, chunk)]
 
 
 class SerialExecutor:
@@ -205,22 +252,33 @@ class ProcessExecutor:
     def map(self, problem: Problem, xs: Sequence[np.ndarray], fn: Callable[[Problem, list[float]], EvalResult] | None = None
             ) -> list[EvalResult]:
         """Evaluate ``xs`` in order (with ``fn``, a module-level function; default
-        :func:`evaluate_one`). A worker that dies (a crash in native code, the OOM killer) breaks
+        :func:`evaluate_one`, or :func:`evaluate_many` on runs of :attr:`Problem.lanes`). A worker that dies (a crash in native code, the OOM killer) breaks
         the pool and every evaluation in flight: the pool is rebuilt and those candidates are
         evaluated again one at a time; one that takes its worker down again, alone, is a failed
         evaluation (so the outcome does not depend on which candidates ran beside it)."""
-        fn = fn or evaluate_one
         from concurrent.futures.process import BrokenProcessPool
 
         xs = [list(map(float, x)) for x in xs]
         out: list[EvalResult | None] = [None] * len(xs)
-        futures = [self.pool.submit(fn, problem, x) for x in xs]
         again = []
-        for i, f in enumerate(futures):
-            try:
-                out[i] = f.result()
-            except BrokenProcessPool:  # this one, or one running beside it, took a worker down
-                again.append(i)
+        if fn is None and problem.lanes > 1:  # runs of candidates side by side, one run a task
+            groups = chunks(problem, list(range(len(xs))))
+            futures = [self.pool.submit(evaluate_many, problem, [xs[i] for i in g]) for g in groups]
+            for g, f in zip(groups, futures, strict=True):
+                try:
+                    for i, r in zip(g, f.result(), strict=True):
+                        out[i] = r
+                except BrokenProcessPool:
+                    again.extend(g)
+            fn = evaluate_one
+        else:
+            fn = fn or evaluate_one
+            futures = [self.pool.submit(fn, problem, x) for x in xs]
+            for i, f in enumerate(futures):
+                try:
+                    out[i] = f.result()
+                except BrokenProcessPool:  # this one, or one running beside it, took a worker down
+                    again.append(i)
         if again:
             self._restart()
             for i in again:  # one at a time, so that a crash now is this candidate's own
@@ -266,13 +324,14 @@ class DaskExecutor:
         self.workers = max(1, len(info))
 
     def map(self, problem: Problem, xs: Sequence[np.ndarray]) -> list[EvalResult]:
-        futures = self.client.map(evaluate_one, [problem] * len(xs), [list(map(float, x)) for x in xs], pure=False)
+        groups = chunks(problem, [list(map(float, x)) for x in xs])
+        futures = self.client.map(evaluate_many, [problem] * len(groups), groups, pure=False)
         out = []
-        for f in futures:  # evaluate_one never raises: an error here is the cluster's (a worker lost
-            try:           # more often than distributed's allowed_failures, a lost scheduler)
-                out.append(f.result())
+        for g, f in zip(groups, futures, strict=True):  # evaluate_many never raises: an error here is
+            try:                                         # the cluster's (a worker lost more often than
+                out.extend(f.result())                   # distributed's allowed_failures, a lost scheduler)
             except Exception as exc:
-                out.append(EvalResult(FAILED_OBJECTIVE, failed=f"Dask: {type(exc).__name__}"))
+                out.extend(EvalResult(FAILED_OBJECTIVE, failed=f"Dask: {type(exc).__name__}") for _ in g)
         return out
 
     def close(self) -> None:

@@ -80,6 +80,16 @@ class Settings:
         return out
 
 
+def lanes_for(loop: object) -> int:
+    """How many candidates a worker runs side by side on ``loop``'s backend:
+    :data:`compiler.lanes.DEFAULT_LANES` on the compiled backend (each result the one alone, to
+    the bit, in about 0.4 of the time: docs/plant.md), one on the others."""
+    from compiler.lanes import DEFAULT_LANES
+    from runtime.backends.compiled import CompiledBackend
+
+    return DEFAULT_LANES if isinstance(loop.backend, CompiledBackend) else 1
+
+
 def reason_of(failed: str) -> str:
     """A failure's category: its text without numbers (``non-finite state at t = 1.2 s`` ->
     ``non-finite state at t = # s``)."""
@@ -174,7 +184,8 @@ class Optimization:
                                tuple(self.free), settings.duration, variant.get("network"), settings.backend,
                                variant.get("plant"), None if settings.speed is None else tuple(settings.speed),
                                tuple(sorted(settings.start_speeds.items())) if settings.start_speeds else None,
-                               tuple(str(Path(p).resolve()) for p in settings.also_score))
+                               tuple(str(Path(p).resolve()) for p in settings.also_score),
+                               lanes=lanes_for(self.loop))
         self.also = self._also_loops(settings, variant)
         lend(self.problem, self.loop, *self.also)  # a serial search evaluates on these loops (workers build their own)
         if resume:

@@ -29,6 +29,9 @@ def test_closed_loop_benchmark_times_every_backend_on_the_same_walking_run():
     # that run's step (to the rounding); the lone call at one state is timed apart from any run
     assert prof["compiled_blocks"] > 0 and prof["python_loop"] > 0 and prof["one_step_call_at_one_state"] > 0
     assert abs(prof["compiled_blocks"] + prof["python_loop"] - prof["run"]) <= 0.02
+    lanes = r["compiled"]["lanes"]  # four copies of the walking run side by side, each the run alone to the bit
+    assert lanes["lanes"] == 4 and lanes["walks"] is True and lanes["runs_equal_to_the_run_alone"] is True
+    assert lanes["wall_s_per_run"] > 0 and lanes["realtime_factor_per_run"] > 0 and r["compiled_lanes_over_pybullet"] > 0
     assert r["compiled_over_pybullet"] > 0 and r["params"] == "spinall_good_ankle_perturbations.par"
 
 
@@ -53,10 +56,11 @@ def test_plant_speed_benchmark_times_both_backends_on_the_same_walking_run():
 
 def test_batched_evaluation_benchmark_times_each_way_on_the_same_candidates():
     r = run("batched_evaluation.py", "--batch", "2", "--duration", "0.2", "--repeats", "1")
-    assert set(r["ways"]) == {"one_at_a_time", "map_serial", "map_thread", "two_processes"}
+    assert set(r["ways"]) == {"one_at_a_time", "map_serial", "map_thread", "two_processes", "lanes",
+                              "lanes_two_processes"}
     assert all(w["wall_s"] > 0 and w["realtime_factor"] > 0 for w in r["ways"].values())
     # the batched calls step each candidate exactly as it steps alone
-    assert r["batched_equal_to_one_at_a_time"] == {"map_serial": True, "map_thread": True}
+    assert r["batched_equal_to_one_at_a_time"] == {"map_serial": True, "map_thread": True, "lanes": True}
     assert r["candidates_walking"] == 2 and r["simulated_s_per_candidate"] == 0.2
 
 

@@ -1,6 +1,7 @@
 """Candidates side by side in vector lanes (compiler.lanes, runtime.backends.lanes): each lane's
 results are its candidate's alone, to the bit."""
 
+import warnings
 from pathlib import Path
 
 import casadi as ca
@@ -105,3 +106,36 @@ def test_run_many_needs_the_compiled_backend_and_a_lane():
             loop.run_many([None], 0.1, lanes=0)
     finally:
         loop.close()
+
+
+@pytest.mark.parametrize("executor", ["serial", "process"])
+def test_a_search_with_lanes_is_the_search_without_to_the_bit(tmp_path, monkeypatch, executor):
+    """An optimization on the compiled backend runs its candidates four side by side (serially
+    or on two worker processes): every generation's objectives, the best and its parameters
+    are those of the same search one candidate at a time."""
+    import csv
+
+    import runtime.optimize as optimize
+    from runtime.cli import main
+
+    walk, spinal = ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml", ROOT / "specs" / "params" / "spinal.par"
+    args = ["--init", str(spinal), "--generations", "2", "--popsize", "6", "--duration", "0.4", "--sigma", "0.3",
+            "--executor", executor, "--workers", "2", "--backend", "compiled"]
+    calls = []
+    if executor == "serial":  # in this process: count the calls side by side (a worker's are out of reach)
+        run_many = ClosedLoop.run_many
+        monkeypatch.setattr(ClosedLoop, "run_many", lambda self, tables, *a, **k: calls.append(len(tables))
+                            or run_many(self, tables, *a, **k))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)  # no fall back to one at a time
+        assert main(["optimize", str(walk), "--out", str(tmp_path / "lanes"), *args]) == 0
+    assert executor == "process" or calls == [4, 2, 4, 2]  # two generations of 6 in runs of 4 (the start: one alone)
+    monkeypatch.setattr(optimize, "lanes_for", lambda loop: 1)
+    assert main(["optimize", str(walk), "--out", str(tmp_path / "one"), *args]) == 0
+    columns = ("generation", "evaluations", "best", "median", "worst", "best_so_far", "sigma", "falls", "failed", "best_speed")
+    rows = {}
+    for name in ("lanes", "one"):
+        with open(tmp_path / name / "history.csv") as fh:
+            rows[name] = [tuple(r[c] for c in columns) for r in csv.DictReader(fh)]
+    assert rows["lanes"] == rows["one"] and len(rows["one"]) == 2
+    assert (tmp_path / "lanes" / "best.par").read_text() == (tmp_path / "one" / "best.par").read_text()
