@@ -20,9 +20,12 @@ per-block recording, checks and scoring, which a batched loop would still do per
 figures are the upper bound of what batching could save. Every batched candidate's end state is
 checked equal, to the bit, to its own one-at-a-time run.
 
-The candidates: the walking solution ``results/native_stability/best.par`` with every free
-parameter moved by a small random fraction of its prior standard deviation (``--spread``), on
-``dirusso2023_native`` (no pushes, no noise), from the scenario's start, all of them walking.
+The candidates: the paper's perturbation-study solution ``specs/params/spinall_good_ankle_perturbations.par``
+(it walks 10 s on every backend) with every free parameter moved by a small random fraction of its
+prior standard deviation (``--spread``), on ``dirusso2023_native`` (no pushes, no noise), from the
+scenario's start; a candidate that does not walk its 10 s is named on standard error (until
+2026-12-22 the candidates came from ``results/native_stability/best.par``, which since the paper's
+Flen of 1.4 falls on this scenario: six of eight of them lay on the floor).
 
     python benchmarks/batched_evaluation.py [--json] [--batch 8] [--duration 10] [--repeats 3] [--spread 0.02]
 """
@@ -42,7 +45,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 SCENARIO = ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml"
-PARAMS = ROOT / "results" / "native_stability" / "best.par"
+PARAMS = ROOT / "specs" / "params" / "spinall_good_ankle_perturbations.par"  # walks 10 s on every backend
 STATE = ("q", "qdot", "x", "muscles", "prev")
 
 
@@ -219,6 +222,9 @@ def main() -> int:
         "note": "compiled calls and state copies only (for lanes also the state into and out of each call); "
                 "the Python loop's per-block work is not timed",
     }
+    if sum(walked) < len(walked):
+        print(f"warning: {len(walked) - sum(walked)} of {len(walked)} candidates fell: their figures time fallen models",
+              file=sys.stderr)
     print(json.dumps(out) if args.json else json.dumps(out, indent=2))
     return 0
 

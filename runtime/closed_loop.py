@@ -111,8 +111,9 @@ class ClosedLoop:
                  stop_on_fall: bool = True, lanes: int | None = None) -> list[RunResult]:
         """:meth:`run` for each of ``tables``, ``lanes`` (default
         :data:`compiler.lanes.DEFAULT_LANES`) at a time in one compiled call per block
-        (:class:`~runtime.backends.lanes.LaneBlock`; the compiled backend only): each result is the
-        one :meth:`run` gives that table, to the bit, in less time per run (docs/plant.md).
+        (:class:`~runtime.backends.lanes.LaneBlock`; the compiled backend only), a lane whose run
+        ends (at its end, or at a fall) taking the next table at once: each result is the one
+        :meth:`run` gives that table, to the bit, in less time per run (docs/plant.md).
 
         Raises
         ------
@@ -133,23 +134,31 @@ class ClosedLoop:
             self._lanes = (LaneBlock(self.backend, L, self._cache), [self.backend, *extra])
         block, backends = self._lanes
         out: list[RunResult | None] = [None] * len(tables)
-        for first in range(0, len(tables), L):
-            runs = {i: self._run(backends[i - first], tables[i], duration, None, stop_on_fall)
-                    for i in range(first, min(first + L, len(tables)))}
-            waiting: dict[int, object] = {}
-            for i, r in runs.items():
+        queue = iter(range(len(tables)))
+        lane: dict[int, tuple[int, Generator]] = {}  # lane -> (table index, its run), while one waits there
+
+        def start(j: int) -> None:  # the next table's run in lane j, until it first needs a block
+            for i in queue:
+                run = self._run(backends[j], tables[i], duration, None, stop_on_fall)
                 try:
-                    waiting[i] = next(r)
+                    next(run)
+                except StopIteration as done:  # shorter than a block: done without one
+                    out[i] = done.value
+                    continue
+                lane[j] = (i, run)
+                return
+            lane.pop(j, None)
+
+        for j in range(L):
+            start(j)
+        while lane:  # a lane whose run ends takes the next table: no lane idles while tables wait
+            block.run([backends[j] for j in lane])
+            for j, (i, run) in list(lane.items()):
+                try:
+                    run.send(backends[j].block_rows)
                 except StopIteration as done:
                     out[i] = done.value
-            while waiting:
-                block.run(list(waiting.values()))
-                for i in list(waiting):
-                    try:
-                        waiting[i] = runs[i].send(waiting[i].block_rows)
-                    except StopIteration as done:
-                        out[i] = done.value
-                        del waiting[i]
+                    start(j)
         return out  # type: ignore[return-value]
 
     def _run(self, be: PlantBackend, table: ParameterTable | None, duration: float | None,

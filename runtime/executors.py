@@ -215,9 +215,13 @@ def evaluate_many(problem: Problem, xs: Sequence[Sequence[float]]) -> list[EvalR
         return out
 
 
-def chunks(problem: Problem, xs: Sequence) -> list[list]:
-    """``xs`` in runs of :attr:`Problem.lanes` (one each without lanes)."""
-    size = max(1, problem.lanes)
+def chunks(problem: Problem, xs: Sequence, workers: int = 1) -> list[list]:
+    """``xs`` as the tasks of ``workers``: one each without lanes; with :attr:`Problem.lanes`, one
+    share a worker (at least a lane's worth each), which its lanes take as they free (a candidate
+    that falls early hands its lane to the next)."""
+    if problem.lanes <= 1:
+        return [[x] for x in xs]
+    size = max(problem.lanes, math.ceil(len(xs) / max(1, workers)))
     return [list(xs[i:i + size]) for i in range(0, len(xs), size)]
 
 
@@ -262,7 +266,7 @@ class ProcessExecutor:
         out: list[EvalResult | None] = [None] * len(xs)
         again = []
         if fn is None and problem.lanes > 1:  # runs of candidates side by side, one run a task
-            groups = chunks(problem, list(range(len(xs))))
+            groups = chunks(problem, list(range(len(xs))), self.workers)
             futures = [self.pool.submit(evaluate_many, problem, [xs[i] for i in g]) for g in groups]
             for g, f in zip(groups, futures, strict=True):
                 try:
@@ -324,7 +328,7 @@ class DaskExecutor:
         self.workers = max(1, len(info))
 
     def map(self, problem: Problem, xs: Sequence[np.ndarray]) -> list[EvalResult]:
-        groups = chunks(problem, [list(map(float, x)) for x in xs])
+        groups = chunks(problem, [list(map(float, x)) for x in xs], self.workers)
         futures = self.client.map(evaluate_many, [problem] * len(groups), groups, pure=False)
         out = []
         for g, f in zip(groups, futures, strict=True):  # evaluate_many never raises: an error here is

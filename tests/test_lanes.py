@@ -75,9 +75,9 @@ def _tables(loop: ClosedLoop, params: Path, count: int) -> list:
     ("dirusso2023_walk.yaml", "specs/params/spinal.par", 1.55, False),  # runs on after it
 ])
 def test_run_many_gives_every_candidate_its_own_run_to_the_bit(scenario, params, duration, stop):
-    """Six candidates (two calls of four lanes, the second with two lanes repeating the first):
-    the solution, four moved a little, one moved far (it falls first), against each one's run
-    alone: every recorded array, the fall and its time, the failure."""
+    """Six candidates through four lanes (a lane whose run ends takes the next candidate): the
+    solution, four moved a little, one moved far (it falls first, and hands its lane on), against
+    each one's run alone: every recorded array, the fall and its time, the failure."""
     loop = ClosedLoop(ROOT / "specs" / "scenarios" / scenario, backend="compiled")
     try:
         tables = _tables(loop, ROOT / params, 6)
@@ -129,7 +129,7 @@ def test_a_search_with_lanes_is_the_search_without_to_the_bit(tmp_path, monkeypa
     with warnings.catch_warnings():
         warnings.simplefilter("error", RuntimeWarning)  # no fall back to one at a time
         assert main(["optimize", str(walk), "--out", str(tmp_path / "lanes"), *args]) == 0
-    assert executor == "process" or calls == [4, 2, 4, 2]  # two generations of 6 in runs of 4 (the start: one alone)
+    assert executor == "process" or calls == [6, 6]  # each generation in one call of four lanes (the start: alone)
     monkeypatch.setattr(optimize, "lanes_for", lambda loop: 1)
     assert main(["optimize", str(walk), "--out", str(tmp_path / "one"), *args]) == 0
     columns = ("generation", "evaluations", "best", "median", "worst", "best_so_far", "sigma", "falls", "failed", "best_speed")
