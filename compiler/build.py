@@ -220,12 +220,26 @@ def compile_functions(
     return loaded, BuildInfo("c", key, lib, cached, time.perf_counter() - t0, flags)
 
 
-def compile_source(name: str, source: str, compiler: str = "gcc", flags: tuple[str, ...] | None = None,
-                   cache: Path | None = None) -> Path:
-    """Compile C ``source`` (written here, not by CasADi: :mod:`compiler.lanes`) into a cached
-    shared library ``lib<name>.so`` and return its path; keyed, locked and renamed into place as
-    :func:`compile_functions` does. A compiler that refuses :data:`DEFAULT_FLAGS` builds with
-    :data:`PORTABLE_FLAGS`, with one warning per process.
+def generated_source(functions: list[ca.Function]) -> str:
+    """CasADi's C for ``functions`` (one file, each exported under its name), its helpers
+    rewritten by :func:`inline_helpers` (:data:`INLINE_HELPERS`)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        gen = ca.CodeGenerator("network.c", {"with_header": False})
+        for f in functions:
+            gen.add(f)
+        gen.generate(tmp + os.sep)
+        code = (Path(tmp) / "network.c").read_text()
+    return inline_helpers(code) if INLINE_HELPERS else code
+
+
+def compile_source(name: str, source: str | Callable[[], str], compiler: str = "gcc",
+                   flags: tuple[str, ...] | None = None, cache: Path | None = None, key: str | None = None) -> Path:
+    """Compile C ``source`` (written here, not by CasADi alone: :mod:`compiler.lanes`) into a
+    cached shared library ``lib<name>.so`` and return its path; keyed, locked and renamed into
+    place as :func:`compile_functions` does. The key is the source's hash, or ``key`` (then
+    ``source`` may be a function that writes it, called only when the library is built). A
+    compiler that refuses :data:`DEFAULT_FLAGS` builds with :data:`PORTABLE_FLAGS`, with one
+    warning per process.
 
     Raises
     ------
@@ -236,8 +250,10 @@ def compile_source(name: str, source: str, compiler: str = "gcc", flags: tuple[s
     if shutil.which(compiler) is None:
         raise RuntimeError(f"no C compiler '{compiler}' found: {name} is C written by netspec and needs one")
     flags = configured_flags() if flags is None else tuple(flags)
+    if key is None and not isinstance(source, str):
+        raise ValueError("compile_source: a source written on demand needs a key")
     h = hashlib.sha256()
-    for part in (source, compiler, _compiler_id(compiler), platform.machine(), platform.system(), " ".join(flags),
+    for part in (source if key is None else key, compiler, _compiler_id(compiler), platform.machine(), platform.system(), " ".join(flags),
                  processor_id() if native(flags) else ""):
         h.update(part.encode())
         h.update(b"\0")
@@ -251,6 +267,8 @@ def compile_source(name: str, source: str, compiler: str = "gcc", flags: tuple[s
             return lib
         with tempfile.TemporaryDirectory(dir=folder) as tmp:
             src, out = Path(tmp) / f"{name}.c", Path(tmp) / f"lib{name}.so"
+            if not isinstance(source, str):
+                source = source()
             src.write_text(source)
             cmd = [compiler, *flags, "-shared", "-fPIC", "-o", str(out), str(src), "-lm"]
             res = subprocess.run(cmd, capture_output=True, text=True)
@@ -267,7 +285,7 @@ def compile_source(name: str, source: str, compiler: str = "gcc", flags: tuple[s
                           f"{' '.join(PORTABLE_FLAGS)} (the same results, about 1.15x slower)", RuntimeWarning,
                           stacklevel=2)
             _warned_portable = True
-        return compile_source(name, source, compiler, PORTABLE_FLAGS, cache)
+        return compile_source(name, source, compiler, PORTABLE_FLAGS, cache, key)
     raise RuntimeError(f"building {name} failed: {' '.join(cmd)}\n{res.stderr[-2000:]}")
 
 
@@ -300,13 +318,7 @@ def _build(functions: list[ca.Function], compiler: str, flags: tuple[str, ...], 
     refused = None
     folder.mkdir(parents=True, exist_ok=True)  # again: a refused build that held the lock before removes it
     with tempfile.TemporaryDirectory(dir=folder) as tmp:
-        gen = ca.CodeGenerator("network.c", {"with_header": False})
-        for f in functions:
-            gen.add(f)
-        gen.generate(tmp + os.sep)
-        if INLINE_HELPERS:
-            src = Path(tmp) / "network.c"
-            src.write_text(inline_helpers(src.read_text()))
+        (Path(tmp) / "network.c").write_text(generated_source(functions))
         out = Path(tmp) / "libnetwork.so"
         cmd = [compiler, *flags, "-shared", "-fPIC", "-o", str(out), str(Path(tmp) / "network.c"), "-lm"]
         res = subprocess.run(cmd, capture_output=True, text=True)

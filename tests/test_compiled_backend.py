@@ -406,3 +406,39 @@ def test_two_processes_that_need_one_new_library_compile_it_once(tmp_path):
     assert got[0][1] == got[1][1]
     (folder,) = tmp_path.iterdir()
     assert sorted(p.name for p in folder.iterdir()) == [".lock", "libnetwork.so", "network.c"]
+
+
+@pytest.mark.parametrize("scenario, params", [
+    ("dirusso2023_native_stability.yaml", "results/native_stability/best.par"),  # two substeps: one SX step
+    ("dirusso2023_native.yaml", "specs/params/spinall_good_ankle_perturbations.par"),  # four: the split step
+])
+def test_the_c_block_is_the_mx_block_to_the_bit(scenario, params):
+    """run_block calls compiled_block_c, the block as a C loop over CasADi's step: from the same
+    state under random pushes and noise, its end state and every row (the sums of the finiteness
+    checks too) are the MX block's (compiled_block, the same library) to the bit."""
+    from compiler.build import bind
+    from runtime.backends.compiled import BLOCK_RECORDS
+
+    loop = ClosedLoop(ROOT / "specs" / "scenarios" / scenario, backend="compiled")
+    try:
+        be = loop.backend
+        assert be._clib is not None
+        table = apply(loop.table, read_params(ROOT / params), removed=loop.circuit.removed)
+        q0, u0 = loop.assembly.initial_state(table)
+        be.reset(loop.assembly.parameters(table), q0, u0)
+        rng = np.random.default_rng(2)
+        be.block_force[:] = rng.normal(0, 20, be.block_force.shape)
+        be.block_noise[:] = rng.normal(0, 0.01, be.block_noise.shape)
+        a = be.a
+        state = [x.copy() for x in (be.q, be.qdot, a["x"], a["muscles"], a["prev"])]
+        ins = (*state, a["p"], be.block_force, be.block_noise)
+        end = [np.zeros_like(x) for x in state]
+        rows = {k: np.zeros_like(be.block_rows[k]) for k in BLOCK_RECORDS}
+        _, mx = bind(be.block_fn, ins, end + [rows[k] for k in BLOCK_RECORDS])
+        mx()
+        be.run_block()
+        assert all(np.array_equal(x, y) for x, y in zip(end, (be.q, be.qdot, a["x"], a["muscles"], a["prev"]), strict=True))
+        for k in BLOCK_RECORDS:
+            assert np.isfinite(rows[k]).all() and np.array_equal(rows[k].view(np.int64), be.block_rows[k].view(np.int64)), k
+    finally:
+        loop.close()

@@ -257,3 +257,35 @@ def test_bullet_accelerations_match_the_lagrangian(plant, pins):
                 assert np.abs(np.array(held) - spline).max() < 1e-8  # m
     finally:
         bp.close()
+
+
+def test_the_fiber_equilibrium_stops_at_its_fixed_point_with_the_hundred_halvings_result():
+    """LoweredPlant.equilibrium stops bisecting when a halving leaves every bracket as it was
+    (about 60 halvings): the same fiber lengths, to the bit, as all 100 halvings, at random
+    postures, speeds and activations."""
+    from compiler.build import bind
+    from compiler.plant.muscle import Thelen
+    from runtime.assembly import assemble
+
+    lp = assemble(ROOT / "specs" / "scenarios" / "dirusso2023_native.yaml").lowered_plant
+    nm = len(lp.muscles)
+
+    def hundred(q: np.ndarray, act: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        lo = np.array([Thelen(lp.plant.muscles[m]).min_fiber_length for m in lp.muscles])
+        hi = np.array([3.0 * lp.plant.muscles[m].optimal_fiber_length for m in lp.muscles])
+        mid, v = np.zeros(nm), np.zeros(nm)
+        buf, trigger = bind(lp.fiber_mismatch, (q, qd, act, mid), (v,))  # buf holds the pointers
+        for _ in range(100):
+            mid[:] = 0.5 * (lo + hi)
+            trigger()
+            lo, hi = np.where(v > 0, mid, lo), np.where(v > 0, hi, mid)
+        del buf
+        return 0.5 * (lo + hi)
+
+    rng = np.random.default_rng(4)
+    q0 = np.array([c.default for c in lp.plant.coordinates.values()])
+    for i in range(40):
+        q, qd = q0 + rng.uniform(-0.4, 0.4, q0.size), rng.uniform(-3, 3, q0.size) * (i % 2)
+        act = rng.uniform(0.01, 1.0, nm)
+        got = lp.equilibrium(q, act, qd if i % 2 else None)
+        assert np.array_equal(got.view(np.int64), hundred(q, act, qd).view(np.int64))

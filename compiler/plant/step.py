@@ -71,7 +71,10 @@ class LoweredPlant:
         to their stiffnesses, and the fiber's velocity from force equilibrium must equal its share.
 
         Either condition falls as the fiber lengthens, so each muscle's root is bisected, all
-        muscles at once: 100 halvings of [minimum length, 3 optimal lengths].
+        muscles at once: 100 halvings of [minimum length, 3 optimal lengths], or fewer when a
+        halving leaves every bracket as it was (the brackets have shrunk to neighbouring doubles:
+        each later halving would repeat that one, so the result is the 100 halvings' to the bit,
+        after 55-60 of them).
         """
         nm = len(self.muscles)
         acts = np.broadcast_to(np.asarray(activation, float), (nm,)).copy()
@@ -85,8 +88,10 @@ class LoweredPlant:
             mid[:] = 0.5 * (lo + hi)
             trigger()
             up = v > 0
-            lo = np.where(up, mid, lo)
-            hi = np.where(up, hi, mid)
+            lo_next, hi_next = np.where(up, mid, lo), np.where(up, hi, mid)
+            if np.array_equal(lo_next, lo) and np.array_equal(hi_next, hi):
+                break  # a fixed point: (lo, hi) decide the next halving alone
+            lo, hi = lo_next, hi_next
         return 0.5 * (lo + hi)
 
 

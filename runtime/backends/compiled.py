@@ -17,13 +17,22 @@ by the order of floating-point sums, and both are checked against OpenSim (docs/
 
 from __future__ import annotations
 
+import ctypes
+import shutil
 import time
 from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
-from compiler.build import bind, merged
+from compiler.build import (
+    bind,
+    build_key,
+    compile_source,
+    configured_flags,
+    generated_source,
+    merged,
+)
 from compiler.plant.geometry import Pin
 from compiler.plant.skeleton import integrate, later_substeps, skeleton_update, substep_length
 from compiler.plant.step import LoweredPlant
@@ -195,6 +204,52 @@ def block_function(step: ca.Function, steps: int, neurons: int) -> ca.Function:
                        [*names, "p", "perturbation", "noise"], [f"{k}_end" for k in names] + [f"{k}_rows" for k in BLOCK_RECORDS])
 
 
+def block_source(step: ca.Function, steps: int, neurons: int) -> str:
+    """C of ``compiled_block_c(in, out)``: :func:`block_function`'s block (the same inputs and
+    outputs, rows ``[step][element]``) as a loop calling ``compiled_step`` (CasADi's code, in the
+    same file) once per step, its records and sums written as the MX block computes them (each
+    sum in element order from zero), without the MX function's copies between the steps."""
+    n = {k: step.nnz_in(i) for i, k in enumerate(INPUTS)}
+    o = {k: step.nnz_out(j) for j, k in enumerate(STEP_OUTPUTS)}
+    nq, nx, nms, ns, nf, nn = n["q"], n["x"], n["muscles"], n["stance_prev"], n["perturbation"], n["noise"]
+    idx = {k: 5 + i for i, k in enumerate(BLOCK_RECORDS)}
+    size = {"q": nq, "qdot": nq, "muscles": nms, "neurons": neurons, "stance": ns, "next_sum": 1, "x_sum": 1,
+            **{k: o[k] for k in ("excitation", "probes", "grf", "com", "com_velocity")}}
+    row = {k: f"(out[{idx[k]}] + (size_t)k * {size[k]})" for k in BLOCK_RECORDS}
+    res = {"x_next": "xn", "muscles_next": "msn", "stance": "st", "q_next": "qn", "qdot_next": "qdn",
+           **{k: row[k] for k in ("excitation", "probes", "grf", "com", "com_velocity")}}
+
+    def total(arr: str, count: int) -> str:
+        return f"({{ casadi_real s_ = 0.0; for (int e = 0; e < {count}; e++) s_ += {arr}[e]; s_; }})"
+
+    return f"""
+#include <stddef.h>
+#include <string.h>
+CASADI_SYMBOL_EXPORT void compiled_block_c(const casadi_real* const* in, casadi_real* const* out) {{
+  const casadi_real* arg[{max(step.sz_arg(), 8)}]; casadi_real* res[{max(step.sz_res(), 10)}];
+  casadi_int iw[{step.sz_iw() + 1}]; casadi_real w[{step.sz_w() + 1}];
+  casadi_real q[{nq}], qd[{nq}], x[{nx}], ms[{nms}], prev[{ns}], xn[{nx}], msn[{nms}], st[{ns}], qn[{nq}], qdn[{nq}];
+  memcpy(q, in[0], sizeof q); memcpy(qd, in[1], sizeof qd); memcpy(x, in[2], sizeof x);
+  memcpy(ms, in[3], sizeof ms); memcpy(prev, in[4], sizeof prev);
+  for (int k = 0; k < {steps}; k++) {{
+    memcpy({row['q']}, q, sizeof q); memcpy({row['qdot']}, qd, sizeof qd); memcpy({row['muscles']}, ms, sizeof ms);
+    memcpy({row['neurons']}, x, sizeof(casadi_real) * {neurons});
+    *{row['x_sum']} = {total('x', nx)};
+    arg[0] = q; arg[1] = qd; arg[2] = x; arg[3] = ms; arg[4] = prev; arg[5] = in[5];
+    arg[6] = in[6] + (size_t)k * {nf}; arg[7] = in[7] + (size_t)k * {nn};
+    {' '.join(f'res[{j}] = {res[k]};' for j, k in enumerate(STEP_OUTPUTS))}
+    compiled_step(arg, res, iw, w, 0);
+    memcpy({row['stance']}, st, sizeof st);
+    *{row['next_sum']} = {total('qn', nq)} + {total('qdn', nq)} + {total('msn', nms)} + {total('xn', nx)};
+    memcpy(q, qn, sizeof q); memcpy(qd, qdn, sizeof qd); memcpy(ms, msn, sizeof ms);
+    memcpy(x, xn, sizeof x); memcpy(prev, st, sizeof prev);
+  }}
+  memcpy(out[0], q, sizeof q); memcpy(out[1], qd, sizeof qd); memcpy(out[2], x, sizeof x);
+  memcpy(out[3], ms, sizeof ms); memcpy(out[4], prev, sizeof prev);
+}}
+"""
+
+
 @PLANT_BACKENDS.implement("compiled")
 class CompiledBackend(FusedBackend):
     """The closed loop in one compiled call per control step (:func:`compiled_step_function`),
@@ -213,13 +268,24 @@ class CompiledBackend(FusedBackend):
         def build() -> tuple:
             step, sense, channels = compiled_step_function(asm)
             block = block_function(step, self.BLOCK, len(asm.layout.neurons))
-            funcs, info = compile_functions([step, block, asm.network.init], cache=cache)
-            return sense, channels, funcs, info
+            if shutil.which("gcc") is None:  # CasADi's virtual machine (compile_functions warns)
+                funcs, info = compile_functions([step, block, asm.network.init], cache=cache)
+                return sense, channels, funcs, info.backend, None
+            # one library: CasADi's code of the step, the MX block and the network's start, and
+            # the block as a C loop over the step (what run_block calls)
+            parts = [step, block, asm.network.init]
+            lib = compile_source("compiled", lambda: generated_source(parts) + block_source(step, self.BLOCK,
+                                                                                          len(asm.layout.neurons)),
+                                 cache=cache, key=build_key(parts, "gcc", configured_flags()) + "+c-block-1")
+            funcs = {f.name(): ca.external(f.name(), str(lib)) for f in (step, block, asm.network.init)}
+            return sense, channels, funcs, "c", lib
 
         t0 = time.perf_counter()
-        self.sense, self.channels, funcs, info = asm.derived(("compiled", self.BLOCK, str(cache), tuple(asm.pushes)), build)
-        self.build_seconds, self.build_backend = time.perf_counter() - t0, info.backend
+        self.sense, self.channels, funcs, backend, lib = asm.derived(("compiled", self.BLOCK, str(cache), tuple(asm.pushes)),
+                                                                     build)
+        self.build_seconds, self.build_backend = time.perf_counter() - t0, backend
         self.step_fn, self.init_fn, self.block_fn = funcs["compiled_step"], funcs["network_init"], funcs["compiled_block"]
+        self._clib = None if lib is None else ctypes.CDLL(str(lib))  # compiled_block_c: run_block's call
         lay, n, nm = asm.layout, len(asm.coordinates), len(asm.lowered_plant.muscles)
         self.q, self.qdot = np.zeros(n), np.zeros(n)
         self._placement = Placement(asm.plant)
@@ -244,9 +310,17 @@ class CompiledBackend(FusedBackend):
         self.block_end = {k: np.zeros_like(v) for k, v in (("q", self.q), ("qdot", self.qdot), ("x", a["x"]),
                                                             ("muscles", a["muscles"]), ("prev", a["prev"]))}
         self.block_rows = {k: np.zeros((K, self.block_fn.size1_out(f"{k}_rows"))) for k in BLOCK_RECORDS}
-        self._bbuf, self._btrigger = bind(
-            self.block_fn, (self.q, self.qdot, a["x"], a["muscles"], a["prev"], a["p"], self.block_force, self.block_noise),
-            [self.block_end[k] for k in ("q", "qdot", "x", "muscles", "prev")] + [self.block_rows[k] for k in BLOCK_RECORDS])
+        ins = (self.q, self.qdot, a["x"], a["muscles"], a["prev"], a["p"], self.block_force, self.block_noise)
+        outs = [self.block_end[k] for k in ("q", "qdot", "x", "muscles", "prev")] + [self.block_rows[k] for k in BLOCK_RECORDS]
+        if self._clib is None:
+            self._bbuf, self._btrigger = bind(self.block_fn, ins, outs)
+        else:
+            dp = ctypes.POINTER(ctypes.c_double)
+            fn, cin = self._clib.compiled_block_c, (dp * len(ins))(*[x.ctypes.data_as(dp) for x in ins])
+            cout = (dp * len(outs))(*[x.ctypes.data_as(dp) for x in outs])
+            fn.restype = None
+            self._bbuf = (ins, outs, cin, cout)  # the pointers point into these arrays: keep them alive
+            self._btrigger = lambda: fn(cin, cout)
 
     def _place(self, q0: np.ndarray, u0: np.ndarray) -> None:
         self._placement(q0, u0, self.q, self.qdot)
