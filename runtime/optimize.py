@@ -82,12 +82,13 @@ class Settings:
 
 def lanes_for(loop: object) -> int:
     """How many candidates a worker runs side by side on ``loop``'s backend:
-    :data:`compiler.lanes.DEFAULT_LANES` on the compiled backend (each result the one alone, to
-    the bit, in about 0.4 of the time: docs/plant.md), one on the others."""
+    :data:`compiler.lanes.DEFAULT_LANES` on the compiled backend built as C (each result the one
+    alone, to the bit, in about 0.4 of the time: docs/plant.md), one on the others and in
+    CasADi's virtual machine (no C compiler: no lane code either)."""
     from compiler.lanes import DEFAULT_LANES
     from runtime.backends.compiled import CompiledBackend
 
-    return DEFAULT_LANES if isinstance(loop.backend, CompiledBackend) else 1
+    return DEFAULT_LANES if isinstance(loop.backend, CompiledBackend) and loop.backend.build_backend == "c" else 1
 
 
 def reason_of(failed: str) -> str:
