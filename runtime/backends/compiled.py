@@ -6,9 +6,12 @@ then the scenario's ``plant_substeps`` skeleton substeps (:func:`compiler.plant.
 the Lagrangian of the model's exact kinematics, the knee's spline translations included, or of
 the pins of ``custom_joints: pinned``; semi-implicit Euler, PyBullet's integrator; contact and
 limits recomputed each substep, and the muscles either held, as PyBullet's substeps hold them,
-or stepped with each substep, ``muscle_forces: substep``). ``compiled_block`` is 100 of those in
-one call (:meth:`CompiledBackend.run_block`), which :class:`runtime.closed_loop.ClosedLoop` uses
-for whole blocks of a run: no physics engine, no Python between the steps of a block.
+or stepped with each substep, ``muscle_forces: substep``). ``compiled_block_c`` is 100 of those in
+one call, a C loop over the step in the same library (:func:`block_source`; CasADi's MX form,
+``compiled_block``, gives the same rows and stays for CasADi's ``map``), which
+:meth:`CompiledBackend.run_block` calls and :class:`runtime.closed_loop.ClosedLoop` uses for
+whole blocks of a run: no physics engine, no Python between the steps of a block. Several
+candidates' blocks run side by side in vector lanes through :mod:`runtime.backends.lanes`.
 
 It is the PyBullet backend with PyBullet's multibody replaced by the Lagrangian of the same
 kinematics: the two differ by PyBullet's constraint solver on the knee's ties (its tolerance) and
