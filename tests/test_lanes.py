@@ -139,3 +139,24 @@ def test_a_search_with_lanes_is_the_search_without_to_the_bit(tmp_path, monkeypa
             rows[name] = [tuple(r[c] for c in columns) for r in csv.DictReader(fh)]
     assert rows["lanes"] == rows["one"] and len(rows["one"]) == 2
     assert (tmp_path / "lanes" / "best.par").read_text() == (tmp_path / "one" / "best.par").read_text()
+
+
+def test_run_many_runs_shorter_than_a_block_step_by_step_as_run_does(monkeypatch):
+    """Under 100 steps a run needs no block: each is stepped one at a time, as run() does, and the
+    lanes are never called."""
+    from runtime.backends.lanes import LaneBlock
+
+    calls = []
+    monkeypatch.setattr(LaneBlock, "run", lambda self, backends: calls.append(len(backends)))
+    loop = ClosedLoop(ROOT / "specs" / "scenarios" / "dirusso2023_walk.yaml", backend="compiled")
+    try:
+        tables = _tables(loop, ROOT / "specs" / "params" / "spinal.par", 3)
+        alone = [loop.run(t, 0.05) for t in tables]
+        many = loop.run_many(tables, 0.05)
+    finally:
+        loop.close()
+    assert calls == []
+    for a, b in zip(alone, many, strict=True):
+        assert len(a.time) == len(b.time) == 50 and not a.fell
+        for k in RECORDED:
+            assert np.array_equal(getattr(a, k), getattr(b, k)), k
