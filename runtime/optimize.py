@@ -396,7 +396,9 @@ class Optimization:
         h = st["history"][-1]
         rate = len(f) / gen_seconds if gen_seconds > 0 else 0.0
         left = (self.settings.generations - st["generation"]) * gen_seconds
-        speed = f", gait speed {h['best_speed']:.2f} m/s" if h["best_speed"] is not None else ""
+        # the gait measure's speed: distance over the whole run from its start, the start's
+        # transient included (a replay's speed is step length over step duration: docs/optimize.md)
+        speed = f", mean speed {h['best_speed']:.2f} m/s" if h["best_speed"] is not None else ""
         return (f"gen {st['generation']}/{self.settings.generations}  best {h['best']:.4g}{speed} (best so far "
                 f"{st['best']['objective']:.4g})  median {h['median']:.4g}  falls {h['falls']}/{len(f)}  {rate:.2f} eval/s  "
                 f"left {_hms(left)}")
