@@ -253,6 +253,22 @@ def test_the_split_step_is_the_one_function_to_the_bit():
         assert np.array_equal(a, b)
 
 
+def _assert_substeps_equal(asm: object, one: object, other: object, seed: int) -> None:
+    """Two builds of the native plant's coupled substep give finite outputs equal to the bit at 20
+    random states (postures, speeds, activations, fiber lengths, excitations, pushes)."""
+    rng = np.random.default_rng(seed)
+    q0 = np.array([c.default for c in asm.plant.coordinates.values()])
+    nm = len(asm.lowered_plant.muscles)
+    for _ in range(20):
+        ms = np.empty(2 * nm)
+        ms[0::2], ms[1::2] = rng.uniform(0.01, 1.0, nm), rng.uniform(0.05, 0.12, nm)
+        args = {"q": q0 + rng.uniform(-0.3, 0.3, q0.size), "qdot": rng.uniform(-2, 2, q0.size), "muscles": ms,
+                "excitation": rng.uniform(0, 1, nm), "tau_push": rng.uniform(-5, 5, q0.size)}
+        a, b = one(**args), other(**args)
+        for k in a:
+            assert np.isfinite(np.array(a[k])).all() and np.array_equal(np.array(a[k]), np.array(b[k])), k
+
+
 def test_the_default_build_flags_give_plain_O2s_results_to_the_bit(tmp_path):
     """DEFAULT_FLAGS build for the machine's own instruction set without fused multiply-adds (1.13-1.16x
     faster, docs/plant.md): no operation is reordered or approximated, so a substep of the native
@@ -266,17 +282,7 @@ def test_the_default_build_flags_give_plain_O2s_results_to_the_bit(tmp_path):
     f = coupled_substep(asm.lowered_plant)
     built = {fl: compile_functions([f], flags=fl, cache=tmp_path)[0]["coupled_substep"] for fl in (DEFAULT_FLAGS, PORTABLE_FLAGS)}
     assert DEFAULT_FLAGS != PORTABLE_FLAGS and "-ffp-contract=off" in DEFAULT_FLAGS
-    rng = np.random.default_rng(5)
-    q0 = np.array([c.default for c in asm.plant.coordinates.values()])
-    nm = len(asm.lowered_plant.muscles)
-    for _ in range(20):
-        ms = np.empty(2 * nm)
-        ms[0::2], ms[1::2] = rng.uniform(0.01, 1.0, nm), rng.uniform(0.05, 0.12, nm)
-        args = {"q": q0 + rng.uniform(-0.3, 0.3, q0.size), "qdot": rng.uniform(-2, 2, q0.size), "muscles": ms,
-                "excitation": rng.uniform(0, 1, nm), "tau_push": rng.uniform(-5, 5, q0.size)}
-        a, b = (built[fl](**args) for fl in (DEFAULT_FLAGS, PORTABLE_FLAGS))
-        for k in a:
-            assert np.isfinite(np.array(a[k])).all() and np.array_equal(np.array(a[k]), np.array(b[k])), k
+    _assert_substeps_equal(asm, built[DEFAULT_FLAGS], built[PORTABLE_FLAGS], seed=5)
 
 
 def test_casadis_helpers_rewritten_give_the_generated_codes_results_to_the_bit(tmp_path, monkeypatch):
@@ -307,17 +313,7 @@ def test_casadis_helpers_rewritten_give_the_generated_codes_results_to_the_bit(t
         for b in special:
             got, ref = (np.array([float(v) for v in built[k]["minmax"](a, b)]) for k in (True, False))
             assert np.array_equal(got.view(np.int64), ref.view(np.int64)), (a, b)
-    rng = np.random.default_rng(7)
-    q0 = np.array([c.default for c in asm.plant.coordinates.values()])
-    nm = len(asm.lowered_plant.muscles)
-    for _ in range(20):
-        ms = np.empty(2 * nm)
-        ms[0::2], ms[1::2] = rng.uniform(0.01, 1.0, nm), rng.uniform(0.05, 0.12, nm)
-        args = {"q": q0 + rng.uniform(-0.3, 0.3, q0.size), "qdot": rng.uniform(-2, 2, q0.size), "muscles": ms,
-                "excitation": rng.uniform(0, 1, nm), "tau_push": rng.uniform(-5, 5, q0.size)}
-        a, b = (built[k]["coupled_substep"](**args) for k in (True, False))
-        for k in a:
-            assert np.isfinite(np.array(a[k])).all() and np.array_equal(np.array(a[k]), np.array(b[k])), k
+    _assert_substeps_equal(asm, built[True]["coupled_substep"], built[False]["coupled_substep"], seed=7)
 
 
 def test_helpers_casadi_no_longer_generates_are_an_error_not_a_silent_skip():
